@@ -1,0 +1,97 @@
+//! Angles on the circle: wrapping, differences and weighted circular means.
+//!
+//! Every heading in objloc is in radians; every heading error reported to a user is the
+//! absolute value of [`angle_diff`], so it lies in `[0, π]`.
+
+use std::f64::consts::{PI, TAU};
+
+/// Wraps `a` into `(-π, π]`.
+///
+/// `wrap_pi(a) = a − 2π·⌈(a − π) / 2π⌉`, computed with `rem_euclid` so that it is exact for
+/// angles already in range and never loops on huge or non-finite inputs (NaN stays NaN).
+#[must_use]
+pub fn wrap_pi(a: f64) -> f64 {
+    let w = (a + PI).rem_euclid(TAU) - PI;
+    // rem_euclid maps exactly -π to -π; the half-open convention here keeps +π.
+    if w <= -PI { w + TAU } else { w }
+}
+
+/// Wraps `a` into `[0, 2π)`, the range of the view angle of Eq. 6 of GLSOR-3D.
+#[must_use]
+pub fn wrap_2pi(a: f64) -> f64 {
+    let w = a.rem_euclid(TAU);
+    if w >= TAU { 0.0 } else { w }
+}
+
+/// The signed smallest rotation from `b` to `a`, in `(-π, π]`.
+#[must_use]
+pub fn angle_diff(a: f64, b: f64) -> f64 {
+    wrap_pi(a - b)
+}
+
+/// Weighted circular mean `atan2(Σ wᵢ sin θᵢ, Σ wᵢ cos θᵢ)`.
+///
+/// Returns `None` when the weights sum to zero or the resultant vector vanishes (e.g. two
+/// opposite headings of equal weight), where no mean direction exists.
+#[must_use]
+pub fn circular_mean(angles: &[f64], weights: &[f64]) -> Option<f64> {
+    let (mut s, mut c, mut total) = (0.0, 0.0, 0.0);
+    for (&a, &w) in angles.iter().zip(weights) {
+        s += w * a.sin();
+        c += w * a.cos();
+        total += w;
+    }
+    if total <= 0.0 || (s * s + c * c).sqrt() <= 1e-12 * total {
+        return None;
+    }
+    Some(s.atan2(c))
+}
+
+/// Mean resultant length `R = ‖Σ wᵢ (cos θᵢ, sin θᵢ)‖ / Σ wᵢ` in `[0, 1]`; the circular
+/// variance is `1 − R`, and `√(−2 ln R)` is the circular standard deviation.
+#[must_use]
+pub fn mean_resultant_length(angles: &[f64], weights: &[f64]) -> f64 {
+    let (mut s, mut c, mut total) = (0.0, 0.0, 0.0);
+    for (&a, &w) in angles.iter().zip(weights) {
+        s += w * a.sin();
+        c += w * a.cos();
+        total += w;
+    }
+    if total <= 0.0 { 0.0 } else { ((s * s + c * c).sqrt() / total).min(1.0) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_pi_keeps_the_half_open_range() {
+        assert_eq!(wrap_pi(PI), PI);
+        assert_eq!(wrap_pi(-PI), PI);
+        assert!((wrap_pi(3.0 * PI) - PI).abs() < 1e-12);
+        assert!((wrap_pi(0.5 + 10.0 * TAU) - 0.5).abs() < 1e-9);
+        assert!(wrap_pi(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn wrap_2pi_is_in_range() {
+        for a in [-7.0, -TAU, -1e-18, 0.0, 1.0, TAU, 100.0] {
+            let w = wrap_2pi(a);
+            assert!((0.0..TAU).contains(&w), "{a} -> {w}");
+        }
+    }
+
+    #[test]
+    fn circular_mean_straddles_the_cut() {
+        let m = circular_mean(&[PI - 0.1, -PI + 0.1], &[1.0, 1.0]).unwrap();
+        assert!((wrap_pi(m - PI)).abs() < 1e-12);
+        assert!(circular_mean(&[0.0, PI], &[1.0, 1.0]).is_none());
+        assert!(circular_mean(&[0.3], &[0.0]).is_none());
+    }
+
+    #[test]
+    fn resultant_length_of_concentrated_angles_is_one() {
+        assert!((mean_resultant_length(&[0.2, 0.2], &[1.0, 3.0]) - 1.0).abs() < 1e-12);
+        assert!(mean_resultant_length(&[0.0, PI], &[1.0, 1.0]) < 1e-12);
+    }
+}

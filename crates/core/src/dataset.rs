@@ -1,0 +1,294 @@
+//! A dataset directory: what a robot recorded, and (in simulation) where it really was.
+//!
+//! ```text
+//! DIR/dataset.json       metadata: version, name, sensor settings, how it was made
+//! DIR/map.json           the object map the data was recorded in (see object_map)
+//! DIR/odometry.tum       one odometry pose per step (TUM), the robot's own dead reckoning
+//! DIR/groundtruth.tum    one true pose per step (TUM), optional
+//! DIR/observations.json  one frame per step: the objects seen, positions in the robot frame
+//! ```
+//!
+//! Step `t` pairs odometry pose `t`, ground-truth pose `t` and frame `t`; the localizer moves
+//! its particles by the odometry increment from step `t − 1` to `t`, then weighs frame `t`.
+
+use crate::error::{FormatError, TEXT_LIMIT, read_text_limited, write_atomic};
+use crate::object_map::ObjectMap;
+use crate::tum::{StampedPose, read_tum, write_tum};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// The dataset format version this build reads and writes.
+pub const DATASET_VERSION: u32 = 1;
+
+/// The object sensor's field of view and noise, as recorded with the data.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSensorSpec {
+    /// Horizontal field of view (degrees).
+    pub fov_deg: f64,
+    /// Closest range at which objects are reported (metres).
+    pub min_range: f64,
+    /// Farthest range at which objects are reported (metres).
+    pub max_range: f64,
+    /// Standard deviation of the reported position, per axis (metres); σ_T of Eq. 4.
+    pub sigma_position: f64,
+}
+
+impl Default for ObjectSensorSpec {
+    /// A Kinect-like sensor: 57°, 0.5–4.5 m, σ = 0.15 m (GLSOR-3D, Sec. V-A).
+    fn default() -> Self {
+        ObjectSensorSpec { fov_deg: 57.0, min_range: 0.5, max_range: 4.5, sigma_position: 0.15 }
+    }
+}
+
+/// `dataset.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DatasetMeta {
+    /// Format version, [`DATASET_VERSION`].
+    pub version: u32,
+    /// A human-readable name.
+    pub name: String,
+    /// The object sensor's settings.
+    pub sensor: ObjectSensorSpec,
+    /// What made the data (e.g. `objloc simulate --world default --seed 1`).
+    #[serde(default)]
+    pub source: String,
+}
+
+/// What the simulator knows about an observation and a localizer must not use.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObservationTruth {
+    /// The map object that produced the observation; `None` for clutter.
+    pub object_id: Option<u32>,
+    /// The true view angle (Eq. 6 of GLSOR-3D), radians in `[0, 2π)`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub view_angle: Option<f64>,
+}
+
+/// One observed object `z_n = (T̃_n, d_n)`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectObservation {
+    /// `T̃_n`: the object's position in the robot frame (metres, x forward, y left).
+    pub position: [f64; 2],
+    /// A hard class label from a detector, if it gave one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub class: Option<String>,
+    /// `d_n`: the partial-view descriptor (PVHK, L values), if computed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub descriptor: Option<Vec<f64>>,
+    /// A partial view file (depth PNG or point cloud), relative to the dataset directory.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub partial_view: Option<String>,
+    /// Ground truth, for evaluation only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub truth: Option<ObservationTruth>,
+}
+
+/// The observations of one step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Frame {
+    /// Time stamp (seconds), equal to the odometry stamp of the same step.
+    pub stamp: f64,
+    /// The objects seen.
+    pub objects: Vec<ObjectObservation>,
+}
+
+/// `observations.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ObservationsFile {
+    version: u32,
+    frames: Vec<Frame>,
+}
+
+/// A whole dataset in memory.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Dataset {
+    /// `dataset.json`.
+    pub meta: DatasetMeta,
+    /// `map.json`.
+    pub map: ObjectMap,
+    /// `odometry.tum`.
+    pub odometry: Vec<StampedPose>,
+    /// `groundtruth.tum`, when known.
+    pub ground_truth: Option<Vec<StampedPose>>,
+    /// `observations.json`.
+    pub frames: Vec<Frame>,
+}
+
+/// The file names inside a dataset directory.
+pub mod files {
+    /// Metadata.
+    pub const META: &str = "dataset.json";
+    /// Object map.
+    pub const MAP: &str = "map.json";
+    /// Odometry trajectory.
+    pub const ODOMETRY: &str = "odometry.tum";
+    /// Ground-truth trajectory.
+    pub const GROUND_TRUTH: &str = "groundtruth.tum";
+    /// Observations.
+    pub const OBSERVATIONS: &str = "observations.json";
+}
+
+impl Dataset {
+    /// Number of steps.
+    #[must_use]
+    pub fn len(&self) -> usize {
+        self.frames.len()
+    }
+
+    /// True when the dataset has no steps.
+    #[must_use]
+    pub fn is_empty(&self) -> bool {
+        self.frames.is_empty()
+    }
+
+    /// Writes the dataset into `dir` (created if needed); each file is written atomically.
+    pub fn save(&self, dir: &Path) -> Result<(), FormatError> {
+        std::fs::create_dir_all(dir).map_err(|e| FormatError::io(dir, e))?;
+        let meta = serde_json::to_string_pretty(&self.meta).expect("metadata serializes");
+        write_atomic(&dir.join(files::META), meta.as_bytes())?;
+        self.map.save(&dir.join(files::MAP))?;
+        write_tum(&dir.join(files::ODOMETRY), &self.odometry)?;
+        if let Some(gt) = &self.ground_truth {
+            write_tum(&dir.join(files::GROUND_TRUTH), gt)?;
+        }
+        let obs = ObservationsFile { version: DATASET_VERSION, frames: self.frames.clone() };
+        let text = serde_json::to_string(&obs).expect("observations serialize");
+        write_atomic(&dir.join(files::OBSERVATIONS), text.as_bytes())
+    }
+
+    /// Reads and cross-checks a dataset directory.
+    pub fn load(dir: &Path) -> Result<Self, FormatError> {
+        if !dir.is_dir() {
+            return Err(FormatError::file(dir, "is not a dataset directory (expected dataset.json, odometry.tum, observations.json inside)"));
+        }
+        let meta_path = dir.join(files::META);
+        let meta: DatasetMeta = serde_json::from_str(&read_text_limited(&meta_path, TEXT_LIMIT)?)
+            .map_err(|e| FormatError::json(&meta_path, &e))?;
+        if meta.version != DATASET_VERSION {
+            return Err(FormatError::field(&meta_path, "version", format!("is {}, expected {DATASET_VERSION}", meta.version)));
+        }
+        let s = meta.sensor;
+        if !(s.fov_deg > 0.0 && s.fov_deg <= 360.0) {
+            return Err(FormatError::field(&meta_path, "sensor.fov_deg", format!("is {}, expected (0, 360]", s.fov_deg)));
+        }
+        if !(s.min_range >= 0.0 && s.max_range > s.min_range && s.max_range.is_finite()) {
+            return Err(FormatError::field(&meta_path, "sensor.max_range", "expected 0 ≤ min_range < max_range < ∞"));
+        }
+        if !(s.sigma_position > 0.0 && s.sigma_position.is_finite()) {
+            return Err(FormatError::field(&meta_path, "sensor.sigma_position", format!("is {}, expected > 0", s.sigma_position)));
+        }
+        let map = ObjectMap::load(&dir.join(files::MAP))?;
+        let odometry = read_tum(&dir.join(files::ODOMETRY))?;
+        let gt_path = dir.join(files::GROUND_TRUTH);
+        let ground_truth = if gt_path.exists() { Some(read_tum(&gt_path)?) } else { None };
+        let obs_path = dir.join(files::OBSERVATIONS);
+        let obs: ObservationsFile = serde_json::from_str(&read_text_limited(&obs_path, TEXT_LIMIT * 4)?)
+            .map_err(|e| FormatError::json(&obs_path, &e))?;
+        if obs.version != DATASET_VERSION {
+            return Err(FormatError::field(&obs_path, "version", format!("is {}, expected {DATASET_VERSION}", obs.version)));
+        }
+        let ds = Dataset { meta, map, odometry, ground_truth, frames: obs.frames };
+        ds.check_consistency(dir)?;
+        Ok(ds)
+    }
+
+    fn check_consistency(&self, dir: &Path) -> Result<(), FormatError> {
+        let obs_path: PathBuf = dir.join(files::OBSERVATIONS);
+        if self.odometry.len() != self.frames.len() {
+            return Err(FormatError::file(
+                &dir.join(files::ODOMETRY),
+                format!("has {} poses but observations.json has {} frames, expected one pose per frame", self.odometry.len(), self.frames.len()),
+            ));
+        }
+        if let Some(gt) = &self.ground_truth
+            && gt.len() != self.frames.len()
+        {
+            return Err(FormatError::file(
+                &dir.join(files::GROUND_TRUTH),
+                format!("has {} poses but observations.json has {} frames, expected one pose per frame", gt.len(), self.frames.len()),
+            ));
+        }
+        for (t, f) in self.frames.iter().enumerate() {
+            for (n, o) in f.objects.iter().enumerate() {
+                if !o.position.iter().all(|v| v.is_finite()) {
+                    return Err(FormatError::field(&obs_path, format!("frames[{t}].objects[{n}].position"), "is not finite"));
+                }
+                if let Some(d) = &o.descriptor
+                    && d.iter().any(|v| !v.is_finite())
+                {
+                    return Err(FormatError::field(&obs_path, format!("frames[{t}].objects[{n}].descriptor"), "has a non-finite value"));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::object_map::{Bounds, MapObject, MAP_VERSION};
+    use crate::se2::Se2;
+
+    fn sample() -> Dataset {
+        let map = ObjectMap {
+            version: MAP_VERSION,
+            bounds: Bounds { min: [0.0, 0.0], max: [5.0, 5.0] },
+            free_space: None,
+            objects: vec![MapObject { id: 3, class: "sofa".into(), x: 1.0, y: 2.0, theta: 0.0, radius: None }],
+        };
+        let odometry: Vec<_> = (0..3).map(|i| StampedPose { stamp: f64::from(i), pose: Se2::new(f64::from(i), 0.0, 0.0) }).collect();
+        let frames = (0..3)
+            .map(|i| Frame {
+                stamp: f64::from(i),
+                objects: vec![ObjectObservation {
+                    position: [1.0, 0.5],
+                    class: None,
+                    descriptor: None,
+                    partial_view: None,
+                    truth: Some(ObservationTruth { object_id: Some(3), view_angle: None }),
+                }],
+            })
+            .collect();
+        Dataset {
+            meta: DatasetMeta { version: 1, name: "t".into(), sensor: ObjectSensorSpec::default(), source: String::new() },
+            map,
+            ground_truth: Some(odometry.clone()),
+            odometry,
+            frames,
+        }
+    }
+
+    #[test]
+    fn save_then_load_is_identity_up_to_text_precision() {
+        let dir = tempfile::tempdir().unwrap();
+        let ds = sample();
+        ds.save(dir.path()).unwrap();
+        let back = Dataset::load(dir.path()).unwrap();
+        assert_eq!(back.frames, ds.frames);
+        assert_eq!(back.map, ds.map);
+        assert_eq!(back.odometry.len(), 3);
+    }
+
+    #[test]
+    fn inconsistent_lengths_are_reported() {
+        let dir = tempfile::tempdir().unwrap();
+        let mut ds = sample();
+        ds.odometry.pop();
+        ds.save(dir.path()).unwrap();
+        let e = Dataset::load(dir.path()).unwrap_err().to_string();
+        assert!(e.contains("odometry.tum") && e.contains("has 2 poses"), "{e}");
+    }
+
+    #[test]
+    fn missing_directory_is_a_clear_error() {
+        let e = Dataset::load(Path::new("/nonexistent/ds")).unwrap_err().to_string();
+        assert!(e.contains("not a dataset directory"), "{e}");
+    }
+}
