@@ -4,6 +4,7 @@
 //! - [`object_map`]: the object map `m = (S, O)` of GLSOR-3D.
 //! - [`dataset`]: a recorded or simulated run (odometry, observations, ground truth).
 //! - [`tum`]: TUM trajectory files, read by `evo`.
+//! - [`odometry`]: the odometry motion model (Probabilistic Robotics, Table 5.6).
 //! - [`rng`]: the seeded random streams all randomness comes from.
 //! - [`error`]: the typed error of every reader, with file, place and expectation.
 
@@ -11,6 +12,7 @@ pub mod angle;
 pub mod dataset;
 pub mod error;
 pub mod object_map;
+pub mod odometry;
 pub mod rng;
 pub mod se2;
 pub mod tum;

@@ -1,0 +1,9 @@
+//! objloc's evaluation: how far an estimate is from the truth.
+//!
+//! - [`trajectory_error`]: per-step and final errors, RMSE, steps to converge (matched by time).
+//! - [`summary`]: mean / median over many runs, the form of GLSOR-3D's Tables I and II.
+
+pub mod summary;
+pub mod trajectory_error;
+
+pub use trajectory_error::{SuccessBounds, TrajectoryErrors, trajectory_errors};

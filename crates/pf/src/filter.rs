@@ -1,0 +1,143 @@
+//! The particle filter of GLSOR-3D (Sec. II-B): predict by odometry, update by the objects seen,
+//! resample, estimate.
+
+use crate::anchor_estimate::{Estimate, EstimateConfig, estimate_pose};
+use crate::global_initialization::{InitError, initialize_uniform};
+use crate::landmark_index::LandmarkIndex;
+use crate::landmark_likelihood::Appearance;
+use crate::object_update::{ObjectUpdateConfig, UpdateOutcome, update_weights};
+use crate::particles::Particles;
+use crate::prediction::predict;
+use crate::resampling::resample_if_needed;
+use objloc_core::Se2;
+use objloc_core::dataset::Dataset;
+use objloc_core::object_map::ObjectMap;
+use objloc_core::odometry::OdometryNoise;
+use serde::{Deserialize, Serialize};
+
+/// Every setting of the filter, with the paper's values as defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FilterConfig {
+    /// Number of particles J (2000 in GLSOR-3D).
+    pub particles: usize,
+    /// The motion model's α1..α4.
+    pub odometry: OdometryNoise,
+    /// The object update.
+    pub update: ObjectUpdateConfig,
+    /// Resample when the effective sample size is below this share of J.
+    pub resample_threshold: f64,
+    /// The anchor estimate.
+    pub estimate: EstimateConfig,
+}
+
+impl Default for FilterConfig {
+    fn default() -> Self {
+        FilterConfig {
+            particles: 2000,
+            odometry: OdometryNoise::default(),
+            update: ObjectUpdateConfig::default(),
+            resample_threshold: 0.5,
+            estimate: EstimateConfig::default(),
+        }
+    }
+}
+
+/// What one step did and concluded.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StepReport {
+    /// Step index (0 = the first frame).
+    pub step: usize,
+    /// The estimate after the update.
+    pub estimate: Estimate,
+    /// Observations used.
+    pub observations: usize,
+    /// The update's evidence and degeneracy flag.
+    pub update: UpdateOutcome,
+    /// Effective sample size after the update, before resampling.
+    pub effective_sample_size: f64,
+    /// Whether the set was resampled.
+    pub resampled: bool,
+}
+
+/// A running filter over one map.
+#[derive(Debug, Clone)]
+pub struct ParticleFilter {
+    cfg: FilterConfig,
+    seed: u64,
+    step: usize,
+    particles: Particles,
+    index: LandmarkIndex,
+    last_odometry: Option<Se2>,
+}
+
+impl ParticleFilter {
+    /// A filter with particles spread uniformly over the map's free space.
+    pub fn new(map: &ObjectMap, cfg: FilterConfig, seed: u64) -> Result<Self, InitError> {
+        let particles = initialize_uniform(map, cfg.particles, seed)?;
+        let index = LandmarkIndex::new(map, cfg.update.gate_radius());
+        Ok(ParticleFilter { cfg, seed, step: 0, particles, index, last_odometry: None })
+    }
+
+    /// The particles.
+    #[must_use]
+    pub fn particles(&self) -> &Particles {
+        &self.particles
+    }
+
+    /// Mutable access, e.g. to inject particles (augmented MCL) or seed them from observations.
+    pub fn particles_mut(&mut self) -> &mut Particles {
+        &mut self.particles
+    }
+
+    /// The map objects as the filter indexes them (class indices follow `index().classes`).
+    #[must_use]
+    pub fn index(&self) -> &LandmarkIndex {
+        &self.index
+    }
+
+    /// The configuration.
+    #[must_use]
+    pub fn config(&self) -> &FilterConfig {
+        &self.cfg
+    }
+
+    /// One step: predict by the odometry increment since the previous step (none on the first),
+    /// weigh by the observed object positions `T̃_n` and their appearance evidence, estimate,
+    /// then resample if the effective sample size is low.
+    pub fn step(&mut self, odometry: Se2, positions: &[[f64; 2]], appearance: &Appearance) -> StepReport {
+        let t = self.step as u64;
+        if let Some(prev) = self.last_odometry {
+            predict(&mut self.particles, &prev, &odometry, &self.cfg.odometry, self.seed, t);
+        }
+        self.last_odometry = Some(odometry);
+        let update = update_weights(&mut self.particles, &self.index, positions, appearance, &self.cfg.update);
+        let effective_sample_size = self.particles.effective_sample_size();
+        let estimate = estimate_pose(&self.particles, &self.cfg.estimate, self.seed, t).expect("the filter always has particles");
+        let resampled = resample_if_needed(&mut self.particles, self.cfg.resample_threshold, self.seed, t);
+        let report = StepReport { step: self.step, estimate, observations: positions.len(), update, effective_sample_size, resampled };
+        self.step += 1;
+        report
+    }
+}
+
+/// Runs a filter through a whole dataset; `appearance(t)` gives frame `t`'s appearance tables
+/// (use `|_| Appearance::None` for the position-only update). `observe(t, &filter, &report)` is
+/// called after every step, e.g. to record particles for figures.
+pub fn run_dataset(
+    dataset: &Dataset,
+    cfg: FilterConfig,
+    seed: u64,
+    mut appearance: impl FnMut(usize) -> Appearance,
+    mut observe: impl FnMut(usize, &ParticleFilter, &StepReport),
+) -> Result<Vec<StepReport>, InitError> {
+    let mut pf = ParticleFilter::new(&dataset.map, cfg, seed)?;
+    let mut reports = Vec::with_capacity(dataset.len());
+    for (t, frame) in dataset.frames.iter().enumerate() {
+        let positions: Vec<[f64; 2]> = frame.objects.iter().map(|o| o.position).collect();
+        let report = pf.step(dataset.odometry[t].pose, &positions, &appearance(t));
+        observe(t, &pf, &report);
+        reports.push(report);
+    }
+    Ok(reports)
+}

@@ -1,0 +1,110 @@
+//! Uniform global initialization over the free space `S` of the map: the robot may be anywhere,
+//! with any heading (the global localization problem of GLSOR-3D).
+
+use crate::particles::Particles;
+use objloc_core::object_map::ObjectMap;
+use objloc_core::rng::{label, stream};
+use rand::RngExt;
+use rayon::prelude::*;
+
+/// Poses drawn per rayon chunk; fixed so that the result does not depend on the thread count.
+pub const CHUNK: usize = 4096;
+
+/// Why a particle set could not be initialized.
+#[derive(Debug, thiserror::Error, PartialEq)]
+pub enum InitError {
+    /// Rejection sampling found too few free poses: the free space is (nearly) empty.
+    #[error("free space covers too little of the map bounds: {accepted} of {tried} uniform draws were free")]
+    NoFreeSpace {
+        /// Draws that landed in free space.
+        accepted: usize,
+        /// Draws tried.
+        tried: usize,
+    },
+    /// Zero particles were asked for.
+    #[error("the particle count must be at least 1")]
+    NoParticles,
+}
+
+/// Draws `count` poses uniformly over `map`'s free space and uniformly in heading, by
+/// rejection sampling within the bounds (at most 1000 draws per particle, so a map whose free
+/// space is empty fails instead of looping).
+pub fn initialize_uniform(map: &ObjectMap, count: usize, seed: u64) -> Result<Particles, InitError> {
+    if count == 0 {
+        return Err(InitError::NoParticles);
+    }
+    let mut p = Particles::with_len(count);
+    let b = map.bounds;
+    let failures: Vec<(usize, usize)> = p
+        .x
+        .par_chunks_mut(CHUNK)
+        .zip(p.y.par_chunks_mut(CHUNK))
+        .zip(p.theta.par_chunks_mut(CHUNK))
+        .enumerate()
+        .map(|(c, ((xs, ys), ts))| {
+            let mut rng = stream(seed, &[label::INIT, c as u64]);
+            let mut tried = 0usize;
+            for j in 0..xs.len() {
+                loop {
+                    tried += 1;
+                    if tried > 1000 * xs.len() {
+                        return (j, tried);
+                    }
+                    let x = b.min[0] + rng.random::<f64>() * (b.max[0] - b.min[0]);
+                    let y = b.min[1] + rng.random::<f64>() * (b.max[1] - b.min[1]);
+                    if map.is_free(x, y) {
+                        xs[j] = x;
+                        ys[j] = y;
+                        ts[j] = objloc_core::angle::wrap_pi(rng.random::<f64>() * std::f64::consts::TAU);
+                        break;
+                    }
+                }
+            }
+            (xs.len(), tried)
+        })
+        .collect();
+    let accepted: usize = failures.iter().map(|f| f.0).sum();
+    if accepted < count {
+        return Err(InitError::NoFreeSpace { accepted, tried: failures.iter().map(|f| f.1).sum() });
+    }
+    Ok(p)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use objloc_core::object_map::{Bounds, MapObject, MAP_VERSION};
+
+    fn map() -> ObjectMap {
+        ObjectMap {
+            version: MAP_VERSION,
+            bounds: Bounds { min: [0.0, 0.0], max: [4.0, 2.0] },
+            free_space: None,
+            objects: vec![MapObject { id: 1, class: "c".into(), x: 1.0, y: 1.0, theta: 0.0, radius: Some(0.5) }],
+        }
+    }
+
+    #[test]
+    fn particles_are_free_and_cover_the_bounds() {
+        let p = initialize_uniform(&map(), 10_000, 1).unwrap();
+        let m = map();
+        assert!((0..p.len()).all(|j| m.is_free(p.x[j], p.y[j])));
+        let right = p.x.iter().filter(|&&x| x > 2.0).count() as f64 / p.len() as f64;
+        // Free area left of x = 2 is 4 − π/4, right of it 4: the share on the right is 4/(8 − π/4).
+        let expected = 4.0 / (8.0 - std::f64::consts::FRAC_PI_4);
+        assert!((right - expected).abs() < 0.02, "{right} vs {expected}");
+    }
+
+    #[test]
+    fn same_seed_same_particles() {
+        assert_eq!(initialize_uniform(&map(), 9000, 5).unwrap(), initialize_uniform(&map(), 9000, 5).unwrap());
+        assert_ne!(initialize_uniform(&map(), 100, 5).unwrap(), initialize_uniform(&map(), 100, 6).unwrap());
+    }
+
+    #[test]
+    fn an_occupied_map_fails_instead_of_looping() {
+        let mut m = map();
+        m.objects[0].radius = Some(100.0);
+        assert!(matches!(initialize_uniform(&m, 10, 1), Err(InitError::NoFreeSpace { .. })));
+    }
+}

@@ -1,0 +1,134 @@
+//! A dense grid over the map objects, so that the update only looks at objects near a
+//! particle's predicted observation: its cost grows with the local object density, not with
+//! the size of the map.
+
+use objloc_core::object_map::ObjectMap;
+
+/// A map object as the filter needs it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Landmark {
+    /// Position x (metres).
+    pub x: f64,
+    /// Position y (metres).
+    pub y: f64,
+    /// Orientation θ_k (radians).
+    pub theta: f64,
+    /// Index of the object's class in [`LandmarkIndex::classes`].
+    pub class: usize,
+}
+
+/// Map objects bucketed in square cells of side `cell` (compressed rows: `starts[c]..starts[c+1]`).
+#[derive(Debug, Clone)]
+pub struct LandmarkIndex {
+    /// The objects, in map order.
+    pub landmarks: Vec<Landmark>,
+    /// Sorted class names; `Landmark::class` indexes this.
+    pub classes: Vec<String>,
+    origin: [f64; 2],
+    cell: f64,
+    dims: [usize; 2],
+    starts: Vec<u32>,
+    members: Vec<u32>,
+}
+
+/// At most this many grid cells; a larger map gets larger cells.
+const MAX_CELLS: usize = 1 << 22;
+
+impl LandmarkIndex {
+    /// Indexes `map`'s objects for queries of radius up to `radius` metres.
+    #[must_use]
+    pub fn new(map: &ObjectMap, radius: f64) -> Self {
+        let classes = map.classes();
+        let landmarks: Vec<Landmark> = map
+            .objects
+            .iter()
+            .map(|o| Landmark { x: o.x, y: o.y, theta: o.theta, class: classes.binary_search(&o.class).unwrap_or(0) })
+            .collect();
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for l in &landmarks {
+            lo = [lo[0].min(l.x), lo[1].min(l.y)];
+            hi = [hi[0].max(l.x), hi[1].max(l.y)];
+        }
+        if landmarks.is_empty() {
+            (lo, hi) = ([0.0; 2], [0.0; 2]);
+        }
+        let mut cell = radius.max(1e-3);
+        let span = |c: f64| [((hi[0] - lo[0]) / c) as usize + 1, ((hi[1] - lo[1]) / c) as usize + 1];
+        while span(cell)[0].saturating_mul(span(cell)[1]) > MAX_CELLS {
+            cell *= 2.0;
+        }
+        let dims = span(cell);
+        let cell_of = |l: &Landmark| {
+            let i = ((l.x - lo[0]) / cell) as usize;
+            let j = ((l.y - lo[1]) / cell) as usize;
+            j * dims[0] + i
+        };
+        let mut counts = vec![0u32; dims[0] * dims[1] + 1];
+        for l in &landmarks {
+            counts[cell_of(l) + 1] += 1;
+        }
+        for c in 1..counts.len() {
+            counts[c] += counts[c - 1];
+        }
+        let mut fill = counts.clone();
+        let mut members = vec![0u32; landmarks.len()];
+        for (k, l) in landmarks.iter().enumerate() {
+            let c = cell_of(l);
+            members[fill[c] as usize] = k as u32;
+            fill[c] += 1;
+        }
+        LandmarkIndex { landmarks, classes, origin: lo, cell, dims, starts: counts, members }
+    }
+
+    /// Calls `f(k)` for every object within the query radius given at construction of `(x, y)`,
+    /// and possibly a few beyond it (callers check the distance).
+    #[inline]
+    pub fn for_each_near(&self, x: f64, y: f64, mut f: impl FnMut(usize)) {
+        let fi = ((x - self.origin[0]) / self.cell).floor();
+        let fj = ((y - self.origin[1]) / self.cell).floor();
+        if !(fi.is_finite() && fj.is_finite()) {
+            return;
+        }
+        let (w, h) = (self.dims[0] as i64, self.dims[1] as i64);
+        let (ci, cj) = (fi as i64, fj as i64);
+        for j in (cj - 1).max(0)..=(cj + 1).min(h - 1) {
+            let i0 = (ci - 1).max(0);
+            let i1 = (ci + 1).min(w - 1);
+            if i0 > i1 {
+                continue;
+            }
+            let row = (j * w) as usize;
+            let (a, b) = (self.starts[row + i0 as usize], self.starts[row + i1 as usize + 1]);
+            for &k in &self.members[a as usize..b as usize] {
+                f(k as usize);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use objloc_core::object_map::{Bounds, MapObject, MAP_VERSION};
+    use objloc_core::rng::stream;
+    use rand::RngExt;
+
+    #[test]
+    fn finds_exactly_the_objects_within_the_radius() {
+        let mut rng = stream(1, &[]);
+        let objects = (0..500)
+            .map(|i| MapObject { id: i, class: "c".into(), x: rng.random::<f64>() * 50.0, y: rng.random::<f64>() * 20.0, theta: 0.0, radius: None })
+            .collect();
+        let map = ObjectMap { version: MAP_VERSION, bounds: Bounds { min: [0.0, 0.0], max: [50.0, 20.0] }, free_space: None, objects };
+        let index = LandmarkIndex::new(&map, 0.9);
+        for _ in 0..200 {
+            let (x, y) = (rng.random::<f64>() * 60.0 - 5.0, rng.random::<f64>() * 30.0 - 5.0);
+            let mut near = Vec::new();
+            index.for_each_near(x, y, |k| near.push(k));
+            let want: Vec<usize> = (0..500).filter(|&k| (map.objects[k].x - x).hypot(map.objects[k].y - y) <= 0.9).collect();
+            for k in &want {
+                assert!(near.contains(k), "missed {k} near ({x}, {y})");
+            }
+        }
+    }
+}

@@ -1,0 +1,33 @@
+//! The particle filter of GLSOR-3D (Ribeiro et al.), one step per module:
+//!
+//! | stage | module | paper |
+//! |---|---|---|
+//! | global initialization | [`global_initialization`] | uniform over `S` |
+//! | prediction | [`prediction`] | odometry motion model (Probabilistic Robotics, Table 5.6) |
+//! | `p(z_n | s, o_k)` | [`landmark_likelihood`] | Eq. 4, Eq. 5, Eq. 6, Eq. 7 |
+//! | Σ_γ Π_n over assignments | [`assignment_permanent`] | Eq. 5 (DESIGN.md reading 1) |
+//! | update | [`object_update`] | Eq. 3 |
+//! | resampling | [`resampling`] | systematic, ESS-gated |
+//! | estimate | [`anchor_estimate`] | Sec. V-A: 1 % anchors, τ = 0.30 m |
+//! | the loop | [`filter`] | Sec. II-B |
+//!
+//! Every random draw comes from [`objloc_core::rng::stream`], one stream per fixed-size chunk of
+//! particles, so a seed gives the same particles bit for bit on any number of threads.
+
+pub mod anchor_estimate;
+pub mod assignment_permanent;
+pub mod filter;
+pub mod global_initialization;
+pub mod landmark_index;
+pub mod landmark_likelihood;
+pub mod object_update;
+pub mod particles;
+pub mod prediction;
+pub mod resampling;
+
+pub use anchor_estimate::{Estimate, EstimateConfig};
+pub use assignment_permanent::Association;
+pub use filter::{FilterConfig, ParticleFilter, StepReport, run_dataset};
+pub use landmark_likelihood::{Appearance, UpdateModel};
+pub use object_update::{Clutter, ObjectUpdateConfig};
+pub use particles::Particles;

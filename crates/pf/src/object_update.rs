@@ -1,0 +1,167 @@
+//! The update step `w^[j] ∝ p(Z_t | s^[j], m)` (Eq. 3 of GLSOR-3D) from a frame of object
+//! observations, marginalized over injective assignments (Eq. 5, read as Σ_γ Π_n).
+
+use crate::assignment_permanent::{Association, log_joint_likelihood};
+use crate::global_initialization::CHUNK;
+use crate::landmark_index::LandmarkIndex;
+use crate::landmark_likelihood::{Appearance, log_position_likelihood, view_angle};
+use crate::particles::Particles;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+/// Optional false-detection model (DESIGN.md, GLSOR-3D reading 2; after Atanasov et al. 2014).
+///
+/// Each observation may be clutter with likelihood `density` per m² (times the observation's
+/// mean appearance likelihood); each map-object assignment is weighted by `detection_probability`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Clutter {
+    /// Spatial density of a clutter observation (1/m²), e.g. 1 / (area seen by the sensor).
+    pub density: f64,
+    /// Probability that an observation comes from a map object rather than clutter.
+    pub detection_probability: f64,
+}
+
+/// Settings of the object update.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ObjectUpdateConfig {
+    /// σ_T of Eq. 4 (metres); 0.15 m in GLSOR-3D, Sec. V-A.
+    pub sigma_position: f64,
+    /// Objects farther than `gate_sigmas · σ_T` from a predicted observation are ignored
+    /// (their Eq. 4 term is below e^{−gate²/2}).
+    pub gate_sigmas: f64,
+    /// How the marginal over assignments is computed.
+    pub association: Association,
+    /// Optional clutter and missed-detection terms.
+    pub clutter: Option<Clutter>,
+}
+
+impl Default for ObjectUpdateConfig {
+    fn default() -> Self {
+        ObjectUpdateConfig { sigma_position: 0.15, gate_sigmas: 6.0, association: Association::Auto, clutter: None }
+    }
+}
+
+impl ObjectUpdateConfig {
+    /// The gate radius in metres; also the radius the [`LandmarkIndex`] must be built for.
+    #[must_use]
+    pub fn gate_radius(&self) -> f64 {
+        self.sigma_position * self.gate_sigmas
+    }
+}
+
+/// What an update did.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct UpdateOutcome {
+    /// `log Σ_j w_j p(Z | s_j)`: the frame's evidence under the prior weights (for augmented MCL).
+    pub log_evidence: f64,
+    /// True when every particle got zero likelihood; the weights were then left unchanged.
+    pub degenerate: bool,
+}
+
+/// Reweights `particles` by the frame `positions` (`T̃_n`, robot frame) and `appearance`.
+pub fn update_weights(
+    particles: &mut Particles,
+    index: &LandmarkIndex,
+    positions: &[[f64; 2]],
+    appearance: &Appearance,
+    cfg: &ObjectUpdateConfig,
+) -> UpdateOutcome {
+    if positions.is_empty() || particles.is_empty() {
+        return UpdateOutcome { log_evidence: 0.0, degenerate: false };
+    }
+    let mut log_l = vec![0.0; particles.len()];
+    log_l
+        .par_chunks_mut(CHUNK)
+        .enumerate()
+        .for_each(|(c, out)| {
+            let mut scratch = Scratch::default();
+            for (i, l) in out.iter_mut().enumerate() {
+                let j = c * CHUNK + i;
+                *l = log_likelihood(particles.x[j], particles.y[j], particles.theta[j], index, positions, appearance, cfg, &mut scratch);
+            }
+        });
+    apply_log_likelihoods(particles, &log_l)
+}
+
+/// Multiplies weights by `exp(log_l)` and renormalizes, in the log domain.
+pub fn apply_log_likelihoods(particles: &mut Particles, log_l: &[f64]) -> UpdateOutcome {
+    let m = log_l.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if m == f64::NEG_INFINITY || m.is_nan() {
+        return UpdateOutcome { log_evidence: f64::NEG_INFINITY, degenerate: true };
+    }
+    let mut total = 0.0;
+    for (w, &l) in particles.weight.iter_mut().zip(log_l) {
+        *w *= if l.is_nan() { 0.0 } else { (l - m).exp() };
+        total += *w;
+    }
+    if !(total > 0.0) {
+        particles.reset_weights();
+        return UpdateOutcome { log_evidence: f64::NEG_INFINITY, degenerate: true };
+    }
+    particles.weight.iter_mut().for_each(|w| *w /= total);
+    UpdateOutcome { log_evidence: m + total.ln(), degenerate: false }
+}
+
+#[derive(Default)]
+struct Scratch {
+    candidates: Vec<usize>,
+    log_a: Vec<f64>,
+    perm: Vec<f64>,
+    predicted: Vec<[f64; 2]>,
+}
+
+/// `log p(Z | s, m)` for one particle `s = (x, y, θ)`.
+#[allow(clippy::too_many_arguments)]
+fn log_likelihood(
+    x: f64,
+    y: f64,
+    theta: f64,
+    index: &LandmarkIndex,
+    positions: &[[f64; 2]],
+    appearance: &Appearance,
+    cfg: &ObjectUpdateConfig,
+    s: &mut Scratch,
+) -> f64 {
+    let (sn, cs) = theta.sin_cos();
+    let gate2 = cfg.gate_radius() * cfg.gate_radius();
+    s.candidates.clear();
+    s.predicted.clear();
+    for t in positions {
+        // Step 1 of Sec. III-A: the observation in global coordinates, (x_s, y_s) + R_s T̃.
+        let p = [x + cs * t[0] - sn * t[1], y + sn * t[0] + cs * t[1]];
+        s.predicted.push(p);
+        index.for_each_near(p[0], p[1], |k| {
+            if !s.candidates.contains(&k) {
+                s.candidates.push(k);
+            }
+        });
+    }
+    let n_obs = positions.len();
+    let clutter_cols = if cfg.clutter.is_some() { n_obs } else { 0 };
+    let cols = s.candidates.len() + clutter_cols;
+    if cols == 0 {
+        return f64::NEG_INFINITY;
+    }
+    s.log_a.clear();
+    s.log_a.resize(n_obs * cols, f64::NEG_INFINITY);
+    let log_detect = cfg.clutter.map_or(0.0, |c| c.detection_probability.ln());
+    for (n, p) in s.predicted.iter().enumerate() {
+        let row = &mut s.log_a[n * cols..(n + 1) * cols];
+        for (col, &k) in s.candidates.iter().enumerate() {
+            let o = &index.landmarks[k];
+            let d2 = (p[0] - o.x).powi(2) + (p[1] - o.y).powi(2);
+            if d2 <= gate2 {
+                // Eq. 4 times the appearance term (Eq. 5 or Eq. 6–7).
+                let app = appearance.log_likelihood(n, o.class, || view_angle(x, y, o.x, o.y, o.theta));
+                row[col] = log_position_likelihood(d2, cfg.sigma_position) + app + log_detect;
+            }
+        }
+        if let Some(c) = cfg.clutter {
+            row[s.candidates.len() + n] =
+                (c.density * (1.0 - c.detection_probability)).ln() + appearance.clutter_log_likelihood(n);
+        }
+    }
+    log_joint_likelihood(&s.log_a, n_obs, cols, cfg.association, &mut s.perm)
+}

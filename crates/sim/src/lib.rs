@@ -1,0 +1,15 @@
+//! objloc's simulator: from a [`world::World`] (map, path, sensor and noise settings) to a
+//! [`objloc_core::dataset::Dataset`] a localizer reads back.
+//!
+//! - [`world`]: the world file (TOML) and the embedded default world.
+//! - [`trajectory`]: the robot's true path along the waypoints.
+//! - [`object_sensor`]: object observations in the field of view, with noise, misses, clutter.
+//! - [`simulate`]: the whole run, with noisy odometry from the odometry motion model.
+
+pub mod object_sensor;
+pub mod simulate;
+pub mod trajectory;
+pub mod world;
+
+pub use simulate::simulate;
+pub use world::World;
