@@ -1,0 +1,327 @@
+//! Depth images, instance label images, pinhole intrinsics and back-projection.
+//!
+//! Pixel `(u, v)` is column `u` (to the right) and row `v` (down), stored row-major; its
+//! centre sits at integer coordinates, so `cx = 319.5` puts the optical axis at the middle of
+//! a 640-wide image. Depth is the z coordinate in the optical frame (metres, the Kinect/TUM
+//! convention, not the ray length); `0` or NaN means no data.
+
+use serde::{Deserialize, Serialize};
+
+/// A size or length that does not fit.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ImageError {
+    /// The data vector does not have `width × height` values.
+    #[error("a {width}×{height} image needs {} values, got {len}", *width as usize * *height as usize)]
+    DataLength {
+        /// Columns.
+        width: u32,
+        /// Rows.
+        height: u32,
+        /// Values given.
+        len: usize,
+    },
+    /// An image and the intrinsics it is used with differ in size.
+    #[error("image is {image:?} pixels but the intrinsics are for {camera:?}")]
+    SizeMismatch {
+        /// Image width, height.
+        image: (u32, u32),
+        /// Intrinsics width, height.
+        camera: (u32, u32),
+    },
+}
+
+/// Pinhole camera intrinsics (pixels).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CameraIntrinsics {
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// Focal length along image x.
+    pub fx: f64,
+    /// Focal length along image y.
+    pub fy: f64,
+    /// Principal point, image x.
+    pub cx: f64,
+    /// Principal point, image y.
+    pub cy: f64,
+}
+
+impl Default for CameraIntrinsics {
+    /// The Kinect / TUM RGB-D default: 640×480, f = 525, c = (319.5, 239.5).
+    fn default() -> Self {
+        CameraIntrinsics {
+            width: 640,
+            height: 480,
+            fx: 525.0,
+            fy: 525.0,
+            cx: 319.5,
+            cy: 239.5,
+        }
+    }
+}
+
+impl CameraIntrinsics {
+    /// The same camera at `factor` times the resolution (e.g. 0.5 for 320×240); pixel
+    /// centres stay at integer coordinates.
+    #[must_use]
+    pub fn scaled(&self, factor: f64) -> Self {
+        let dim = |d: u32| ((f64::from(d) * factor).round().max(1.0)) as u32;
+        CameraIntrinsics {
+            width: dim(self.width),
+            height: dim(self.height),
+            fx: self.fx * factor,
+            fy: self.fy * factor,
+            cx: (self.cx + 0.5) * factor - 0.5,
+            cy: (self.cy + 0.5) * factor - 0.5,
+        }
+    }
+
+    /// The pixel where a point of the optical frame projects, if it is in front (z > 0).
+    #[must_use]
+    pub fn project(&self, p: [f64; 3]) -> Option<[f64; 2]> {
+        (p[2] > 0.0).then(|| {
+            [
+                self.fx * p[0] / p[2] + self.cx,
+                self.fy * p[1] / p[2] + self.cy,
+            ]
+        })
+    }
+
+    /// The point of the optical frame seen at pixel `(u, v)` with depth `z`.
+    #[must_use]
+    pub fn back_project(&self, u: f64, v: f64, z: f64) -> [f64; 3] {
+        [(u - self.cx) / self.fx * z, (v - self.cy) / self.fy * z, z]
+    }
+
+    /// The horizontal field of view (radians).
+    #[must_use]
+    pub fn horizontal_fov(&self) -> f64 {
+        2.0 * (f64::from(self.width) / (2.0 * self.fx)).atan()
+    }
+}
+
+/// A depth image in metres; `0` or NaN means no data.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DepthImage {
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// Row-major depths (metres).
+    pub data: Vec<f32>,
+}
+
+impl DepthImage {
+    /// An image with no data anywhere.
+    #[must_use]
+    pub fn new(width: u32, height: u32) -> Self {
+        DepthImage {
+            width,
+            height,
+            data: vec![0.0; width as usize * height as usize],
+        }
+    }
+
+    /// Wraps row-major data.
+    ///
+    /// # Errors
+    /// [`ImageError::DataLength`] when `data` does not have `width × height` values.
+    pub fn from_data(width: u32, height: u32, data: Vec<f32>) -> Result<Self, ImageError> {
+        check_len(width, height, data.len())?;
+        Ok(DepthImage {
+            width,
+            height,
+            data,
+        })
+    }
+
+    /// The depth at `(u, v)`, or `None` outside the image or where there is no data.
+    #[must_use]
+    pub fn depth(&self, u: u32, v: u32) -> Option<f32> {
+        let z = *self.data.get(index(self.width, self.height, u, v)?)?;
+        is_valid(z).then_some(z)
+    }
+
+    /// The number of pixels with data.
+    #[must_use]
+    pub fn valid_count(&self) -> usize {
+        self.data.iter().filter(|&&z| is_valid(z)).count()
+    }
+
+    /// Back-projects every pixel into the optical frame: the organized point grid.
+    ///
+    /// # Errors
+    /// [`ImageError::SizeMismatch`] when the intrinsics are for another image size.
+    pub fn back_project(&self, k: &CameraIntrinsics) -> Result<OrganizedCloud, ImageError> {
+        if (k.width, k.height) != (self.width, self.height) {
+            return Err(ImageError::SizeMismatch {
+                image: (self.width, self.height),
+                camera: (k.width, k.height),
+            });
+        }
+        let w = self.width as usize;
+        let points = self
+            .data
+            .iter()
+            .enumerate()
+            .map(|(i, &z)| {
+                if !is_valid(z) {
+                    return [f32::NAN; 3];
+                }
+                let p = k.back_project((i % w) as f64, (i / w) as f64, f64::from(z));
+                p.map(|c| c as f32)
+            })
+            .collect();
+        Ok(OrganizedCloud {
+            width: self.width,
+            height: self.height,
+            points,
+        })
+    }
+}
+
+/// One 3D point per pixel in the optical frame (metres); NaN where the depth had no data.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrganizedCloud {
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// Row-major points.
+    pub points: Vec<[f32; 3]>,
+}
+
+impl OrganizedCloud {
+    /// The point at `(u, v)`, or `None` outside the image or where there is no data.
+    #[must_use]
+    pub fn point(&self, u: u32, v: u32) -> Option<[f32; 3]> {
+        let p = *self.points.get(index(self.width, self.height, u, v)?)?;
+        p[2].is_finite().then_some(p)
+    }
+}
+
+/// A per-pixel instance id; `0` means no object.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct LabelImage {
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// Row-major instance ids.
+    pub data: Vec<u16>,
+}
+
+impl LabelImage {
+    /// An image labelled 0 everywhere.
+    #[must_use]
+    pub fn new(width: u32, height: u32) -> Self {
+        LabelImage {
+            width,
+            height,
+            data: vec![0; width as usize * height as usize],
+        }
+    }
+
+    /// Wraps row-major data.
+    ///
+    /// # Errors
+    /// [`ImageError::DataLength`] when `data` does not have `width × height` values.
+    pub fn from_data(width: u32, height: u32, data: Vec<u16>) -> Result<Self, ImageError> {
+        check_len(width, height, data.len())?;
+        Ok(LabelImage {
+            width,
+            height,
+            data,
+        })
+    }
+
+    /// The label at `(u, v)` (0 outside the image).
+    #[must_use]
+    pub fn label(&self, u: u32, v: u32) -> u16 {
+        index(self.width, self.height, u, v).map_or(0, |i| self.data[i])
+    }
+
+    /// The distinct non-zero labels, ascending.
+    #[must_use]
+    pub fn instances(&self) -> Vec<u16> {
+        let mut seen = vec![false; usize::from(u16::MAX) + 1];
+        self.data.iter().for_each(|&l| seen[usize::from(l)] = true);
+        (1..=u16::MAX).filter(|&l| seen[usize::from(l)]).collect()
+    }
+
+    /// The number of pixels labelled `id`.
+    #[must_use]
+    pub fn count(&self, id: u16) -> usize {
+        self.data.iter().filter(|&&l| l == id).count()
+    }
+}
+
+/// True for a depth that carries data.
+#[must_use]
+pub fn is_valid(z: f32) -> bool {
+    z.is_finite() && z > 0.0
+}
+
+fn index(width: u32, height: u32, u: u32, v: u32) -> Option<usize> {
+    (u < width && v < height).then(|| v as usize * width as usize + u as usize)
+}
+
+fn check_len(width: u32, height: u32, len: usize) -> Result<(), ImageError> {
+    if width as usize * height as usize != len {
+        return Err(ImageError::DataLength { width, height, len });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn project_and_back_project_are_inverse() {
+        let k = CameraIntrinsics::default();
+        let p = [0.3, -0.2, 2.5];
+        let [u, v] = k.project(p).unwrap();
+        let q = k.back_project(u, v, p[2]);
+        assert!((0..3).all(|i| (p[i] - q[i]).abs() < 1e-12));
+        assert_eq!(k.project([0.0, 0.0, 1.0]), Some([319.5, 239.5]));
+        assert!(k.project([0.0, 0.0, -1.0]).is_none());
+        let half = k.scaled(0.5);
+        assert_eq!(
+            (half.width, half.height, half.cx, half.cy),
+            (320, 240, 159.5, 119.5)
+        );
+        assert!((k.horizontal_fov().to_degrees() - 62.7).abs() < 0.1);
+    }
+
+    #[test]
+    fn back_projection_keeps_the_grid_and_marks_holes() {
+        let k = CameraIntrinsics {
+            width: 4,
+            height: 2,
+            fx: 2.0,
+            fy: 2.0,
+            cx: 1.5,
+            cy: 0.5,
+        };
+        let mut d = DepthImage::new(4, 2);
+        d.data[5] = 2.0; // u = 1, v = 1
+        d.data[6] = f32::NAN;
+        let c = d.back_project(&k).unwrap();
+        assert_eq!(c.point(1, 1), Some([-0.5, 0.5, 2.0]));
+        assert_eq!(c.point(2, 1), None);
+        assert_eq!(c.point(0, 0), None);
+        assert_eq!(d.valid_count(), 1);
+        assert!(d.back_project(&CameraIntrinsics::default()).is_err());
+        assert!(DepthImage::from_data(2, 2, vec![0.0; 3]).is_err());
+    }
+
+    #[test]
+    fn labels_list_instances() {
+        let l = LabelImage::from_data(3, 1, vec![0, 7, 2]).unwrap();
+        assert_eq!(l.instances(), vec![2, 7]);
+        assert_eq!(l.count(7), 1);
+        assert_eq!(l.label(9, 0), 0);
+    }
+}

@@ -1,0 +1,26 @@
+//! objloc's 3D geometry: the worlds the virtual depth camera looks at, and what it writes.
+//!
+//! - [`trimesh`]: [`TriMesh`], an indexed triangle mesh with bounding boxes, normals, rigid
+//!   transforms and merging; [`topology`] checks that a mesh is closed and consistently oriented.
+//! - [`ply`], [`obj`], [`off`], [`stl`]: readers (and a PLY writer); [`load_mesh`] dispatches on
+//!   the file extension. Every reader checks header counts against the file size before it
+//!   allocates, and returns [`FormatError`] naming file, line or element, and what was wrong.
+//! - [`furniture`]: a built-in library of parametric furniture with known symmetry orders.
+//! - [`depth_image`]: depth and label images, camera intrinsics, back-projection to an organized
+//!   point grid; [`png16`]: 16-bit PNG files in the TUM convention (metres × 5000).
+
+pub mod depth_image;
+pub mod furniture;
+mod load;
+pub mod obj;
+pub mod off;
+pub mod ply;
+pub mod png16;
+pub mod stl;
+pub mod topology;
+pub mod trimesh;
+
+pub use depth_image::{CameraIntrinsics, DepthImage, LabelImage, OrganizedCloud};
+pub use load::{MESH_FILE_LIMIT, load_mesh};
+pub use objloc_core::FormatError;
+pub use trimesh::{Aabb, TriMesh};
