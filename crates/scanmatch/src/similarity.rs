@@ -1,0 +1,174 @@
+//! The similarity measure of stochastic scan matching, Eq. 20–22 of the hybrid-map paper, and
+//! its confidence, Eq. 28.
+//!
+//! The current horizontal depth map z_s(h) is moved into the reference frame by a hypothesised
+//! pose (Eq. 21), binned again by direction (keeping the nearest return per bin), and compared
+//! bin by bin with the reference map z^(N_k). Following DESIGN.md, d_t is the **mean** |Δz| over
+//! the bins valid in both maps (the printed Eq. 22 is a sum, but Eq. 23 and 28 only make sense
+//! for a mean), in millimetres as in the paper.
+
+use crate::depth_map::{BINS, DepthMap360};
+use objloc_core::Se2;
+use std::f64::consts::{FRAC_PI_2, PI};
+
+/// d_t for one hypothesis: mean |Δz| in mm over `valid_bins` bins valid in both maps.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Similarity {
+    /// Mean absolute range difference (mm); infinite when no bin overlaps.
+    pub mean_abs_diff_mm: f64,
+    /// Number of bins valid in both maps (M_t of Eq. 28).
+    pub valid_bins: usize,
+}
+
+/// Eq. 28: 0 when fewer than `min_bins` bins overlap, else 1 / (1 + γ·d_min), γ per mm.
+#[must_use]
+pub fn confidence(best: &Similarity, gamma_per_mm: f64, min_bins: usize) -> f64 {
+    if best.valid_bins < min_bins || !best.mean_abs_diff_mm.is_finite() {
+        0.0
+    } else {
+        1.0 / (1.0 + gamma_per_mm * best.mean_abs_diff_mm)
+    }
+}
+
+/// atan2 to within 2e-5 rad (a degree-11 minimax polynomial for atan on [0, 1] plus octant
+/// folding):
+/// ample for 1° bins, and several times faster than libm's in the inner loop.
+#[must_use]
+pub fn fast_atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (lo, hi) = if ax < ay { (ax, ay) } else { (ay, ax) };
+    if hi == 0.0 {
+        return 0.0;
+    }
+    let a = lo / hi;
+    let s = a * a;
+    let mut r = a
+        * (0.999_977_26
+            + s * (-0.332_623_47
+                + s * (0.193_543_46
+                    + s * (-0.116_432_87 + s * (0.052_653_32 - 0.011_721_20 * s)))));
+    if ay > ax {
+        r = FRAC_PI_2 - r;
+    }
+    if x < 0.0 {
+        r = PI - r;
+    }
+    if y < 0.0 { -r } else { r }
+}
+
+/// The reference side of the comparison, prepared once per alignment.
+#[derive(Debug, Clone)]
+pub struct DepthComparator {
+    reference: [f64; BINS],
+    current: Vec<[f64; 2]>,
+}
+
+impl DepthComparator {
+    /// Prepares a reference map and the current map (as bin-centre points, Eq. 20).
+    #[must_use]
+    pub fn new(reference: &DepthMap360, current: &DepthMap360) -> Self {
+        DepthComparator {
+            reference: reference.to_dense(),
+            current: current.to_points(),
+        }
+    }
+
+    /// Number of valid bins of the current map.
+    #[must_use]
+    pub fn current_bins(&self) -> usize {
+        self.current.len()
+    }
+
+    /// d_t of Eq. 22 (as a mean) for the current map placed at `pose` in the reference frame.
+    #[must_use]
+    pub fn similarity(&self, pose: &Se2) -> Similarity {
+        let mut moved = [f64::INFINITY; BINS];
+        let (s, c) = pose.theta.sin_cos();
+        for p in &self.current {
+            // Eq. 21, then back to polar coordinates in the reference frame.
+            let (x, y) = (c * p[0] - s * p[1] + pose.x, s * p[0] + c * p[1] + pose.y);
+            let r = x.hypot(y);
+            let deg = fast_atan2(y, x).to_degrees();
+            let h = (deg.round() as i64).rem_euclid(BINS as i64) as usize;
+            if r < moved[h] {
+                moved[h] = r;
+            }
+        }
+        let (mut sum, mut count) = (0.0, 0usize);
+        for (a, b) in self.reference.iter().zip(&moved) {
+            if a.is_finite() && b.is_finite() {
+                sum += (a - b).abs();
+                count += 1;
+            }
+        }
+        let mean = if count == 0 {
+            f64::INFINITY
+        } else {
+            1000.0 * sum / count as f64
+        };
+        Similarity {
+            mean_abs_diff_mm: mean,
+            valid_bins: count,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_atan2_matches_libm() {
+        let mut worst = 0.0f64;
+        for k in 0..10_000 {
+            let t = k as f64 * 0.000_628_3;
+            for r in [0.01, 1.0, 37.0] {
+                let (y, x) = (r * (t * 1.7).sin(), r * t.cos());
+                worst = worst.max((fast_atan2(y, x) - y.atan2(x)).abs());
+            }
+        }
+        assert!(worst < 2e-5, "worst error {worst}");
+        assert_eq!(fast_atan2(0.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn identical_maps_have_zero_difference_and_a_shift_shows() {
+        let pts: Vec<[f64; 2]> = (0..360)
+            .map(|h| {
+                let a = (h as f64).to_radians();
+                let r = 2.5 + (3.0 * a).sin();
+                [r * a.cos(), r * a.sin()]
+            })
+            .collect();
+        let map = DepthMap360::from_points(&pts);
+        let cmp = DepthComparator::new(&map, &map);
+        let same = cmp.similarity(&Se2::IDENTITY);
+        assert!(same.mean_abs_diff_mm < 1e-9 && same.valid_bins == 360);
+        let moved = cmp.similarity(&Se2::new(0.2, 0.0, 0.0));
+        assert!(moved.mean_abs_diff_mm > 50.0, "{moved:?}");
+        assert!((confidence(&same, 0.005, 4) - 1.0).abs() < 1e-9);
+        assert_eq!(
+            confidence(
+                &Similarity {
+                    mean_abs_diff_mm: 1.0,
+                    valid_bins: 3
+                },
+                0.005,
+                4
+            ),
+            0.0
+        );
+        assert!(
+            (confidence(
+                &Similarity {
+                    mean_abs_diff_mm: 200.0,
+                    valid_bins: 9
+                },
+                0.005,
+                4
+            ) - 0.5)
+                .abs()
+                < 1e-12
+        );
+    }
+}
