@@ -57,7 +57,11 @@ pub fn mean_resultant_length(angles: &[f64], weights: &[f64]) -> f64 {
         c += w * a.cos();
         total += w;
     }
-    if total <= 0.0 { 0.0 } else { ((s * s + c * c).sqrt() / total).min(1.0) }
+    if total <= 0.0 {
+        0.0
+    } else {
+        ((s * s + c * c).sqrt() / total).min(1.0)
+    }
 }
 
 #[cfg(test)]

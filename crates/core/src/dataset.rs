@@ -37,7 +37,12 @@ pub struct ObjectSensorSpec {
 impl Default for ObjectSensorSpec {
     /// A Kinect-like sensor: 57°, 0.5–4.5 m, σ = 0.15 m (GLSOR-3D, Sec. V-A).
     fn default() -> Self {
-        ObjectSensorSpec { fov_deg: 57.0, min_range: 0.5, max_range: 4.5, sigma_position: 0.15 }
+        ObjectSensorSpec {
+            fov_deg: 57.0,
+            min_range: 0.5,
+            max_range: 4.5,
+            sigma_position: 0.15,
+        }
     }
 }
 
@@ -157,7 +162,10 @@ impl Dataset {
         if let Some(gt) = &self.ground_truth {
             write_tum(&dir.join(files::GROUND_TRUTH), gt)?;
         }
-        let obs = ObservationsFile { version: DATASET_VERSION, frames: self.frames.clone() };
+        let obs = ObservationsFile {
+            version: DATASET_VERSION,
+            frames: self.frames.clone(),
+        };
         let text = serde_json::to_string(&obs).expect("observations serialize");
         write_atomic(&dir.join(files::OBSERVATIONS), text.as_bytes())
     }
@@ -165,35 +173,69 @@ impl Dataset {
     /// Reads and cross-checks a dataset directory.
     pub fn load(dir: &Path) -> Result<Self, FormatError> {
         if !dir.is_dir() {
-            return Err(FormatError::file(dir, "is not a dataset directory (expected dataset.json, odometry.tum, observations.json inside)"));
+            return Err(FormatError::file(
+                dir,
+                "is not a dataset directory (expected dataset.json, odometry.tum, observations.json inside)",
+            ));
         }
         let meta_path = dir.join(files::META);
         let meta: DatasetMeta = serde_json::from_str(&read_text_limited(&meta_path, TEXT_LIMIT)?)
             .map_err(|e| FormatError::json(&meta_path, &e))?;
         if meta.version != DATASET_VERSION {
-            return Err(FormatError::field(&meta_path, "version", format!("is {}, expected {DATASET_VERSION}", meta.version)));
+            return Err(FormatError::field(
+                &meta_path,
+                "version",
+                format!("is {}, expected {DATASET_VERSION}", meta.version),
+            ));
         }
         let s = meta.sensor;
         if !(s.fov_deg > 0.0 && s.fov_deg <= 360.0) {
-            return Err(FormatError::field(&meta_path, "sensor.fov_deg", format!("is {}, expected (0, 360]", s.fov_deg)));
+            return Err(FormatError::field(
+                &meta_path,
+                "sensor.fov_deg",
+                format!("is {}, expected (0, 360]", s.fov_deg),
+            ));
         }
         if !(s.min_range >= 0.0 && s.max_range > s.min_range && s.max_range.is_finite()) {
-            return Err(FormatError::field(&meta_path, "sensor.max_range", "expected 0 ≤ min_range < max_range < ∞"));
+            return Err(FormatError::field(
+                &meta_path,
+                "sensor.max_range",
+                "expected 0 ≤ min_range < max_range < ∞",
+            ));
         }
         if !(s.sigma_position > 0.0 && s.sigma_position.is_finite()) {
-            return Err(FormatError::field(&meta_path, "sensor.sigma_position", format!("is {}, expected > 0", s.sigma_position)));
+            return Err(FormatError::field(
+                &meta_path,
+                "sensor.sigma_position",
+                format!("is {}, expected > 0", s.sigma_position),
+            ));
         }
         let map = ObjectMap::load(&dir.join(files::MAP))?;
         let odometry = read_tum(&dir.join(files::ODOMETRY))?;
         let gt_path = dir.join(files::GROUND_TRUTH);
-        let ground_truth = if gt_path.exists() { Some(read_tum(&gt_path)?) } else { None };
+        let ground_truth = if gt_path.exists() {
+            Some(read_tum(&gt_path)?)
+        } else {
+            None
+        };
         let obs_path = dir.join(files::OBSERVATIONS);
-        let obs: ObservationsFile = serde_json::from_str(&read_text_limited(&obs_path, TEXT_LIMIT * 4)?)
-            .map_err(|e| FormatError::json(&obs_path, &e))?;
+        let obs: ObservationsFile =
+            serde_json::from_str(&read_text_limited(&obs_path, TEXT_LIMIT * 4)?)
+                .map_err(|e| FormatError::json(&obs_path, &e))?;
         if obs.version != DATASET_VERSION {
-            return Err(FormatError::field(&obs_path, "version", format!("is {}, expected {DATASET_VERSION}", obs.version)));
+            return Err(FormatError::field(
+                &obs_path,
+                "version",
+                format!("is {}, expected {DATASET_VERSION}", obs.version),
+            ));
         }
-        let ds = Dataset { meta, map, odometry, ground_truth, frames: obs.frames };
+        let ds = Dataset {
+            meta,
+            map,
+            odometry,
+            ground_truth,
+            frames: obs.frames,
+        };
         ds.check_consistency(dir)?;
         Ok(ds)
     }
@@ -203,7 +245,11 @@ impl Dataset {
         if self.odometry.len() != self.frames.len() {
             return Err(FormatError::file(
                 &dir.join(files::ODOMETRY),
-                format!("has {} poses but observations.json has {} frames, expected one pose per frame", self.odometry.len(), self.frames.len()),
+                format!(
+                    "has {} poses but observations.json has {} frames, expected one pose per frame",
+                    self.odometry.len(),
+                    self.frames.len()
+                ),
             ));
         }
         if let Some(gt) = &self.ground_truth
@@ -211,18 +257,30 @@ impl Dataset {
         {
             return Err(FormatError::file(
                 &dir.join(files::GROUND_TRUTH),
-                format!("has {} poses but observations.json has {} frames, expected one pose per frame", gt.len(), self.frames.len()),
+                format!(
+                    "has {} poses but observations.json has {} frames, expected one pose per frame",
+                    gt.len(),
+                    self.frames.len()
+                ),
             ));
         }
         for (t, f) in self.frames.iter().enumerate() {
             for (n, o) in f.objects.iter().enumerate() {
                 if !o.position.iter().all(|v| v.is_finite()) {
-                    return Err(FormatError::field(&obs_path, format!("frames[{t}].objects[{n}].position"), "is not finite"));
+                    return Err(FormatError::field(
+                        &obs_path,
+                        format!("frames[{t}].objects[{n}].position"),
+                        "is not finite",
+                    ));
                 }
                 if let Some(d) = &o.descriptor
                     && d.iter().any(|v| !v.is_finite())
                 {
-                    return Err(FormatError::field(&obs_path, format!("frames[{t}].objects[{n}].descriptor"), "has a non-finite value"));
+                    return Err(FormatError::field(
+                        &obs_path,
+                        format!("frames[{t}].objects[{n}].descriptor"),
+                        "has a non-finite value",
+                    ));
                 }
             }
         }
@@ -233,17 +291,32 @@ impl Dataset {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::object_map::{Bounds, MapObject, MAP_VERSION};
+    use crate::object_map::{Bounds, MAP_VERSION, MapObject};
     use crate::se2::Se2;
 
     fn sample() -> Dataset {
         let map = ObjectMap {
             version: MAP_VERSION,
-            bounds: Bounds { min: [0.0, 0.0], max: [5.0, 5.0] },
+            bounds: Bounds {
+                min: [0.0, 0.0],
+                max: [5.0, 5.0],
+            },
             free_space: None,
-            objects: vec![MapObject { id: 3, class: "sofa".into(), x: 1.0, y: 2.0, theta: 0.0, radius: None }],
+            objects: vec![MapObject {
+                id: 3,
+                class: "sofa".into(),
+                x: 1.0,
+                y: 2.0,
+                theta: 0.0,
+                radius: None,
+            }],
         };
-        let odometry: Vec<_> = (0..3).map(|i| StampedPose { stamp: f64::from(i), pose: Se2::new(f64::from(i), 0.0, 0.0) }).collect();
+        let odometry: Vec<_> = (0..3)
+            .map(|i| StampedPose {
+                stamp: f64::from(i),
+                pose: Se2::new(f64::from(i), 0.0, 0.0),
+            })
+            .collect();
         let frames = (0..3)
             .map(|i| Frame {
                 stamp: f64::from(i),
@@ -252,12 +325,20 @@ mod tests {
                     class: None,
                     descriptor: None,
                     partial_view: None,
-                    truth: Some(ObservationTruth { object_id: Some(3), view_angle: None }),
+                    truth: Some(ObservationTruth {
+                        object_id: Some(3),
+                        view_angle: None,
+                    }),
                 }],
             })
             .collect();
         Dataset {
-            meta: DatasetMeta { version: 1, name: "t".into(), sensor: ObjectSensorSpec::default(), source: String::new() },
+            meta: DatasetMeta {
+                version: 1,
+                name: "t".into(),
+                sensor: ObjectSensorSpec::default(),
+                source: String::new(),
+            },
             map,
             ground_truth: Some(odometry.clone()),
             odometry,
@@ -283,12 +364,17 @@ mod tests {
         ds.odometry.pop();
         ds.save(dir.path()).unwrap();
         let e = Dataset::load(dir.path()).unwrap_err().to_string();
-        assert!(e.contains("odometry.tum") && e.contains("has 2 poses"), "{e}");
+        assert!(
+            e.contains("odometry.tum") && e.contains("has 2 poses"),
+            "{e}"
+        );
     }
 
     #[test]
     fn missing_directory_is_a_clear_error() {
-        let e = Dataset::load(Path::new("/nonexistent/ds")).unwrap_err().to_string();
+        let e = Dataset::load(Path::new("/nonexistent/ds"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("not a dataset directory"), "{e}");
     }
 }

@@ -92,7 +92,10 @@ impl FormatError {
 
     /// Wraps an I/O error.
     pub fn io(path: &Path, source: std::io::Error) -> Self {
-        FormatError::Io { path: path.to_path_buf(), source }
+        FormatError::Io {
+            path: path.to_path_buf(),
+            source,
+        }
     }
 
     /// Converts a `serde_json` error into a line/column error.
@@ -117,13 +120,23 @@ pub fn read_limited(path: &Path, limit: u64) -> Result<Vec<u8>, FormatError> {
     let file = std::fs::File::open(path).map_err(|e| FormatError::io(path, e))?;
     let size = file.metadata().map_err(|e| FormatError::io(path, e))?.len();
     if size > limit {
-        return Err(FormatError::TooLarge { path: path.to_path_buf(), size, limit });
+        return Err(FormatError::TooLarge {
+            path: path.to_path_buf(),
+            size,
+            limit,
+        });
     }
     let mut buf = Vec::with_capacity(usize::try_from(size).unwrap_or(0));
     // take() keeps the bound even if the file grows while it is read.
-    file.take(limit + 1).read_to_end(&mut buf).map_err(|e| FormatError::io(path, e))?;
+    file.take(limit + 1)
+        .read_to_end(&mut buf)
+        .map_err(|e| FormatError::io(path, e))?;
     if buf.len() as u64 > limit {
-        return Err(FormatError::TooLarge { path: path.to_path_buf(), size: buf.len() as u64, limit });
+        return Err(FormatError::TooLarge {
+            path: path.to_path_buf(),
+            size: buf.len() as u64,
+            limit,
+        });
     }
     Ok(buf)
 }
@@ -132,7 +145,13 @@ pub fn read_limited(path: &Path, limit: u64) -> Result<Vec<u8>, FormatError> {
 pub fn read_text_limited(path: &Path, limit: u64) -> Result<String, FormatError> {
     let bytes = read_limited(path, limit)?;
     String::from_utf8(bytes).map_err(|e| {
-        FormatError::file(path, format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()))
+        FormatError::file(
+            path,
+            format!(
+                "not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ),
+        )
     })
 }
 
@@ -140,8 +159,14 @@ pub fn read_text_limited(path: &Path, limit: u64) -> Result<String, FormatError>
 /// crash or an error never leaves a user's file half-written.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FormatError> {
     use std::io::Write;
-    let dir = path.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
     let result = (|| {
         let mut f = std::fs::File::create(&tmp)?;
@@ -165,7 +190,8 @@ mod tests {
 
     #[test]
     fn json_errors_carry_line_and_column() {
-        let e: serde_json::Error = serde_json::from_str::<serde_json::Value>("{\n  \"a\": }").unwrap_err();
+        let e: serde_json::Error =
+            serde_json::from_str::<serde_json::Value>("{\n  \"a\": }").unwrap_err();
         let err = FormatError::json(Path::new("m.json"), &e);
         let s = err.to_string();
         assert!(s.starts_with("m.json:2:"), "{s}");
@@ -176,7 +202,10 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         let p = dir.path().join("big.txt");
         std::fs::write(&p, vec![b'a'; 100]).unwrap();
-        assert!(matches!(read_limited(&p, 10), Err(FormatError::TooLarge { .. })));
+        assert!(matches!(
+            read_limited(&p, 10),
+            Err(FormatError::TooLarge { .. })
+        ));
         assert_eq!(read_limited(&p, 100).unwrap().len(), 100);
     }
 

@@ -111,10 +111,18 @@ impl ObjectMap {
         }
         let b = &self.bounds;
         if !(b.min.iter().chain(&b.max).all(|v| v.is_finite())) {
-            return Err(FormatError::field(path, "bounds", "has a non-finite coordinate"));
+            return Err(FormatError::field(
+                path,
+                "bounds",
+                "has a non-finite coordinate",
+            ));
         }
         if b.min[0] >= b.max[0] || b.min[1] >= b.max[1] {
-            return Err(FormatError::field(path, "bounds", "min must be below max on both axes"));
+            return Err(FormatError::field(
+                path,
+                "bounds",
+                "min must be below max on both axes",
+            ));
         }
         if let Some(polys) = &self.free_space {
             for (i, poly) in polys.iter().enumerate() {
@@ -126,7 +134,11 @@ impl ObjectMap {
                     ));
                 }
                 if poly.iter().flatten().any(|v| !v.is_finite()) {
-                    return Err(FormatError::field(path, format!("free_space[{i}]"), "has a non-finite vertex"));
+                    return Err(FormatError::field(
+                        path,
+                        format!("free_space[{i}]"),
+                        "has a non-finite vertex",
+                    ));
                 }
             }
         }
@@ -134,10 +146,18 @@ impl ObjectMap {
         for (i, o) in self.objects.iter().enumerate() {
             let f = |name: &str| format!("objects[{i}].{name}");
             if !ids.insert(o.id) {
-                return Err(FormatError::field(path, f("id"), format!("{} is used twice, expected unique ids", o.id)));
+                return Err(FormatError::field(
+                    path,
+                    f("id"),
+                    format!("{} is used twice, expected unique ids", o.id),
+                ));
             }
             if o.class.trim().is_empty() {
-                return Err(FormatError::field(path, f("class"), "is empty, expected a class name"));
+                return Err(FormatError::field(
+                    path,
+                    f("class"),
+                    "is empty, expected a class name",
+                ));
             }
             for (name, v) in [("x", o.x), ("y", o.y), ("theta", o.theta)] {
                 if !v.is_finite() {
@@ -147,7 +167,11 @@ impl ObjectMap {
             if let Some(r) = o.radius
                 && !(r.is_finite() && r >= 0.0)
             {
-                return Err(FormatError::field(path, f("radius"), format!("is {r}, expected a finite radius ≥ 0")));
+                return Err(FormatError::field(
+                    path,
+                    f("radius"),
+                    format!("is {r}, expected a finite radius ≥ 0"),
+                ));
             }
         }
         Ok(())
@@ -173,7 +197,8 @@ impl ObjectMap {
     /// The distinct classes of the map objects, sorted.
     #[must_use]
     pub fn classes(&self) -> Vec<String> {
-        let set: std::collections::BTreeSet<_> = self.objects.iter().map(|o| o.class.clone()).collect();
+        let set: std::collections::BTreeSet<_> =
+            self.objects.iter().map(|o| o.class.clone()).collect();
         set.into_iter().collect()
     }
 }
@@ -204,7 +229,9 @@ mod tests {
                      {"id": 2, "class": "chair_a", "x": 3, "y": 2} ] }"#;
 
     fn err(text: &str) -> String {
-        ObjectMap::from_json(text, Path::new("m.json")).unwrap_err().to_string()
+        ObjectMap::from_json(text, Path::new("m.json"))
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]
@@ -221,16 +248,32 @@ mod tests {
 
     #[test]
     fn errors_name_the_field() {
-        assert!(err(&GOOD.replace("\"version\": 1", "\"version\": 7")).contains("field `version`: is 7, expected 1"));
+        assert!(
+            err(&GOOD.replace("\"version\": 1", "\"version\": 7"))
+                .contains("field `version`: is 7, expected 1")
+        );
         assert!(err(&GOOD.replace("\"id\": 2", "\"id\": 1")).contains("objects[1].id"));
         assert!(err(&GOOD.replace("[4,3]", "[-1,3]")).contains("field `bounds`"));
-        assert!(err(&GOOD.replace("\"radius\": 0.4", "\"radius\": -1")).contains("objects[0].radius"));
-        assert!(err(&GOOD.replace("\"class\": \"sofa\"", "\"class\": \"\"")).contains("objects[0].class"));
+        assert!(
+            err(&GOOD.replace("\"radius\": 0.4", "\"radius\": -1")).contains("objects[0].radius")
+        );
+        assert!(
+            err(&GOOD.replace("\"class\": \"sofa\"", "\"class\": \"\""))
+                .contains("objects[0].class")
+        );
         let missing = err(&GOOD.replace("\"class\": \"sofa\",", ""));
-        assert!(missing.contains("missing field `class`") && missing.starts_with("m.json:"), "{missing}");
+        assert!(
+            missing.contains("missing field `class`") && missing.starts_with("m.json:"),
+            "{missing}"
+        );
         let e = err("[1, 2]");
-        assert!(e.starts_with("m.json:1:") && e.contains("invalid type"), "{e}");
-        assert!(err(&GOOD.replace("\"theta\": 0.5", "\"theta\": \"north\"")).contains("expected f64"));
+        assert!(
+            e.starts_with("m.json:1:") && e.contains("invalid type"),
+            "{e}"
+        );
+        assert!(
+            err(&GOOD.replace("\"theta\": 0.5", "\"theta\": \"north\"")).contains("expected f64")
+        );
     }
 
     #[test]

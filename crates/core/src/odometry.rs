@@ -30,7 +30,12 @@ impl Default for OdometryNoise {
     /// Moderate wheel-odometry noise, close to ROS AMCL's defaults (0.2 as standard-deviation
     /// factors there; here variances, so 0.04 ≈ 0.2²).
     fn default() -> Self {
-        OdometryNoise { alpha1: 0.04, alpha2: 0.01, alpha3: 0.01, alpha4: 0.01 }
+        OdometryNoise {
+            alpha1: 0.04,
+            alpha2: 0.01,
+            alpha3: 0.01,
+            alpha4: 0.01,
+        }
     }
 }
 
@@ -38,7 +43,9 @@ impl OdometryNoise {
     /// True when all four parameters are finite and non-negative.
     #[must_use]
     pub fn is_valid(&self) -> bool {
-        [self.alpha1, self.alpha2, self.alpha3, self.alpha4].iter().all(|a| a.is_finite() && *a >= 0.0)
+        [self.alpha1, self.alpha2, self.alpha3, self.alpha4]
+            .iter()
+            .all(|a| a.is_finite() && *a >= 0.0)
     }
 }
 
@@ -62,7 +69,11 @@ impl OdometryIncrement {
     pub fn between(from: &Se2, to: &Se2) -> Self {
         let (dx, dy) = (to.x - from.x, to.y - from.y);
         let trans = dx.hypot(dy);
-        let rot1 = if trans < MIN_TRANSLATION { 0.0 } else { angle_diff(dy.atan2(dx), from.theta) };
+        let rot1 = if trans < MIN_TRANSLATION {
+            0.0
+        } else {
+            angle_diff(dy.atan2(dx), from.theta)
+        };
         let rot2 = angle_diff(to.theta - from.theta, rot1);
         OdometryIncrement { rot1, trans, rot2 }
     }
@@ -82,8 +93,14 @@ impl OdometryIncrement {
     /// `δrot1 ≈ ±π`; as in ROS AMCL the rotation noise uses the smaller of `δrot1` and `δrot1 − π`,
     /// so that driving backwards is not penalised as a half turn.
     pub fn sample<R: Rng + ?Sized>(&self, noise: &OdometryNoise, rng: &mut R) -> OdometryIncrement {
-        let r1 = self.rot1.abs().min(wrap_pi(self.rot1 + std::f64::consts::PI).abs());
-        let r2 = self.rot2.abs().min(wrap_pi(self.rot2 + std::f64::consts::PI).abs());
+        let r1 = self
+            .rot1
+            .abs()
+            .min(wrap_pi(self.rot1 + std::f64::consts::PI).abs());
+        let r2 = self
+            .rot2
+            .abs()
+            .min(wrap_pi(self.rot2 + std::f64::consts::PI).abs());
         let t = self.trans;
         let sd_rot1 = (noise.alpha1 * r1 * r1 + noise.alpha2 * t * t).sqrt();
         let sd_trans = (noise.alpha3 * t * t + noise.alpha4 * (r1 * r1 + r2 * r2)).sqrt();
@@ -118,9 +135,16 @@ mod tests {
     #[test]
     fn decomposition_then_application_is_exact() {
         let a = Se2::new(1.0, 2.0, 0.3);
-        for b in [Se2::new(2.0, 2.5, -1.0), Se2::new(1.0, 2.0, 2.0), Se2::new(0.0, 1.0, 0.3)] {
+        for b in [
+            Se2::new(2.0, 2.5, -1.0),
+            Se2::new(1.0, 2.0, 2.0),
+            Se2::new(0.0, 1.0, 0.3),
+        ] {
             let back = OdometryIncrement::between(&a, &b).apply(&a);
-            assert!(back.distance(&b) < 1e-12 && back.heading_error(&b) < 1e-12, "{b:?} -> {back:?}");
+            assert!(
+                back.distance(&b) < 1e-12 && back.heading_error(&b) < 1e-12,
+                "{b:?} -> {back:?}"
+            );
         }
     }
 
@@ -130,13 +154,26 @@ mod tests {
         let g = Se2::new(-4.0, 7.0, 2.2);
         let i1 = OdometryIncrement::between(&a, &b);
         let i2 = OdometryIncrement::between(&(g * a), &(g * b));
-        assert!((i1.rot1 - i2.rot1).abs() < 1e-9 && (i1.trans - i2.trans).abs() < 1e-9 && (i1.rot2 - i2.rot2).abs() < 1e-9);
+        assert!(
+            (i1.rot1 - i2.rot1).abs() < 1e-9
+                && (i1.trans - i2.trans).abs() < 1e-9
+                && (i1.rot2 - i2.rot2).abs() < 1e-9
+        );
     }
 
     #[test]
     fn sampled_translation_has_the_model_variance() {
-        let inc = OdometryIncrement { rot1: 0.0, trans: 1.0, rot2: 0.0 };
-        let noise = OdometryNoise { alpha1: 0.0, alpha2: 0.0, alpha3: 0.04, alpha4: 0.0 };
+        let inc = OdometryIncrement {
+            rot1: 0.0,
+            trans: 1.0,
+            rot2: 0.0,
+        };
+        let noise = OdometryNoise {
+            alpha1: 0.0,
+            alpha2: 0.0,
+            alpha3: 0.04,
+            alpha4: 0.0,
+        };
         let mut rng = stream(3, &[1]);
         let n = 20_000;
         let xs: Vec<f64> = (0..n).map(|_| inc.sample(&noise, &mut rng).trans).collect();
@@ -153,6 +190,9 @@ mod tests {
         let xs: Vec<f64> = (0..n).map(|_| standard_normal(&mut rng)).collect();
         let mean = xs.iter().sum::<f64>() / f64::from(n);
         let var = xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / f64::from(n);
-        assert!(mean.abs() < 0.02 && (var - 1.0).abs() < 0.03, "{mean} {var}");
+        assert!(
+            mean.abs() < 0.02 && (var - 1.0).abs() < 0.03,
+            "{mean} {var}"
+        );
     }
 }

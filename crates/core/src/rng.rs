@@ -61,18 +61,24 @@ mod tests {
 
     #[test]
     fn same_path_same_numbers_other_path_other_numbers() {
-        let a: Vec<u64> = (0..4).map({
-            let mut r = stream(7, &[1, 2]);
-            move |_| r.random()
-        }).collect();
-        let b: Vec<u64> = (0..4).map({
-            let mut r = stream(7, &[1, 2]);
-            move |_| r.random()
-        }).collect();
-        let c: Vec<u64> = (0..4).map({
-            let mut r = stream(7, &[2, 1]);
-            move |_| r.random()
-        }).collect();
+        let a: Vec<u64> = (0..4)
+            .map({
+                let mut r = stream(7, &[1, 2]);
+                move |_| r.random()
+            })
+            .collect();
+        let b: Vec<u64> = (0..4)
+            .map({
+                let mut r = stream(7, &[1, 2]);
+                move |_| r.random()
+            })
+            .collect();
+        let c: Vec<u64> = (0..4)
+            .map({
+                let mut r = stream(7, &[2, 1]);
+                move |_| r.random()
+            })
+            .collect();
         assert_eq!(a, b);
         assert_ne!(a, c);
     }

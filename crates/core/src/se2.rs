@@ -21,19 +21,31 @@ pub struct Se2 {
 
 impl Se2 {
     /// The identity motion.
-    pub const IDENTITY: Se2 = Se2 { x: 0.0, y: 0.0, theta: 0.0 };
+    pub const IDENTITY: Se2 = Se2 {
+        x: 0.0,
+        y: 0.0,
+        theta: 0.0,
+    };
 
     /// Builds a pose, wrapping `theta` into `(-π, π]`.
     #[must_use]
     pub fn new(x: f64, y: f64, theta: f64) -> Self {
-        Se2 { x, y, theta: wrap_pi(theta) }
+        Se2 {
+            x,
+            y,
+            theta: wrap_pi(theta),
+        }
     }
 
     /// The inverse `T⁻¹ = (−R(θ)ᵀ t, −θ)`, so that `T * T⁻¹ = I`.
     #[must_use]
     pub fn inverse(&self) -> Se2 {
         let (s, c) = self.theta.sin_cos();
-        Se2::new(-(c * self.x + s * self.y), s * self.x - c * self.y, -self.theta)
+        Se2::new(
+            -(c * self.x + s * self.y),
+            s * self.x - c * self.y,
+            -self.theta,
+        )
     }
 
     /// The action on a point: `R(θ)·p + t`.
@@ -82,7 +94,11 @@ impl Se2 {
         };
         // V⁻¹ = 1/(a² + b²) · [[a, b], [−b, a]].
         let det = a * a + b * b;
-        [(a * self.x + b * self.y) / det, (-b * self.x + a * self.y) / det, w]
+        [
+            (a * self.x + b * self.y) / det,
+            (-b * self.x + a * self.y) / det,
+            w,
+        ]
     }
 
     /// Euclidean distance between the translations of two poses.
@@ -115,6 +131,7 @@ impl Mul for Se2 {
     type Output = Se2;
 
     /// Composition `A * B = (R_A t_B + t_A, θ_A + θ_B)`.
+    #[allow(clippy::suspicious_arithmetic_impl)] // rotations compose by adding angles
     fn mul(self, rhs: Se2) -> Se2 {
         let [x, y] = self.transform_point([rhs.x, rhs.y]);
         Se2::new(x, y, self.theta + rhs.theta)

@@ -68,30 +68,57 @@ pub fn parse_tum(text: &str, path: &Path) -> Result<Vec<StampedPose>, FormatErro
         let mut n = 0;
         for tok in line.split_whitespace() {
             if n == 8 {
-                return Err(FormatError::line(path, i + 1, "has more than 8 fields, expected `timestamp tx ty tz qx qy qz qw`"));
+                return Err(FormatError::line(
+                    path,
+                    i + 1,
+                    "has more than 8 fields, expected `timestamp tx ty tz qx qy qz qw`",
+                ));
             }
             v[n] = tok.parse().map_err(|_| {
-                FormatError::line(path, i + 1, format!("field {} is `{tok}`, expected a number", n + 1))
+                FormatError::line(
+                    path,
+                    i + 1,
+                    format!("field {} is `{tok}`, expected a number", n + 1),
+                )
             })?;
             if !v[n].is_finite() {
-                return Err(FormatError::line(path, i + 1, format!("field {} is not finite", n + 1)));
+                return Err(FormatError::line(
+                    path,
+                    i + 1,
+                    format!("field {} is not finite", n + 1),
+                ));
             }
             n += 1;
         }
         if n != 8 {
-            return Err(FormatError::line(path, i + 1, format!("has {n} fields, expected 8: `timestamp tx ty tz qx qy qz qw`")));
+            return Err(FormatError::line(
+                path,
+                i + 1,
+                format!("has {n} fields, expected 8: `timestamp tx ty tz qx qy qz qw`"),
+            ));
         }
         let q = [v[4], v[5], v[6], v[7]];
         let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
         if (norm - 1.0).abs() > 1e-3 {
-            return Err(FormatError::line(path, i + 1, format!("quaternion has norm {norm:.4}, expected 1")));
+            return Err(FormatError::line(
+                path,
+                i + 1,
+                format!("quaternion has norm {norm:.4}, expected 1"),
+            ));
         }
         if let Some(prev) = out.last().map(|p: &StampedPose| p.stamp)
             && v[0] < prev
         {
-            return Err(FormatError::line(path, i + 1, format!("time stamp {} is before the previous one {prev}", v[0])));
+            return Err(FormatError::line(
+                path,
+                i + 1,
+                format!("time stamp {} is before the previous one {prev}", v[0]),
+            ));
         }
-        out.push(StampedPose { stamp: v[0], pose: Se2::new(v[1], v[2], yaw_from_quaternion(q)) });
+        out.push(StampedPose {
+            stamp: v[0],
+            pose: Se2::new(v[1], v[2], yaw_from_quaternion(q)),
+        });
     }
     Ok(out)
 }
@@ -103,7 +130,10 @@ mod tests {
     #[test]
     fn round_trip_keeps_poses() {
         let poses: Vec<_> = (0..5)
-            .map(|i| StampedPose { stamp: f64::from(i) * 0.5, pose: Se2::new(f64::from(i), -1.0, 3.0 - f64::from(i)) })
+            .map(|i| StampedPose {
+                stamp: f64::from(i) * 0.5,
+                pose: Se2::new(f64::from(i), -1.0, 3.0 - f64::from(i)),
+            })
             .collect();
         let back = parse_tum(&to_tum_string(&poses), Path::new("t.tum")).unwrap();
         for (a, b) in poses.iter().zip(&back) {
@@ -114,13 +144,21 @@ mod tests {
 
     #[test]
     fn bad_lines_are_named() {
-        let e = parse_tum("0 1 2 0 0 0 0 1\n1 1 2 0 0 0 x 1\n", Path::new("t.tum")).unwrap_err().to_string();
+        let e = parse_tum("0 1 2 0 0 0 0 1\n1 1 2 0 0 0 x 1\n", Path::new("t.tum"))
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("t.tum:2:") && e.contains("field 7"), "{e}");
-        let e = parse_tum("0 1 2 0 0 0 0\n", Path::new("t.tum")).unwrap_err().to_string();
+        let e = parse_tum("0 1 2 0 0 0 0\n", Path::new("t.tum"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("has 7 fields"), "{e}");
-        let e = parse_tum("0 1 2 0 0 0 0 2\n", Path::new("t.tum")).unwrap_err().to_string();
+        let e = parse_tum("0 1 2 0 0 0 0 2\n", Path::new("t.tum"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("norm"), "{e}");
-        let e = parse_tum("2 1 2 0 0 0 0 1\n1 1 2 0 0 0 0 1\n", Path::new("t.tum")).unwrap_err().to_string();
+        let e = parse_tum("2 1 2 0 0 0 0 1\n1 1 2 0 0 0 0 1\n", Path::new("t.tum"))
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("before"), "{e}");
     }
 

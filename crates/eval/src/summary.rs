@@ -18,12 +18,24 @@ pub struct Stats {
 pub fn stats(values: &[f64]) -> Stats {
     let mut v: Vec<f64> = values.iter().copied().filter(|x| !x.is_nan()).collect();
     if v.is_empty() {
-        return Stats { mean: f64::NAN, median: f64::NAN, count: 0 };
+        return Stats {
+            mean: f64::NAN,
+            median: f64::NAN,
+            count: 0,
+        };
     }
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    let median = if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) };
-    Stats { mean: v.iter().sum::<f64>() / n as f64, median, count: n }
+    let median = if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    };
+    Stats {
+        mean: v.iter().sum::<f64>() / n as f64,
+        median,
+        count: n,
+    }
 }
 
 #[cfg(test)]

@@ -49,7 +49,10 @@ pub struct SuccessBounds {
 
 impl Default for SuccessBounds {
     fn default() -> Self {
-        SuccessBounds { position_m: 0.3, heading_deg: 10.0 }
+        SuccessBounds {
+            position_m: 0.3,
+            heading_deg: 10.0,
+        }
     }
 }
 
@@ -70,7 +73,12 @@ pub enum EvalError {
 }
 
 /// Matches `estimate` to `truth` by nearest time stamp and measures the errors.
-pub fn trajectory_errors(truth: &[StampedPose], estimate: &[StampedPose], max_dt: f64, bounds: SuccessBounds) -> Result<TrajectoryErrors, EvalError> {
+pub fn trajectory_errors(
+    truth: &[StampedPose],
+    estimate: &[StampedPose],
+    max_dt: f64,
+    bounds: SuccessBounds,
+) -> Result<TrajectoryErrors, EvalError> {
     let mut per_step = Vec::with_capacity(estimate.len());
     for e in estimate {
         // Truth is sorted by stamp (the TUM reader checks): binary search the neighbours.
@@ -78,7 +86,11 @@ pub fn trajectory_errors(truth: &[StampedPose], estimate: &[StampedPose], max_dt
         let best = [i.wrapping_sub(1), i]
             .into_iter()
             .filter(|&k| k < truth.len())
-            .min_by(|&a, &b| (truth[a].stamp - e.stamp).abs().total_cmp(&(truth[b].stamp - e.stamp).abs()));
+            .min_by(|&a, &b| {
+                (truth[a].stamp - e.stamp)
+                    .abs()
+                    .total_cmp(&(truth[b].stamp - e.stamp).abs())
+            });
         if let Some(k) = best
             && (truth[k].stamp - e.stamp).abs() <= max_dt
         {
@@ -115,7 +127,14 @@ mod tests {
     use objloc_core::Se2;
 
     fn traj(offsets: &[(f64, f64)]) -> Vec<StampedPose> {
-        offsets.iter().enumerate().map(|(i, &(dx, dt))| StampedPose { stamp: i as f64, pose: Se2::new(i as f64 + dx, 0.0, dt) }).collect()
+        offsets
+            .iter()
+            .enumerate()
+            .map(|(i, &(dx, dt))| StampedPose {
+                stamp: i as f64,
+                pose: Se2::new(i as f64 + dx, 0.0, dt),
+            })
+            .collect()
     }
 
     #[test]
@@ -134,17 +153,36 @@ mod tests {
     #[test]
     fn stamps_are_matched_not_indices() {
         let truth = traj(&[(0.0, 0.0); 5]);
-        let est = vec![StampedPose { stamp: 3.004, pose: Se2::new(3.0, 0.0, 0.0) }];
+        let est = vec![StampedPose {
+            stamp: 3.004,
+            pose: Se2::new(3.0, 0.0, 0.0),
+        }];
         let e = trajectory_errors(&truth, &est, 0.01, SuccessBounds::default()).unwrap();
         assert_eq!(e.steps, 1);
         assert!(e.final_position_error_m < 1e-12);
-        assert_eq!(trajectory_errors(&truth, &[StampedPose { stamp: 9.0, pose: Se2::IDENTITY }], 0.01, SuccessBounds::default()), Err(EvalError::NoMatches(0.01)));
+        assert_eq!(
+            trajectory_errors(
+                &truth,
+                &[StampedPose {
+                    stamp: 9.0,
+                    pose: Se2::IDENTITY
+                }],
+                0.01,
+                SuccessBounds::default()
+            ),
+            Err(EvalError::NoMatches(0.01))
+        );
     }
 
     #[test]
     fn never_settling_is_reported() {
         let truth = traj(&[(0.0, 0.0); 3]);
         let est = traj(&[(0.0, 0.0), (0.0, 0.0), (1.0, 0.0)]);
-        assert_eq!(trajectory_errors(&truth, &est, 0.01, SuccessBounds::default()).unwrap().steps_to_converge, None);
+        assert_eq!(
+            trajectory_errors(&truth, &est, 0.01, SuccessBounds::default())
+                .unwrap()
+                .steps_to_converge,
+            None
+        );
     }
 }

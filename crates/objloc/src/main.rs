@@ -1,1 +1,42 @@
-fn main() {}
+//! The `objloc` command line: simulate, localize, evaluate, and the papers' experiments.
+//!
+//! Exit codes: 0 success; 1 the run failed; 2 the command line is wrong; 3 an input file is
+//! malformed (the message names the file, the line or field, and what was expected).
+
+mod cmd;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Global localization of a mobile robot in a known map, using everyday objects as landmarks.
+#[derive(Parser)]
+#[command(name = "objloc", version, about, long_about = None, propagate_version = true)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    Demo(cmd::demo::Args),
+    Simulate(cmd::simulate::Args),
+    Localize(cmd::localize::Args),
+    Eval(cmd::eval::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Demo(a) => cmd::demo::run(&a),
+        Command::Simulate(a) => cmd::simulate::run(&a),
+        Command::Localize(a) => cmd::localize::run(&a),
+        Command::Eval(a) => cmd::eval::run(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("objloc: error: {}", cmd::one_line(&e));
+            ExitCode::from(cmd::exit_code(&e))
+        }
+    }
+}

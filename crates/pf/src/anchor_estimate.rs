@@ -24,7 +24,11 @@ pub struct EstimateConfig {
 
 impl Default for EstimateConfig {
     fn default() -> Self {
-        EstimateConfig { anchor_fraction: 0.01, tau: 0.30, max_anchors: 2000 }
+        EstimateConfig {
+            anchor_fraction: 0.01,
+            tau: 0.30,
+            max_anchors: 2000,
+        }
     }
 }
 
@@ -56,13 +60,21 @@ impl Grid {
             hi = [hi[0].max(p.x[j]), hi[1].max(p.y[j])];
         }
         let mut cell = cell;
-        let dims_for = |c: f64| [((hi[0] - lo[0]) / c) as usize + 1, ((hi[1] - lo[1]) / c) as usize + 1];
+        let dims_for = |c: f64| {
+            [
+                ((hi[0] - lo[0]) / c) as usize + 1,
+                ((hi[1] - lo[1]) / c) as usize + 1,
+            ]
+        };
         while dims_for(cell)[0].saturating_mul(dims_for(cell)[1]) > (1 << 22) {
             cell *= 2.0;
         }
         let dims = dims_for(cell);
         let inv = 1.0 / cell;
-        let key = |x: f64, y: f64| (((y - lo[1]) * inv) as usize).min(dims[1] - 1) * dims[0] + (((x - lo[0]) * inv) as usize).min(dims[0] - 1);
+        let key = |x: f64, y: f64| {
+            (((y - lo[1]) * inv) as usize).min(dims[1] - 1) * dims[0]
+                + (((x - lo[0]) * inv) as usize).min(dims[0] - 1)
+        };
         let mut starts = vec![0u32; dims[0] * dims[1] + 1];
         for j in 0..p.len() {
             starts[key(p.x[j], p.y[j]) + 1] += 1;
@@ -77,7 +89,13 @@ impl Grid {
             members[fill[c] as usize] = j as u32;
             fill[c] += 1;
         }
-        Grid { origin: lo, inv, dims, starts, members }
+        Grid {
+            origin: lo,
+            inv,
+            dims,
+            starts,
+            members,
+        }
     }
 
     fn for_each_within(&self, p: &Particles, x: f64, y: f64, r: f64, mut f: impl FnMut(usize)) {
@@ -100,12 +118,18 @@ impl Grid {
 
 /// The anchor estimate of the weighted particle set; `None` for an empty set.
 #[must_use]
-pub fn estimate_pose(p: &Particles, cfg: &EstimateConfig, seed: u64, step: u64) -> Option<Estimate> {
+pub fn estimate_pose(
+    p: &Particles,
+    cfg: &EstimateConfig,
+    seed: u64,
+    step: u64,
+) -> Option<Estimate> {
     if p.is_empty() {
         return None;
     }
     let grid = Grid::new(p, cfg.tau);
-    let anchors = ((p.len() as f64 * cfg.anchor_fraction).ceil() as usize).clamp(1, cfg.max_anchors);
+    let anchors =
+        ((p.len() as f64 * cfg.anchor_fraction).ceil() as usize).clamp(1, cfg.max_anchors);
     let mut rng = stream(seed, &[label::ESTIMATE, step]);
     let (mut best, mut best_weight) = (0usize, f64::NEG_INFINITY);
     for _ in 0..anchors {
@@ -142,7 +166,11 @@ pub fn estimate_pose(p: &Particles, cfg: &EstimateConfig, seed: u64, step: u64) 
     let mut near = 0.0;
     grid.for_each_within(p, mx, my, cfg.tau, |m| near += p.weight[m]);
     let all: f64 = p.weight.iter().sum();
-    Some(Estimate { pose: Se2::new(mx, my, theta), covariance: cov, weight_near: if all > 0.0 { near / all } else { 0.0 } })
+    Some(Estimate {
+        pose: Se2::new(mx, my, theta),
+        covariance: cov,
+        weight_near: if all > 0.0 { near / all } else { 0.0 },
+    })
 }
 
 #[cfg(test)]
@@ -156,13 +184,31 @@ mod tests {
         for j in 0..1000 {
             let f = j as f64 / 1000.0;
             if j < 700 {
-                p.set_pose(j, Se2::new(1.0 + 0.05 * (f * 50.0).sin(), 1.0 + 0.05 * (f * 70.0).cos(), std::f64::consts::PI + 0.1 * (f * 30.0).sin()));
+                p.set_pose(
+                    j,
+                    Se2::new(
+                        1.0 + 0.05 * (f * 50.0).sin(),
+                        1.0 + 0.05 * (f * 70.0).cos(),
+                        std::f64::consts::PI + 0.1 * (f * 30.0).sin(),
+                    ),
+                );
             } else {
-                p.set_pose(j, Se2::new(5.0 + 2.0 * (f * 11.0).sin(), 5.0 + 2.0 * (f * 13.0).cos(), 0.0));
+                p.set_pose(
+                    j,
+                    Se2::new(
+                        5.0 + 2.0 * (f * 11.0).sin(),
+                        5.0 + 2.0 * (f * 13.0).cos(),
+                        0.0,
+                    ),
+                );
             }
         }
         let e = estimate_pose(&p, &EstimateConfig::default(), 1, 0).unwrap();
-        assert!(e.pose.distance(&Se2::new(1.0, 1.0, 0.0)) < 0.02, "{:?}", e.pose);
+        assert!(
+            e.pose.distance(&Se2::new(1.0, 1.0, 0.0)) < 0.02,
+            "{:?}",
+            e.pose
+        );
         assert!(angle_diff(e.pose.theta, std::f64::consts::PI).abs() < 0.02);
         assert!((e.weight_near - 0.7).abs() < 0.01, "{}", e.weight_near);
         assert!(e.covariance[0] > 0.0 && e.covariance[0] < 0.01 && e.covariance[8] < 0.01);

@@ -42,7 +42,13 @@ pub const MAX_SWEEP_ROWS: usize = 24;
 ///
 /// `scratch` is reused between calls to avoid allocation on the per-particle path.
 #[must_use]
-pub fn log_joint_likelihood(log_a: &[f64], rows: usize, cols: usize, method: Association, scratch: &mut Vec<f64>) -> f64 {
+pub fn log_joint_likelihood(
+    log_a: &[f64],
+    rows: usize,
+    cols: usize,
+    method: Association,
+    scratch: &mut Vec<f64>,
+) -> f64 {
     debug_assert_eq!(log_a.len(), rows * cols);
     if rows == 0 {
         return 0.0;
@@ -53,7 +59,11 @@ pub fn log_joint_likelihood(log_a: &[f64], rows: usize, cols: usize, method: Ass
     let mut log_scale = 0.0;
     // The sweep's state has 2^N entries: beyond MAX_SWEEP_ROWS even an explicit request falls
     // back to the independent approximation rather than allocate without bound.
-    let limit = if method == Association::ColumnSweep { MAX_SWEEP_ROWS } else { MAX_EXACT_ROWS };
+    let limit = if method == Association::ColumnSweep {
+        MAX_SWEEP_ROWS
+    } else {
+        MAX_EXACT_ROWS
+    };
     let sweeps = matches!(method, Association::ColumnSweep | Association::Auto) && rows <= limit;
     let dp_len = if sweeps { 1usize << rows } else { 0 };
     scratch.clear();
@@ -77,7 +87,11 @@ pub fn log_joint_likelihood(log_a: &[f64], rows: usize, cols: usize, method: Ass
         Association::ColumnSweep | Association::Auto => independent(a, rows, cols),
         Association::LiteralSum => unreachable!("handled above"),
     };
-    if perm > 0.0 { log_scale + perm.ln() } else { f64::NEG_INFINITY }
+    if perm > 0.0 {
+        log_scale + perm.ln()
+    } else {
+        f64::NEG_INFINITY
+    }
 }
 
 fn log_sum_exp(v: &[f64]) -> f64 {
@@ -89,7 +103,9 @@ fn log_sum_exp(v: &[f64]) -> f64 {
 }
 
 fn independent(a: &[f64], rows: usize, cols: usize) -> f64 {
-    (0..rows).map(|r| a[r * cols..(r + 1) * cols].iter().sum::<f64>()).product()
+    (0..rows)
+        .map(|r| a[r * cols..(r + 1) * cols].iter().sum::<f64>())
+        .product()
 }
 
 fn enumerate(a: &[f64], rows: usize, cols: usize) -> f64 {
@@ -167,7 +183,11 @@ mod tests {
     fn matrix() -> impl Strategy<Value = (usize, usize, Vec<f64>)> {
         (1usize..=4, 0usize..=3).prop_flat_map(|(rows, extra)| {
             let cols = rows + extra;
-            (Just(rows), Just(cols), proptest::collection::vec(prop_oneof![Just(0.0), 0.01..1.0f64], rows * cols))
+            (
+                Just(rows),
+                Just(cols),
+                proptest::collection::vec(prop_oneof![Just(0.0), 0.01..1.0f64], rows * cols),
+            )
         })
     }
 
@@ -217,7 +237,13 @@ mod tests {
     fn more_observations_than_objects_is_impossible() {
         let log_a = [0.0, 0.0];
         let mut s = Vec::new();
-        assert_eq!(log_joint_likelihood(&log_a, 2, 1, Association::ColumnSweep, &mut s), f64::NEG_INFINITY);
-        assert_eq!(log_joint_likelihood(&log_a, 2, 1, Association::Enumerate, &mut s), f64::NEG_INFINITY);
+        assert_eq!(
+            log_joint_likelihood(&log_a, 2, 1, Association::ColumnSweep, &mut s),
+            f64::NEG_INFINITY
+        );
+        assert_eq!(
+            log_joint_likelihood(&log_a, 2, 1, Association::Enumerate, &mut s),
+            f64::NEG_INFINITY
+        );
     }
 }

@@ -2,10 +2,12 @@
 //! resample, estimate.
 
 use crate::anchor_estimate::{Estimate, EstimateConfig, estimate_pose};
-use crate::global_initialization::{InitError, initialize_uniform};
+use crate::augmented_mcl::{LikelihoodAverages, RecoveryConfig};
+use crate::global_initialization::{InitError, draw_free_pose, initialize_uniform};
 use crate::landmark_index::LandmarkIndex;
 use crate::landmark_likelihood::Appearance;
 use crate::object_update::{ObjectUpdateConfig, UpdateOutcome, update_weights};
+use crate::observation_seeding::seed_from_observations;
 use crate::particles::Particles;
 use crate::prediction::predict;
 use crate::resampling::resample_if_needed;
@@ -13,6 +15,8 @@ use objloc_core::Se2;
 use objloc_core::dataset::Dataset;
 use objloc_core::object_map::ObjectMap;
 use objloc_core::odometry::OdometryNoise;
+use objloc_core::rng::{label, stream};
+use rand::RngExt;
 use serde::{Deserialize, Serialize};
 
 /// Every setting of the filter, with the paper's values as defaults.
@@ -29,6 +33,8 @@ pub struct FilterConfig {
     pub resample_threshold: f64,
     /// The anchor estimate.
     pub estimate: EstimateConfig,
+    /// Augmented-MCL recovery with observation-seeded particles; `None` turns it off.
+    pub recovery: Option<RecoveryConfig>,
 }
 
 impl Default for FilterConfig {
@@ -39,6 +45,7 @@ impl Default for FilterConfig {
             update: ObjectUpdateConfig::default(),
             resample_threshold: 0.5,
             estimate: EstimateConfig::default(),
+            recovery: Some(RecoveryConfig::default()),
         }
     }
 }
@@ -58,6 +65,8 @@ pub struct StepReport {
     pub effective_sample_size: f64,
     /// Whether the set was resampled.
     pub resampled: bool,
+    /// Particles replaced by recovery (augmented MCL) in this step.
+    pub injected: usize,
 }
 
 /// A running filter over one map.
@@ -68,6 +77,8 @@ pub struct ParticleFilter {
     step: usize,
     particles: Particles,
     index: LandmarkIndex,
+    map: ObjectMap,
+    averages: LikelihoodAverages,
     last_odometry: Option<Se2>,
 }
 
@@ -76,7 +87,16 @@ impl ParticleFilter {
     pub fn new(map: &ObjectMap, cfg: FilterConfig, seed: u64) -> Result<Self, InitError> {
         let particles = initialize_uniform(map, cfg.particles, seed)?;
         let index = LandmarkIndex::new(map, cfg.update.gate_radius());
-        Ok(ParticleFilter { cfg, seed, step: 0, particles, index, last_odometry: None })
+        Ok(ParticleFilter {
+            cfg,
+            seed,
+            step: 0,
+            particles,
+            index,
+            map: map.clone(),
+            averages: LikelihoodAverages::default(),
+            last_odometry: None,
+        })
     }
 
     /// The particles.
@@ -105,19 +125,97 @@ impl ParticleFilter {
     /// One step: predict by the odometry increment since the previous step (none on the first),
     /// weigh by the observed object positions `T̃_n` and their appearance evidence, estimate,
     /// then resample if the effective sample size is low.
-    pub fn step(&mut self, odometry: Se2, positions: &[[f64; 2]], appearance: &Appearance) -> StepReport {
+    pub fn step(
+        &mut self,
+        odometry: Se2,
+        positions: &[[f64; 2]],
+        appearance: &Appearance,
+    ) -> StepReport {
         let t = self.step as u64;
         if let Some(prev) = self.last_odometry {
-            predict(&mut self.particles, &prev, &odometry, &self.cfg.odometry, self.seed, t);
+            predict(
+                &mut self.particles,
+                &prev,
+                &odometry,
+                &self.cfg.odometry,
+                self.seed,
+                t,
+            );
         }
         self.last_odometry = Some(odometry);
-        let update = update_weights(&mut self.particles, &self.index, positions, appearance, &self.cfg.update);
+        let update = update_weights(
+            &mut self.particles,
+            &self.index,
+            positions,
+            appearance,
+            &self.cfg.update,
+        );
         let effective_sample_size = self.particles.effective_sample_size();
-        let estimate = estimate_pose(&self.particles, &self.cfg.estimate, self.seed, t).expect("the filter always has particles");
-        let resampled = resample_if_needed(&mut self.particles, self.cfg.resample_threshold, self.seed, t);
-        let report = StepReport { step: self.step, estimate, observations: positions.len(), update, effective_sample_size, resampled };
+        let estimate = estimate_pose(&self.particles, &self.cfg.estimate, self.seed, t)
+            .expect("the filter always has particles");
+        let resampled = resample_if_needed(
+            &mut self.particles,
+            self.cfg.resample_threshold,
+            self.seed,
+            t,
+        );
+        let injected = self.recover(positions, &update);
+        let report = StepReport {
+            step: self.step,
+            estimate,
+            observations: positions.len(),
+            update,
+            effective_sample_size,
+            resampled,
+            injected,
+        };
         self.step += 1;
         report
+    }
+}
+
+impl ParticleFilter {
+    /// Augmented MCL: replaces a share of the particles, chosen at random, by poses seeded from
+    /// the current observations (or uniform ones); a degenerate update always triggers it.
+    fn recover(&mut self, positions: &[[f64; 2]], update: &UpdateOutcome) -> usize {
+        let Some(rc) = self.cfg.recovery else {
+            return 0;
+        };
+        let mut share = self
+            .averages
+            .update(&rc, update.log_evidence, positions.len());
+        if update.degenerate {
+            share = rc.max_injection;
+        }
+        let n = (share * self.particles.len() as f64).round() as usize;
+        if n == 0 {
+            return 0;
+        }
+        let mut rng = stream(self.seed, &[label::INJECT, self.step as u64]);
+        let seeded = (n as f64 * rc.from_observations).round() as usize;
+        let mut poses = seed_from_observations(
+            &self.map,
+            &self.index,
+            positions,
+            self.cfg.update.sigma_position,
+            seeded,
+            &mut rng,
+        );
+        while poses.len() < n {
+            match draw_free_pose(&self.map, &mut rng).0 {
+                Some(p) => poses.push(p),
+                None => break,
+            }
+        }
+        let w = 1.0 / self.particles.len() as f64;
+        for p in &poses {
+            let j = rng.random_range(0..self.particles.len());
+            self.particles.set_pose(j, *p);
+            self.particles.weight[j] = w;
+        }
+        let total: f64 = self.particles.weight.iter().sum();
+        self.particles.weight.iter_mut().for_each(|v| *v /= total);
+        poses.len()
     }
 }
 

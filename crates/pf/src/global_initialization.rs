@@ -2,6 +2,7 @@
 //! with any heading (the global localization problem of GLSOR-3D).
 
 use crate::particles::Particles;
+use objloc_core::Se2;
 use objloc_core::object_map::ObjectMap;
 use objloc_core::rng::{label, stream};
 use rand::RngExt;
@@ -14,7 +15,9 @@ pub const CHUNK: usize = 4096;
 #[derive(Debug, thiserror::Error, PartialEq)]
 pub enum InitError {
     /// Rejection sampling found too few free poses: the free space is (nearly) empty.
-    #[error("free space covers too little of the map bounds: {accepted} of {tried} uniform draws were free")]
+    #[error(
+        "free space covers too little of the map bounds: {accepted} of {tried} uniform draws were free"
+    )]
     NoFreeSpace {
         /// Draws that landed in free space.
         accepted: usize,
@@ -27,60 +30,85 @@ pub enum InitError {
 }
 
 /// Draws `count` poses uniformly over `map`'s free space and uniformly in heading, by
-/// rejection sampling within the bounds (at most 1000 draws per particle, so a map whose free
-/// space is empty fails instead of looping).
-pub fn initialize_uniform(map: &ObjectMap, count: usize, seed: u64) -> Result<Particles, InitError> {
+/// rejection sampling within the bounds ([`draw_free_pose`]), so a map whose free space is empty
+/// fails instead of looping.
+pub fn initialize_uniform(
+    map: &ObjectMap,
+    count: usize,
+    seed: u64,
+) -> Result<Particles, InitError> {
     if count == 0 {
         return Err(InitError::NoParticles);
     }
     let mut p = Particles::with_len(count);
-    let b = map.bounds;
-    let failures: Vec<(usize, usize)> = p
-        .x
-        .par_chunks_mut(CHUNK)
-        .zip(p.y.par_chunks_mut(CHUNK))
-        .zip(p.theta.par_chunks_mut(CHUNK))
-        .enumerate()
-        .map(|(c, ((xs, ys), ts))| {
-            let mut rng = stream(seed, &[label::INIT, c as u64]);
-            let mut tried = 0usize;
-            for j in 0..xs.len() {
-                loop {
-                    tried += 1;
-                    if tried > 1000 * xs.len() {
-                        return (j, tried);
-                    }
-                    let x = b.min[0] + rng.random::<f64>() * (b.max[0] - b.min[0]);
-                    let y = b.min[1] + rng.random::<f64>() * (b.max[1] - b.min[1]);
-                    if map.is_free(x, y) {
-                        xs[j] = x;
-                        ys[j] = y;
-                        ts[j] = objloc_core::angle::wrap_pi(rng.random::<f64>() * std::f64::consts::TAU);
-                        break;
-                    }
+    let failures: Vec<(usize, usize)> =
+        p.x.par_chunks_mut(CHUNK)
+            .zip(p.y.par_chunks_mut(CHUNK))
+            .zip(p.theta.par_chunks_mut(CHUNK))
+            .enumerate()
+            .map(|(c, ((xs, ys), ts))| {
+                let mut rng = stream(seed, &[label::INIT, c as u64]);
+                let mut tried = 0usize;
+                for j in 0..xs.len() {
+                    let (pose, draws) = draw_free_pose(map, &mut rng);
+                    tried += draws;
+                    let Some(p) = pose else { return (j, tried) };
+                    (xs[j], ys[j], ts[j]) = (p.x, p.y, p.theta);
                 }
-            }
-            (xs.len(), tried)
-        })
-        .collect();
+                (xs.len(), tried)
+            })
+            .collect();
     let accepted: usize = failures.iter().map(|f| f.0).sum();
     if accepted < count {
-        return Err(InitError::NoFreeSpace { accepted, tried: failures.iter().map(|f| f.1).sum() });
+        return Err(InitError::NoFreeSpace {
+            accepted,
+            tried: failures.iter().map(|f| f.1).sum(),
+        });
     }
     Ok(p)
+}
+
+/// Draws at most this many positions in the bounds per free pose.
+pub const MAX_DRAWS: usize = 1000;
+
+/// One pose uniform over the free space (position) and the circle (heading), by rejection within
+/// the bounds; `None` after [`MAX_DRAWS`] draws fell outside. Also returns the draws used.
+pub fn draw_free_pose<R: rand::Rng + ?Sized>(map: &ObjectMap, rng: &mut R) -> (Option<Se2>, usize) {
+    let b = map.bounds;
+    for draws in 1..=MAX_DRAWS {
+        let x = b.min[0] + rng.random::<f64>() * (b.max[0] - b.min[0]);
+        let y = b.min[1] + rng.random::<f64>() * (b.max[1] - b.min[1]);
+        if map.is_free(x, y) {
+            return (
+                Some(Se2::new(x, y, rng.random::<f64>() * std::f64::consts::TAU)),
+                draws,
+            );
+        }
+    }
+    (None, MAX_DRAWS)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use objloc_core::object_map::{Bounds, MapObject, MAP_VERSION};
+    use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject};
 
     fn map() -> ObjectMap {
         ObjectMap {
             version: MAP_VERSION,
-            bounds: Bounds { min: [0.0, 0.0], max: [4.0, 2.0] },
+            bounds: Bounds {
+                min: [0.0, 0.0],
+                max: [4.0, 2.0],
+            },
             free_space: None,
-            objects: vec![MapObject { id: 1, class: "c".into(), x: 1.0, y: 1.0, theta: 0.0, radius: Some(0.5) }],
+            objects: vec![MapObject {
+                id: 1,
+                class: "c".into(),
+                x: 1.0,
+                y: 1.0,
+                theta: 0.0,
+                radius: Some(0.5),
+            }],
         }
     }
 
@@ -97,14 +125,23 @@ mod tests {
 
     #[test]
     fn same_seed_same_particles() {
-        assert_eq!(initialize_uniform(&map(), 9000, 5).unwrap(), initialize_uniform(&map(), 9000, 5).unwrap());
-        assert_ne!(initialize_uniform(&map(), 100, 5).unwrap(), initialize_uniform(&map(), 100, 6).unwrap());
+        assert_eq!(
+            initialize_uniform(&map(), 9000, 5).unwrap(),
+            initialize_uniform(&map(), 9000, 5).unwrap()
+        );
+        assert_ne!(
+            initialize_uniform(&map(), 100, 5).unwrap(),
+            initialize_uniform(&map(), 100, 6).unwrap()
+        );
     }
 
     #[test]
     fn an_occupied_map_fails_instead_of_looping() {
         let mut m = map();
         m.objects[0].radius = Some(100.0);
-        assert!(matches!(initialize_uniform(&m, 10, 1), Err(InitError::NoFreeSpace { .. })));
+        assert!(matches!(
+            initialize_uniform(&m, 10, 1),
+            Err(InitError::NoFreeSpace { .. })
+        ));
     }
 }

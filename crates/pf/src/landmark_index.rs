@@ -42,7 +42,12 @@ impl LandmarkIndex {
         let landmarks: Vec<Landmark> = map
             .objects
             .iter()
-            .map(|o| Landmark { x: o.x, y: o.y, theta: o.theta, class: classes.binary_search(&o.class).unwrap_or(0) })
+            .map(|o| Landmark {
+                x: o.x,
+                y: o.y,
+                theta: o.theta,
+                class: classes.binary_search(&o.class).unwrap_or(0),
+            })
             .collect();
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
         for l in &landmarks {
@@ -53,7 +58,12 @@ impl LandmarkIndex {
             (lo, hi) = ([0.0; 2], [0.0; 2]);
         }
         let mut cell = radius.max(1e-3);
-        let span = |c: f64| [((hi[0] - lo[0]) / c) as usize + 1, ((hi[1] - lo[1]) / c) as usize + 1];
+        let span = |c: f64| {
+            [
+                ((hi[0] - lo[0]) / c) as usize + 1,
+                ((hi[1] - lo[1]) / c) as usize + 1,
+            ]
+        };
         while span(cell)[0].saturating_mul(span(cell)[1]) > MAX_CELLS {
             cell *= 2.0;
         }
@@ -77,7 +87,15 @@ impl LandmarkIndex {
             members[fill[c] as usize] = k as u32;
             fill[c] += 1;
         }
-        LandmarkIndex { landmarks, classes, origin: lo, cell, dims, starts: counts, members }
+        LandmarkIndex {
+            landmarks,
+            classes,
+            origin: lo,
+            cell,
+            dims,
+            starts: counts,
+            members,
+        }
     }
 
     /// Calls `f(k)` for every object within the query radius given at construction of `(x, y)`,
@@ -98,7 +116,10 @@ impl LandmarkIndex {
                 continue;
             }
             let row = (j * w) as usize;
-            let (a, b) = (self.starts[row + i0 as usize], self.starts[row + i1 as usize + 1]);
+            let (a, b) = (
+                self.starts[row + i0 as usize],
+                self.starts[row + i1 as usize + 1],
+            );
             for &k in &self.members[a as usize..b as usize] {
                 f(k as usize);
             }
@@ -109,7 +130,7 @@ impl LandmarkIndex {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use objloc_core::object_map::{Bounds, MapObject, MAP_VERSION};
+    use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject};
     use objloc_core::rng::stream;
     use rand::RngExt;
 
@@ -117,15 +138,35 @@ mod tests {
     fn finds_exactly_the_objects_within_the_radius() {
         let mut rng = stream(1, &[]);
         let objects = (0..500)
-            .map(|i| MapObject { id: i, class: "c".into(), x: rng.random::<f64>() * 50.0, y: rng.random::<f64>() * 20.0, theta: 0.0, radius: None })
+            .map(|i| MapObject {
+                id: i,
+                class: "c".into(),
+                x: rng.random::<f64>() * 50.0,
+                y: rng.random::<f64>() * 20.0,
+                theta: 0.0,
+                radius: None,
+            })
             .collect();
-        let map = ObjectMap { version: MAP_VERSION, bounds: Bounds { min: [0.0, 0.0], max: [50.0, 20.0] }, free_space: None, objects };
+        let map = ObjectMap {
+            version: MAP_VERSION,
+            bounds: Bounds {
+                min: [0.0, 0.0],
+                max: [50.0, 20.0],
+            },
+            free_space: None,
+            objects,
+        };
         let index = LandmarkIndex::new(&map, 0.9);
         for _ in 0..200 {
-            let (x, y) = (rng.random::<f64>() * 60.0 - 5.0, rng.random::<f64>() * 30.0 - 5.0);
+            let (x, y) = (
+                rng.random::<f64>() * 60.0 - 5.0,
+                rng.random::<f64>() * 30.0 - 5.0,
+            );
             let mut near = Vec::new();
             index.for_each_near(x, y, |k| near.push(k));
-            let want: Vec<usize> = (0..500).filter(|&k| (map.objects[k].x - x).hypot(map.objects[k].y - y) <= 0.9).collect();
+            let want: Vec<usize> = (0..500)
+                .filter(|&k| (map.objects[k].x - x).hypot(map.objects[k].y - y) <= 0.9)
+                .collect();
             for k in &want {
                 assert!(near.contains(k), "missed {k} near ({x}, {y})");
             }

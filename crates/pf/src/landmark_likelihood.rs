@@ -29,7 +29,9 @@ impl std::str::FromStr for UpdateModel {
             "position" => Ok(UpdateModel::Position),
             "class" => Ok(UpdateModel::Class),
             "glsor3d" => Ok(UpdateModel::Glsor3d),
-            _ => Err(format!("unknown update model `{s}`, expected position, class or glsor3d")),
+            _ => Err(format!(
+                "unknown update model `{s}`, expected position, class or glsor3d"
+            )),
         }
     }
 }
@@ -67,7 +69,11 @@ impl Appearance {
         match self {
             Appearance::None => 0.0,
             Appearance::Class { classes, log_p } => log_p[n * classes + class],
-            Appearance::View { classes, bins, log_p } => {
+            Appearance::View {
+                classes,
+                bins,
+                log_p,
+            } => {
                 let row = &log_p[(n * classes + class) * bins..(n * classes + class + 1) * bins];
                 interpolate_circular(row, view())
             }
@@ -83,7 +89,11 @@ impl Appearance {
         let row = match self {
             Appearance::None => return 0.0,
             Appearance::Class { classes, log_p } => &log_p[n * classes..(n + 1) * classes],
-            Appearance::View { classes, bins, log_p } => &log_p[n * classes * bins..(n + 1) * classes * bins],
+            Appearance::View {
+                classes,
+                bins,
+                log_p,
+            } => &log_p[n * classes * bins..(n + 1) * classes * bins],
         };
         let m = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         if m == f64::NEG_INFINITY {
@@ -107,7 +117,13 @@ pub fn interpolate_circular(row: &[f64], angle: f64) -> f64 {
 /// The view angle of Eq. 6 of GLSOR-3D, read as in DESIGN.md item 4: the direction from the
 /// object to the robot, in the object's frame, in `[0, 2π)`.
 #[must_use]
-pub fn view_angle(robot_x: f64, robot_y: f64, object_x: f64, object_y: f64, object_theta: f64) -> f64 {
+pub fn view_angle(
+    robot_x: f64,
+    robot_y: f64,
+    object_x: f64,
+    object_y: f64,
+    object_theta: f64,
+) -> f64 {
     wrap_2pi((robot_y - object_y).atan2(robot_x - object_x) - object_theta)
 }
 

@@ -9,6 +9,7 @@
 //! | update | [`object_update`] | Eq. 3 |
 //! | resampling | [`resampling`] | systematic, ESS-gated |
 //! | estimate | [`anchor_estimate`] | Sec. V-A: 1 % anchors, τ = 0.30 m |
+//! | recovery | [`augmented_mcl`], [`observation_seeding`] | augmented MCL, sensor resetting |
 //! | the loop | [`filter`] | Sec. II-B |
 //!
 //! Every random draw comes from [`objloc_core::rng::stream`], one stream per fixed-size chunk of
@@ -16,17 +17,20 @@
 
 pub mod anchor_estimate;
 pub mod assignment_permanent;
+pub mod augmented_mcl;
 pub mod filter;
 pub mod global_initialization;
 pub mod landmark_index;
 pub mod landmark_likelihood;
 pub mod object_update;
+pub mod observation_seeding;
 pub mod particles;
 pub mod prediction;
 pub mod resampling;
 
 pub use anchor_estimate::{Estimate, EstimateConfig};
 pub use assignment_permanent::Association;
+pub use augmented_mcl::RecoveryConfig;
 pub use filter::{FilterConfig, ParticleFilter, StepReport, run_dataset};
 pub use landmark_likelihood::{Appearance, UpdateModel};
 pub use object_update::{Clutter, ObjectUpdateConfig};

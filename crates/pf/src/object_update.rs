@@ -39,7 +39,12 @@ pub struct ObjectUpdateConfig {
 
 impl Default for ObjectUpdateConfig {
     fn default() -> Self {
-        ObjectUpdateConfig { sigma_position: 0.15, gate_sigmas: 6.0, association: Association::Auto, clutter: None }
+        ObjectUpdateConfig {
+            sigma_position: 0.15,
+            gate_sigmas: 6.0,
+            association: Association::Auto,
+            clutter: None,
+        }
     }
 }
 
@@ -69,7 +74,10 @@ pub fn update_weights(
     cfg: &ObjectUpdateConfig,
 ) -> UpdateOutcome {
     if positions.is_empty() || particles.is_empty() {
-        return UpdateOutcome { log_evidence: 0.0, degenerate: false };
+        return UpdateOutcome {
+            log_evidence: 0.0,
+            degenerate: false,
+        };
     }
     let mut log_l = vec![0.0; particles.len()];
     log_l
@@ -79,7 +87,16 @@ pub fn update_weights(
             let mut scratch = Scratch::default();
             for (i, l) in out.iter_mut().enumerate() {
                 let j = c * CHUNK + i;
-                *l = log_likelihood(particles.x[j], particles.y[j], particles.theta[j], index, positions, appearance, cfg, &mut scratch);
+                *l = log_likelihood(
+                    particles.x[j],
+                    particles.y[j],
+                    particles.theta[j],
+                    index,
+                    positions,
+                    appearance,
+                    cfg,
+                    &mut scratch,
+                );
             }
         });
     apply_log_likelihoods(particles, &log_l)
@@ -89,19 +106,28 @@ pub fn update_weights(
 pub fn apply_log_likelihoods(particles: &mut Particles, log_l: &[f64]) -> UpdateOutcome {
     let m = log_l.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     if m == f64::NEG_INFINITY || m.is_nan() {
-        return UpdateOutcome { log_evidence: f64::NEG_INFINITY, degenerate: true };
+        return UpdateOutcome {
+            log_evidence: f64::NEG_INFINITY,
+            degenerate: true,
+        };
     }
     let mut total = 0.0;
     for (w, &l) in particles.weight.iter_mut().zip(log_l) {
         *w *= if l.is_nan() { 0.0 } else { (l - m).exp() };
         total += *w;
     }
-    if !(total > 0.0) {
+    if total.is_nan() || total <= 0.0 {
         particles.reset_weights();
-        return UpdateOutcome { log_evidence: f64::NEG_INFINITY, degenerate: true };
+        return UpdateOutcome {
+            log_evidence: f64::NEG_INFINITY,
+            degenerate: true,
+        };
     }
     particles.weight.iter_mut().for_each(|w| *w /= total);
-    UpdateOutcome { log_evidence: m + total.ln(), degenerate: false }
+    UpdateOutcome {
+        log_evidence: m + total.ln(),
+        degenerate: false,
+    }
 }
 
 #[derive(Default)]
@@ -154,13 +180,14 @@ fn log_likelihood(
             let d2 = (p[0] - o.x).powi(2) + (p[1] - o.y).powi(2);
             if d2 <= gate2 {
                 // Eq. 4 times the appearance term (Eq. 5 or Eq. 6–7).
-                let app = appearance.log_likelihood(n, o.class, || view_angle(x, y, o.x, o.y, o.theta));
+                let app =
+                    appearance.log_likelihood(n, o.class, || view_angle(x, y, o.x, o.y, o.theta));
                 row[col] = log_position_likelihood(d2, cfg.sigma_position) + app + log_detect;
             }
         }
         if let Some(c) = cfg.clutter {
-            row[s.candidates.len() + n] =
-                (c.density * (1.0 - c.detection_probability)).ln() + appearance.clutter_log_likelihood(n);
+            row[s.candidates.len() + n] = (c.density * (1.0 - c.detection_probability)).ln()
+                + appearance.clutter_log_likelihood(n);
         }
     }
     log_joint_likelihood(&s.log_a, n_obs, cols, cfg.association, &mut s.perm)

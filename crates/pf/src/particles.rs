@@ -21,7 +21,12 @@ impl Particles {
     #[must_use]
     pub fn with_len(n: usize) -> Self {
         let w = if n == 0 { 0.0 } else { 1.0 / n as f64 };
-        Particles { x: vec![0.0; n], y: vec![0.0; n], theta: vec![0.0; n], weight: vec![w; n] }
+        Particles {
+            x: vec![0.0; n],
+            y: vec![0.0; n],
+            theta: vec![0.0; n],
+            weight: vec![w; n],
+        }
     }
 
     /// Number of particles `J`.
@@ -39,7 +44,11 @@ impl Particles {
     /// Particle `j` as a pose.
     #[must_use]
     pub fn pose(&self, j: usize) -> Se2 {
-        Se2 { x: self.x[j], y: self.y[j], theta: self.theta[j] }
+        Se2 {
+            x: self.x[j],
+            y: self.y[j],
+            theta: self.theta[j],
+        }
     }
 
     /// Writes pose `p` into particle `j`.

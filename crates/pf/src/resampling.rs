@@ -94,7 +94,10 @@ mod tests {
         }
         for j in 0..n {
             let mean = counts[j] / f64::from(trials as u32);
-            assert!((mean - w[j] * n as f64).abs() < 0.03, "particle {j}: {mean}");
+            assert!(
+                (mean - w[j] * n as f64).abs() < 0.03,
+                "particle {j}: {mean}"
+            );
         }
     }
 }

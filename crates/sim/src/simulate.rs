@@ -24,7 +24,10 @@ pub enum SimulateError {
 /// Simulates `world` with `seed`. Odometry starts at the identity: only its increments carry
 /// information, exactly as with a real robot's wheel odometry.
 pub fn simulate(world: &World, seed: u64) -> Result<Dataset, SimulateError> {
-    let map = world.object_map().ok_or_else(|| SimulateError::NoMap(world.name.clone()))?.clone();
+    let map = world
+        .object_map()
+        .ok_or_else(|| SimulateError::NoMap(world.name.clone()))?
+        .clone();
     let truth = follow_waypoints(&world.path);
     let mut odom = Se2::IDENTITY;
     let mut odometry = Vec::with_capacity(truth.len());
@@ -33,13 +36,25 @@ pub fn simulate(world: &World, seed: u64) -> Result<Dataset, SimulateError> {
         let stamp = t as f64 * STEP_SECONDS;
         if t > 0 {
             let mut rng = stream(seed, &[label::SIM_ODOMETRY, t as u64]);
-            odom = OdometryIncrement::between(&truth[t - 1], pose).sample(&world.odometry, &mut rng).apply(&odom);
+            odom = OdometryIncrement::between(&truth[t - 1], pose)
+                .sample(&world.odometry, &mut rng)
+                .apply(&odom);
         }
         odometry.push(StampedPose { stamp, pose: odom });
         let mut rng = stream(seed, &[label::SIM_OBSERVATION, t as u64]);
-        frames.push(Frame { stamp, objects: observe(&map, pose, &world.sensor, &mut rng) });
+        frames.push(Frame {
+            stamp,
+            objects: observe(&map, pose, &world.sensor, &mut rng),
+        });
     }
-    let ground_truth = truth.iter().enumerate().map(|(t, &pose)| StampedPose { stamp: t as f64 * STEP_SECONDS, pose }).collect();
+    let ground_truth = truth
+        .iter()
+        .enumerate()
+        .map(|(t, &pose)| StampedPose {
+            stamp: t as f64 * STEP_SECONDS,
+            pose,
+        })
+        .collect();
     Ok(Dataset {
         meta: DatasetMeta {
             version: DATASET_VERSION,

@@ -31,7 +31,11 @@ pub fn follow_waypoints(path: &PathSpec) -> Vec<Se2> {
         let turn = angle_diff(dy.atan2(dx), pose.theta).clamp(-max_turn, max_turn);
         let heading = pose.theta + turn;
         let forward = path.step_length.min(dist);
-        pose = Se2::new(pose.x + forward * heading.cos(), pose.y + forward * heading.sin(), heading);
+        pose = Se2::new(
+            pose.x + forward * heading.cos(),
+            pose.y + forward * heading.sin(),
+            heading,
+        );
         poses.push(pose);
         steps_on_target += 1;
     }
@@ -44,7 +48,11 @@ mod tests {
 
     #[test]
     fn a_straight_path_has_even_steps_and_reaches_its_end() {
-        let p = PathSpec { waypoints: vec![[0.0, 0.0], [3.0, 0.0]], step_length: 0.5, max_turn_deg: 20.0 };
+        let p = PathSpec {
+            waypoints: vec![[0.0, 0.0], [3.0, 0.0]],
+            step_length: 0.5,
+            max_turn_deg: 20.0,
+        };
         let poses = follow_waypoints(&p);
         assert_eq!(poses.len(), 7);
         for pair in poses.windows(2) {
@@ -55,7 +63,11 @@ mod tests {
 
     #[test]
     fn turns_are_bounded() {
-        let p = PathSpec { waypoints: vec![[0.0, 0.0], [2.0, 0.0], [2.0, -2.0], [0.0, 0.0]], step_length: 0.2, max_turn_deg: 15.0 };
+        let p = PathSpec {
+            waypoints: vec![[0.0, 0.0], [2.0, 0.0], [2.0, -2.0], [0.0, 0.0]],
+            step_length: 0.2,
+            max_turn_deg: 15.0,
+        };
         let poses = follow_waypoints(&p);
         for pair in poses.windows(2) {
             assert!(pair[0].heading_error(&pair[1]) <= 15f64.to_radians() + 1e-9);

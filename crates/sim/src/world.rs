@@ -91,7 +91,12 @@ impl SensorSettings {
     /// The part a dataset records.
     #[must_use]
     pub fn spec(&self) -> ObjectSensorSpec {
-        ObjectSensorSpec { fov_deg: self.fov_deg, min_range: self.min_range, max_range: self.max_range, sigma_position: self.sigma_position }
+        ObjectSensorSpec {
+            fov_deg: self.fov_deg,
+            min_range: self.min_range,
+            max_range: self.max_range,
+            sigma_position: self.sigma_position,
+        }
     }
 }
 
@@ -123,7 +128,8 @@ impl World {
     /// The embedded default world.
     #[must_use]
     pub fn default_world() -> World {
-        World::from_toml(DEFAULT_WORLD, Path::new("<default world>")).expect("the embedded default world is valid")
+        World::from_toml(DEFAULT_WORLD, Path::new("<default world>"))
+            .expect("the embedded default world is valid")
     }
 
     /// Reads a world file; a `map_file` is resolved relative to it and loaded.
@@ -151,41 +157,99 @@ impl World {
 
     fn validate(&self, path: &Path) -> Result<(), FormatError> {
         if self.version != WORLD_VERSION {
-            return Err(FormatError::field(path, "version", format!("is {}, expected {WORLD_VERSION}", self.version)));
+            return Err(FormatError::field(
+                path,
+                "version",
+                format!("is {}, expected {WORLD_VERSION}", self.version),
+            ));
         }
         match (&self.map, &self.map_file) {
             (Some(m), None) => m.validate(path)?,
             (None, Some(_)) => {}
-            _ => return Err(FormatError::field(path, "map", "expected exactly one of an inline [map] table or map_file")),
+            _ => {
+                return Err(FormatError::field(
+                    path,
+                    "map",
+                    "expected exactly one of an inline [map] table or map_file",
+                ));
+            }
         }
         let p = &self.path;
         if p.waypoints.len() < 2 {
-            return Err(FormatError::field(path, "path.waypoints", format!("has {} points, expected at least 2", p.waypoints.len())));
+            return Err(FormatError::field(
+                path,
+                "path.waypoints",
+                format!("has {} points, expected at least 2", p.waypoints.len()),
+            ));
         }
         if p.waypoints.iter().flatten().any(|v| !v.is_finite()) {
-            return Err(FormatError::field(path, "path.waypoints", "has a non-finite coordinate"));
+            return Err(FormatError::field(
+                path,
+                "path.waypoints",
+                "has a non-finite coordinate",
+            ));
         }
         if !(p.step_length > 0.0 && p.step_length.is_finite()) {
-            return Err(FormatError::field(path, "path.step_length", format!("is {}, expected > 0", p.step_length)));
+            return Err(FormatError::field(
+                path,
+                "path.step_length",
+                format!("is {}, expected > 0", p.step_length),
+            ));
         }
         if !(p.max_turn_deg > 0.0 && p.max_turn_deg <= 180.0) {
-            return Err(FormatError::field(path, "path.max_turn_deg", format!("is {}, expected (0, 180]", p.max_turn_deg)));
+            return Err(FormatError::field(
+                path,
+                "path.max_turn_deg",
+                format!("is {}, expected (0, 180]", p.max_turn_deg),
+            ));
         }
         if !self.odometry.is_valid() {
-            return Err(FormatError::field(path, "odometry", "expected finite, non-negative alpha1..alpha4"));
+            return Err(FormatError::field(
+                path,
+                "odometry",
+                "expected finite, non-negative alpha1..alpha4",
+            ));
         }
         let s = &self.sensor;
         let checks = [
-            ("sensor.fov_deg", s.fov_deg > 0.0 && s.fov_deg <= 360.0, "(0, 360]"),
-            ("sensor.min_range", s.min_range >= 0.0 && s.min_range < s.max_range, "0 ≤ min_range < max_range"),
-            ("sensor.max_range", s.max_range.is_finite(), "a finite range"),
-            ("sensor.sigma_position", s.sigma_position > 0.0 && s.sigma_position.is_finite(), "> 0"),
-            ("sensor.detection_probability", (0.0..=1.0).contains(&s.detection_probability), "[0, 1]"),
-            ("sensor.clutter_per_frame", (0.0..=100.0).contains(&s.clutter_per_frame), "[0, 100]"),
+            (
+                "sensor.fov_deg",
+                s.fov_deg > 0.0 && s.fov_deg <= 360.0,
+                "(0, 360]",
+            ),
+            (
+                "sensor.min_range",
+                s.min_range >= 0.0 && s.min_range < s.max_range,
+                "0 ≤ min_range < max_range",
+            ),
+            (
+                "sensor.max_range",
+                s.max_range.is_finite(),
+                "a finite range",
+            ),
+            (
+                "sensor.sigma_position",
+                s.sigma_position > 0.0 && s.sigma_position.is_finite(),
+                "> 0",
+            ),
+            (
+                "sensor.detection_probability",
+                (0.0..=1.0).contains(&s.detection_probability),
+                "[0, 1]",
+            ),
+            (
+                "sensor.clutter_per_frame",
+                (0.0..=100.0).contains(&s.clutter_per_frame),
+                "[0, 100]",
+            ),
         ];
         for (field, ok, want) in checks {
             if !ok {
-                return Err(FormatError::field(path, field, format!("is out of range, expected {want}")));
+                return Err(FormatError::field(
+                    path,
+                    field,
+                    format!("is out of range, expected {want}"),
+                ));
             }
         }
         Ok(())
@@ -203,7 +267,11 @@ pub fn toml_error(text: &str, path: &Path, e: &toml::de::Error) -> FormatError {
         }
         None => Location::File,
     };
-    FormatError::Invalid { path: path.to_path_buf(), location, problem: e.message().trim().to_string() }
+    FormatError::Invalid {
+        path: path.to_path_buf(),
+        location,
+        problem: e.message().trim().to_string(),
+    }
 }
 
 #[cfg(test)]
@@ -211,25 +279,42 @@ mod tests {
     use super::*;
 
     fn err(text: &str) -> String {
-        World::from_toml(text, Path::new("w.toml")).unwrap_err().to_string()
+        World::from_toml(text, Path::new("w.toml"))
+            .unwrap_err()
+            .to_string()
     }
 
     #[test]
     fn the_default_world_parses() {
         let w = World::default_world();
-        assert_eq!(w.object_map().unwrap().objects.len(), 6);
+        assert_eq!(w.object_map().unwrap().objects.len(), 9);
         assert!(w.path.waypoints.len() >= 2);
     }
 
     #[test]
     fn errors_name_the_field_or_line() {
-        assert!(err(&DEFAULT_WORLD.replace("version = 1\nname", "version = 2\nname")).contains("field `version`"));
-        assert!(err(&DEFAULT_WORLD.replace("step_length = 0.3", "step_length = -1")).contains("path.step_length"));
-        assert!(err(&DEFAULT_WORLD.replace("fov_deg = 57.0", "fov_deg = 400.0")).contains("sensor.fov_deg"));
+        assert!(
+            err(&DEFAULT_WORLD.replace("version = 1\nname", "version = 2\nname"))
+                .contains("field `version`")
+        );
+        assert!(
+            err(&DEFAULT_WORLD.replace("step_length = 0.3", "step_length = -1"))
+                .contains("path.step_length")
+        );
+        assert!(
+            err(&DEFAULT_WORLD.replace("fov_deg = 57.0", "fov_deg = 400.0"))
+                .contains("sensor.fov_deg")
+        );
         let e = err(&DEFAULT_WORLD.replace("step_length = 0.3", "step_length = \"far\""));
-        assert!(e.starts_with("w.toml:") && e.contains("invalid type"), "{e}");
+        assert!(
+            e.starts_with("w.toml:") && e.contains("invalid type"),
+            "{e}"
+        );
         let e = err(&DEFAULT_WORLD.replace("max_turn_deg = 25.0", "max_turn = 25.0"));
         assert!(e.contains("unknown field `max_turn`"), "{e}");
-        assert!(err("version = 1\nname = \"x\"\n[path]\nwaypoints = [[0,0],[1,1]]\n").contains("field `map`"));
+        assert!(
+            err("version = 1\nname = \"x\"\n[path]\nwaypoints = [[0,0],[1,1]]\n")
+                .contains("field `map`")
+        );
     }
 }

@@ -1,0 +1,109 @@
+//! `objloc localize`: run the particle filter over a dataset and write the estimated trajectory.
+
+use objloc_core::dataset::Dataset;
+use objloc_core::object_map::ObjectMap;
+use objloc_core::tum::{StampedPose, write_tum};
+use objloc_pf::{Appearance, Association, FilterConfig, StepReport, UpdateModel, run_dataset};
+use std::path::PathBuf;
+
+/// Localize globally in a dataset with the GLSOR-3D particle filter.
+///
+/// Example: `objloc localize --dataset data/lab-7 --update position --particles 2000 --seed 1 --out est.tum`
+#[derive(clap::Args)]
+pub struct Args {
+    /// Dataset directory (see `objloc simulate`).
+    #[arg(long)]
+    pub dataset: PathBuf,
+    /// Object map (JSON); the dataset's own map.json when omitted.
+    #[arg(long)]
+    pub map: Option<PathBuf>,
+    /// Update model: position (Sec. III-A), class (III-B), glsor3d (III-C).
+    #[arg(long, default_value = "position")]
+    pub update: UpdateModel,
+    /// Number of particles J.
+    #[arg(long, default_value_t = 2000)]
+    pub particles: usize,
+    /// Marginal over assignments: auto, enumerate, column-sweep, independent, literal-sum.
+    #[arg(long, default_value = "auto", value_parser = parse_association)]
+    pub association: Association,
+    /// σ_T of Eq. 4 (metres); the dataset's sensor σ when omitted.
+    #[arg(long)]
+    pub sigma: Option<f64>,
+    /// Seed of every random draw.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Estimated trajectory (TUM) to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print the per-step reports (estimate, covariance, weight near it) as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parses an association method name.
+pub fn parse_association(s: &str) -> Result<Association, String> {
+    match s {
+        "auto" => Ok(Association::Auto),
+        "enumerate" => Ok(Association::Enumerate),
+        "column-sweep" => Ok(Association::ColumnSweep),
+        "independent" => Ok(Association::Independent),
+        "literal-sum" => Ok(Association::LiteralSum),
+        _ => Err(format!(
+            "unknown association `{s}`, expected auto, enumerate, column-sweep, independent or literal-sum"
+        )),
+    }
+}
+
+/// Runs the filter over a dataset and returns its per-step reports.
+pub fn localize(
+    ds: &Dataset,
+    cfg: FilterConfig,
+    update: UpdateModel,
+    seed: u64,
+) -> anyhow::Result<Vec<StepReport>> {
+    if update != UpdateModel::Position {
+        anyhow::bail!(
+            "update `{update:?}` needs object models and descriptors, which this dataset path does not provide yet; use --update position"
+        );
+    }
+    Ok(run_dataset(
+        ds,
+        cfg,
+        seed,
+        |_| Appearance::None,
+        |_, _, _| {},
+    )?)
+}
+
+/// The estimates as a TUM trajectory stamped like the dataset's frames.
+#[must_use]
+pub fn trajectory(ds: &Dataset, reports: &[StepReport]) -> Vec<StampedPose> {
+    reports
+        .iter()
+        .zip(&ds.frames)
+        .map(|(r, f)| StampedPose {
+            stamp: f.stamp,
+            pose: r.estimate.pose,
+        })
+        .collect()
+}
+
+/// Runs the subcommand.
+pub fn run(a: &Args) -> anyhow::Result<()> {
+    let mut ds = Dataset::load(&a.dataset)?;
+    if let Some(m) = &a.map {
+        ds.map = ObjectMap::load(m)?;
+    }
+    let mut cfg = FilterConfig {
+        particles: a.particles,
+        ..FilterConfig::default()
+    };
+    cfg.update.sigma_position = a.sigma.unwrap_or(ds.meta.sensor.sigma_position);
+    cfg.update.association = a.association;
+    let reports = localize(&ds, cfg, a.update, a.seed)?;
+    write_tum(&a.out, &trajectory(&ds, &reports))?;
+    if a.json {
+        super::print_json(&reports)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,35 @@
+//! One module per subcommand; shared helpers for output and errors.
+
+pub mod demo;
+pub mod eval;
+pub mod localize;
+pub mod simulate;
+
+use objloc_core::FormatError;
+
+/// The error chain on one line: `outer: inner: innermost`.
+pub fn one_line(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for cause in e.chain() {
+        let s = cause.to_string();
+        if !parts.last().is_some_and(|p| p.contains(&s)) {
+            parts.push(s);
+        }
+    }
+    parts.join(": ").replace('\n', " ")
+}
+
+/// 3 for malformed input files, 1 otherwise.
+pub fn exit_code(e: &anyhow::Error) -> u8 {
+    if e.chain().any(|c| c.downcast_ref::<FormatError>().is_some()) {
+        3
+    } else {
+        1
+    }
+}
+
+/// Prints a value as pretty JSON on standard output.
+pub fn print_json<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
+    println!("{}", serde_json::to_string_pretty(value)?);
+    Ok(())
+}

@@ -1,0 +1,50 @@
+//! `objloc simulate`: a world file (or the embedded default world) to a dataset directory.
+
+use anyhow::Context;
+use objloc_sim::World;
+use std::path::PathBuf;
+
+/// Simulate a robot in a world and write a dataset directory.
+///
+/// Example: `objloc simulate --world worlds/lab.toml --seed 7 --out data/lab-7`
+#[derive(clap::Args)]
+pub struct Args {
+    /// World file (TOML); the embedded default world when omitted.
+    #[arg(long)]
+    pub world: Option<PathBuf>,
+    /// Seed of every random draw (odometry and observation noise).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output dataset directory (created; existing files in it are replaced atomically).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Print nothing on success.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// Loads `--world`, or the embedded default world.
+pub fn load_world(path: Option<&PathBuf>) -> anyhow::Result<World> {
+    match path {
+        Some(p) => Ok(World::load(p)?),
+        None => Ok(World::default_world()),
+    }
+}
+
+/// Runs the subcommand.
+pub fn run(a: &Args) -> anyhow::Result<()> {
+    let world = load_world(a.world.as_ref())?;
+    let ds = objloc_sim::simulate(&world, a.seed)?;
+    ds.save(&a.out)
+        .with_context(|| format!("writing dataset {}", a.out.display()))?;
+    if !a.quiet {
+        let seen: usize = ds.frames.iter().map(|f| f.objects.len()).sum();
+        eprintln!(
+            "wrote {} steps, {} object observations to {}",
+            ds.len(),
+            seen,
+            a.out.display()
+        );
+    }
+    Ok(())
+}

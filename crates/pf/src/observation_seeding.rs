@@ -1,0 +1,134 @@
+//! Poses consistent with what the robot sees now, for re-seeding a filter that has lost track
+//! (sensor resetting, Lenser & Veloso 2000; the proposal of augmented MCL, Probabilistic
+//! Robotics Table 8.3, drawn from the observations rather than uniformly).
+//!
+//! With two or more observations, an ordered pair of observations is matched to an ordered pair
+//! of distinct map objects of compatible separation, which fixes the pose exactly (a two-point
+//! alignment); with one, the robot lies on the circle of radius `‖T̃‖` around a map object, with
+//! its heading fixed by the bearing. Each seed is jittered by σ_T and must lie in free space.
+
+use crate::landmark_index::LandmarkIndex;
+use objloc_core::Se2;
+use objloc_core::object_map::ObjectMap;
+use objloc_core::odometry::standard_normal;
+use rand::{Rng, RngExt};
+
+/// Draws up to `count` poses consistent with the observed positions `T̃_n` (robot frame).
+/// Returns fewer (possibly none) when few consistent free poses exist; at most `50·count` draws.
+pub fn seed_from_observations<R: Rng + ?Sized>(
+    map: &ObjectMap,
+    index: &LandmarkIndex,
+    positions: &[[f64; 2]],
+    sigma: f64,
+    count: usize,
+    rng: &mut R,
+) -> Vec<Se2> {
+    let k = index.landmarks.len();
+    let mut out = Vec::with_capacity(count);
+    if positions.is_empty() || k == 0 {
+        return out;
+    }
+    for _ in 0..50 * count {
+        if out.len() == count {
+            break;
+        }
+        let pose = if positions.len() >= 2 && k >= 2 && rng.random::<f64>() < 0.8 {
+            seed_pair(index, positions, sigma, rng)
+        } else {
+            Some(seed_single(index, positions, rng))
+        };
+        let Some(p) = pose else { continue };
+        let p = Se2::new(
+            p.x + sigma * standard_normal(rng),
+            p.y + sigma * standard_normal(rng),
+            p.theta
+                + 0.5 * sigma / positions[0][0].hypot(positions[0][1]).max(0.5)
+                    * standard_normal(rng),
+        );
+        if map.is_free(p.x, p.y) {
+            out.push(p);
+        }
+    }
+    out
+}
+
+/// One observation matched to one object: a pose on the circle around it.
+fn seed_single<R: Rng + ?Sized>(index: &LandmarkIndex, positions: &[[f64; 2]], rng: &mut R) -> Se2 {
+    let t = positions[rng.random_range(0..positions.len())];
+    let o = index.landmarks[rng.random_range(0..index.landmarks.len())];
+    let phi = rng.random::<f64>() * std::f64::consts::TAU;
+    let r = t[0].hypot(t[1]);
+    let (x, y) = (o.x + r * phi.cos(), o.y + r * phi.sin());
+    // The object is at bearing atan2(t) in the robot frame and at direction φ + π in the world.
+    let theta = phi + std::f64::consts::PI - t[1].atan2(t[0]);
+    Se2::new(x, y, theta)
+}
+
+/// Two observations matched to two distinct objects: the pose aligning both exactly.
+fn seed_pair<R: Rng + ?Sized>(
+    index: &LandmarkIndex,
+    positions: &[[f64; 2]],
+    sigma: f64,
+    rng: &mut R,
+) -> Option<Se2> {
+    let n1 = rng.random_range(0..positions.len());
+    let n2 = (n1 + 1 + rng.random_range(0..positions.len() - 1)) % positions.len();
+    let k1 = rng.random_range(0..index.landmarks.len());
+    let k2 = (k1 + 1 + rng.random_range(0..index.landmarks.len() - 1)) % index.landmarks.len();
+    let (a, b) = (positions[n1], positions[n2]);
+    let (p, q) = (index.landmarks[k1], index.landmarks[k2]);
+    let (dr, dw) = ([b[0] - a[0], b[1] - a[1]], [q.x - p.x, q.y - p.y]);
+    // Separations must agree within the noise of two positions (3σ·√2).
+    if (dr[0].hypot(dr[1]) - dw[0].hypot(dw[1])).abs() > 3.0 * std::f64::consts::SQRT_2 * sigma {
+        return None;
+    }
+    let theta = dw[1].atan2(dw[0]) - dr[1].atan2(dr[0]);
+    let rot = Se2::new(0.0, 0.0, theta).rotate_vector(a);
+    Some(Se2::new(p.x - rot[0], p.y - rot[1], theta))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject};
+    use objloc_core::rng::stream;
+
+    #[test]
+    fn pair_seeds_land_on_the_true_pose() {
+        let obj = |id, x, y| MapObject {
+            id,
+            class: "c".into(),
+            x,
+            y,
+            theta: 0.0,
+            radius: None,
+        };
+        let map = ObjectMap {
+            version: MAP_VERSION,
+            bounds: Bounds {
+                min: [0.0, 0.0],
+                max: [10.0, 10.0],
+            },
+            free_space: None,
+            objects: vec![obj(1, 5.0, 2.0), obj(2, 6.0, 4.0), obj(3, 7.2, 1.6)],
+        };
+        let index = LandmarkIndex::new(&map, 0.9);
+        let truth = Se2::new(2.0, 3.0, -0.3);
+        let inv = truth.inverse();
+        let positions: Vec<[f64; 2]> = map
+            .objects
+            .iter()
+            .map(|o| inv.transform_point([o.x, o.y]))
+            .collect();
+        let seeds =
+            seed_from_observations(&map, &index, &positions, 0.05, 500, &mut stream(1, &[]));
+        assert_eq!(seeds.len(), 500);
+        let near = seeds
+            .iter()
+            .filter(|s| s.distance(&truth) < 0.2 && s.heading_error(&truth) < 0.1)
+            .count();
+        // Pair seeds (80 %) hit the truth when both pairs are matched right; the triangle is
+        // scalene, so wrong pairs are mostly rejected by their separation.
+        assert!(near > 100, "{near} of 500 near the truth");
+    }
+}
