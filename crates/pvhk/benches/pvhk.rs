@@ -1,0 +1,2 @@
+//! PVHK benchmarks (being written).
+fn main() {}

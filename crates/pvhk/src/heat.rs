@@ -1,0 +1,307 @@
+//! Heat diffusion from a unit source at the reference vertex (Sec. IV-A of GLSOR-3D):
+//! implicit Euler on `M u̇ = −L u` with one factorisation of `A = M + Δt·L` and repeated solves
+//! `A u_n = M u_{n−1}`, `M u_0 = e_s` (unit heat at the source s, the discrete Dirac δ with
+//! `Σ_i M_ii u_i = 1`, conserved by every step).
+//!
+//! Stopping rule (DESIGN.md): stop at the smallest t with `min_i u_i ≥ θ·mean_i(u_i)` (θ = 0.1).
+//! The ratio is monitored after every step; between the two steps that bracket θ the solution is
+//! interpolated linearly to the crossing, so that the stopping time, and hence the descriptor,
+//! varies continuously with the view instead of jumping by whole steps.
+
+use crate::{LaplaceBeltrami, PvhkError};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::sparse::linalg::cholesky::{
+    LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
+use faer::{Conj, MatMut, Par, Side};
+use serde::{Deserialize, Serialize};
+
+/// When heat propagation stops.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StopRule {
+    /// The smallest t with `min u ≥ θ·mean u` ("temperature on all points above a threshold").
+    MinOverMean {
+        /// θ.
+        theta: f64,
+    },
+    /// A fixed diffusion time `t` (m²), reached in `HeatConfig::fixed_steps` steps.
+    FixedTime {
+        /// t.
+        t: f64,
+    },
+}
+
+/// Parameters of the heat diffusion.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct HeatConfig {
+    /// The stopping rule.
+    pub stop: StopRule,
+    /// Δt of the threshold rule as a fraction of the mesh area (scale-free step count).
+    pub dt_area_fraction: f64,
+    /// At most this many steps for the threshold rule; the last one is kept if θ is not reached.
+    pub max_steps: usize,
+    /// Steps used to reach a fixed t.
+    pub fixed_steps: usize,
+    /// The mass lumping of `M`.
+    pub mass: crate::MassLumping,
+}
+
+impl Default for HeatConfig {
+    fn default() -> Self {
+        Self {
+            stop: StopRule::MinOverMean { theta: 0.1 },
+            dt_area_fraction: 0.005,
+            max_steps: 400,
+            fixed_steps: 20,
+            mass: crate::MassLumping::Barycentric,
+        }
+    }
+}
+
+/// The temperature field at the stopping time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HeatSolution {
+    /// Temperature per vertex (negatives clamped to 0).
+    pub u: Vec<f64>,
+    /// The diffusion time reached (m²).
+    pub t: f64,
+    /// Linear solves performed.
+    pub steps: usize,
+    /// Whether the threshold rule was met (always true for a fixed t).
+    pub reached: bool,
+}
+
+/// `A = M + Δt·L` factorised once (sparse Cholesky, AMD ordering, single-threaded); the symbolic
+/// analysis is kept so that another Δt on the same mesh refactorises numerically only.
+pub struct HeatOperator<'a> {
+    ops: &'a LaplaceBeltrami,
+    upper: SparseColMat<usize, f64>,
+    symbolic: SymbolicCholesky<usize>,
+    factor: Vec<f64>,
+    buffer: MemBuffer,
+    dt: f64,
+}
+
+impl<'a> HeatOperator<'a> {
+    /// Analyses and factorises `M + dt·L`.
+    pub fn new(ops: &'a LaplaceBeltrami, dt: f64) -> Result<Self, PvhkError> {
+        let upper = upper_heat_matrix(ops, dt)?;
+        let symbolic = factorize_symbolic_cholesky(
+            upper.symbolic(),
+            Side::Upper,
+            SymmetricOrdering::Amd,
+            Default::default(),
+        )
+        .map_err(|e| PvhkError::Factorization(format!("{e:?}")))?;
+        let req = StackReq::any_of(&[
+            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
+        ]);
+        let buffer =
+            MemBuffer::try_new(req).map_err(|e| PvhkError::Factorization(format!("{e:?}")))?;
+        let factor = vec![0.0; symbolic.len_val()];
+        let mut op = Self {
+            ops,
+            upper,
+            symbolic,
+            factor,
+            buffer,
+            dt,
+        };
+        op.factorize()?;
+        Ok(op)
+    }
+
+    /// Refactorises for a new `dt`, reusing the symbolic analysis.
+    pub fn set_dt(&mut self, dt: f64) -> Result<(), PvhkError> {
+        self.upper = upper_heat_matrix(self.ops, dt)?;
+        self.dt = dt;
+        self.factorize()
+    }
+
+    /// The current time step.
+    #[must_use]
+    pub fn dt(&self) -> f64 {
+        self.dt
+    }
+
+    fn factorize(&mut self) -> Result<(), PvhkError> {
+        self.symbolic
+            .factorize_numeric_llt(
+                &mut self.factor,
+                self.upper.as_ref(),
+                Side::Upper,
+                Default::default(),
+                Par::Seq,
+                MemStack::new(&mut self.buffer),
+                Default::default(),
+            )
+            .map(|_| ())
+            .map_err(|e| {
+                PvhkError::Factorization(format!("M + Δt·L is not positive definite: {e:?}"))
+            })
+    }
+
+    /// Solves `A x = rhs` in place.
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
+        let n = rhs.len();
+        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
+            Conj::No,
+            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            Par::Seq,
+            MemStack::new(&mut self.buffer),
+        );
+    }
+
+    /// One implicit Euler step: `u ← A⁻¹ M u`.
+    pub fn step(&mut self, u: &mut [f64]) {
+        for (x, m) in u.iter_mut().zip(&self.ops.mass) {
+            *x *= m;
+        }
+        self.solve_in_place(u);
+    }
+
+    /// `u` after one step from the unit source at `source` (`M u_0 = e_s`).
+    pub fn first_step(&mut self, source: usize) -> Vec<f64> {
+        let mut u = vec![0.0; self.ops.mass.len()];
+        u[source] = 1.0;
+        self.solve_in_place(&mut u);
+        u
+    }
+}
+
+/// The upper triangle of `M + dt·L` in compressed columns (rows stay sorted).
+fn upper_heat_matrix(
+    ops: &LaplaceBeltrami,
+    dt: f64,
+) -> Result<SparseColMat<usize, f64>, PvhkError> {
+    if !(dt.is_finite() && dt > 0.0) {
+        return Err(PvhkError::InvalidConfig(format!(
+            "time step {dt} must be positive"
+        )));
+    }
+    let l = ops.stiffness.as_ref();
+    let n = l.ncols();
+    let (mut col_ptr, mut row_idx, mut values) =
+        (Vec::with_capacity(n + 1), Vec::new(), Vec::new());
+    col_ptr.push(0);
+    for j in 0..n {
+        for (&i, &val) in l.row_idx_of_col_raw(j).iter().zip(l.val_of_col(j)) {
+            if i <= j {
+                row_idx.push(i);
+                values.push(if i == j { ops.mass[i] } else { 0.0 } + dt * val);
+            }
+        }
+        col_ptr.push(row_idx.len());
+    }
+    Ok(SparseColMat::new(
+        SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx),
+        values,
+    ))
+}
+
+/// Diffuses a unit source at `source` until the stopping rule of `cfg`.
+pub fn diffuse(
+    ops: &LaplaceBeltrami,
+    area: f64,
+    source: usize,
+    cfg: &HeatConfig,
+) -> Result<HeatSolution, PvhkError> {
+    let n = ops.mass.len();
+    if source >= n {
+        return Err(PvhkError::InvalidConfig(format!(
+            "source vertex {source} out of {n}"
+        )));
+    }
+    match cfg.stop {
+        StopRule::FixedTime { t } => {
+            let steps = cfg.fixed_steps.max(1);
+            let mut op = HeatOperator::new(ops, t / steps as f64)?;
+            let mut u = op.first_step(source);
+            (1..steps).for_each(|_| op.step(&mut u));
+            Ok(finish(u, t, steps, true))
+        }
+        StopRule::MinOverMean { theta } => {
+            if !(theta > 0.0 && theta < 1.0) || !(cfg.dt_area_fraction > 0.0) || cfg.max_steps == 0
+            {
+                return Err(PvhkError::InvalidConfig(format!(
+                    "θ = {theta} must be in (0, 1), dt_area_fraction = {} > 0, max_steps = {} ≥ 1",
+                    cfg.dt_area_fraction, cfg.max_steps
+                )));
+            }
+            diffuse_to_threshold(
+                ops,
+                cfg.dt_area_fraction * area,
+                source,
+                theta,
+                cfg.max_steps,
+            )
+        }
+    }
+}
+
+fn diffuse_to_threshold(
+    ops: &LaplaceBeltrami,
+    dt0: f64,
+    source: usize,
+    theta: f64,
+    max_steps: usize,
+) -> Result<HeatSolution, PvhkError> {
+    let mut op = HeatOperator::new(ops, dt0)?;
+    let mut solves = 0;
+    let mut refinements = 0;
+    loop {
+        let mut prev = op.first_step(source);
+        solves += 1;
+        let mut r_prev = min_over_mean(&prev);
+        // If one step already overshoots θ, shrink Δt (numeric refactorisation only) so that
+        // the crossing is bracketed by two steps of the same chain.
+        if r_prev >= theta && refinements < 3 {
+            op.set_dt(op.dt() / 8.0)?;
+            refinements += 1;
+            continue;
+        }
+        let mut k = 1;
+        while r_prev < theta && k < max_steps {
+            let mut next = prev.clone();
+            op.step(&mut next);
+            solves += 1;
+            k += 1;
+            let r = min_over_mean(&next);
+            if r >= theta {
+                let w = ((theta - r_prev) / (r - r_prev)).clamp(0.0, 1.0);
+                let u = prev
+                    .iter()
+                    .zip(&next)
+                    .map(|(a, b)| (1.0 - w) * a + w * b)
+                    .collect();
+                return Ok(finish(u, op.dt() * ((k - 1) as f64 + w), solves, true));
+            }
+            (prev, r_prev) = (next, r);
+        }
+        let reached = r_prev >= theta;
+        return Ok(finish(prev, op.dt() * k as f64, solves, reached));
+    }
+}
+
+/// `min_i u_i / mean_i u_i`, the quantity of the stopping rule.
+#[must_use]
+pub fn min_over_mean(u: &[f64]) -> f64 {
+    let mean = u.iter().sum::<f64>() / u.len().max(1) as f64;
+    let min = u.iter().copied().fold(f64::INFINITY, f64::min);
+    if mean > 0.0 { min / mean } else { 0.0 }
+}
+
+fn finish(mut u: Vec<f64>, t: f64, steps: usize, reached: bool) -> HeatSolution {
+    // Obtuse triangles make M + Δt·L lose the M-matrix property: tiny negative ripples are clamped.
+    u.iter_mut().for_each(|x| *x = x.max(0.0));
+    HeatSolution {
+        u,
+        t,
+        steps,
+        reached,
+    }
+}

@@ -1,0 +1,41 @@
+//! PVHK — the Partial View Heat Kernel descriptor of GLSOR-3D (Sec. IV), its object models and
+//! the soft classifier `p(d | c, v)` of Eq. 7.
+//!
+//! Pipeline, one module per step:
+//! [`cloud`] (organized / unorganized partial view) → [`partial_view_mesh`] (grid mesh,
+//! discontinuity cuts, largest piece) → [`laplacian`] (cotangent `L`, lumped `M`) → [`heat`]
+//! (implicit Euler from the reference vertex, stopping rule `min u ≥ θ·mean u`) → [`boundary`]
+//! (outer loop, anchor below the reference, L samples) → [`descriptor`] (`Pvhk`).
+//! Comparison and classification: [`distance`] (ρ, Modified Hausdorff), [`descriptor_bank`]
+//! (one query against many), [`object_model`] (views of one object, λ), [`soft_classifier`]
+//! (the library, Eq. 7, class posteriors). [`figure`] draws a model like Fig. 4(b);
+//! [`synthetic`] ray-casts analytic objects for tests, benches and examples; [`cloud_io`] reads
+//! PLY / PCD partial views.
+
+pub mod boundary;
+pub mod cloud;
+pub mod cloud_io;
+pub mod descriptor;
+pub mod descriptor_bank;
+pub mod distance;
+pub mod error;
+pub mod figure;
+pub mod heat;
+pub mod laplacian;
+pub mod object_model;
+pub mod partial_view_mesh;
+pub mod soft_classifier;
+pub mod synthetic;
+
+pub use boundary::{BoundaryLoop, LoopPoint};
+pub use cloud::{OrganizedCloud, UnorganizedCloud};
+pub use descriptor::{Normalisation, Pvhk, PvhkConfig, PvhkView, compute_descriptor, describe};
+pub use descriptor_bank::DescriptorBank;
+pub use distance::{DistanceConfig, MhdVariant, rho};
+pub use error::PvhkError;
+pub use figure::{write_distance_matrix_image, write_model_image};
+pub use heat::{HeatConfig, HeatSolution, StopRule};
+pub use laplacian::{LaplaceBeltrami, MassLumping};
+pub use object_model::{LambdaRule, ModelView, ObjectModel, build_model};
+pub use partial_view_mesh::{MeshConfig, PartialViewMesh};
+pub use soft_classifier::{LikelihoodTable, ModelLibrary};

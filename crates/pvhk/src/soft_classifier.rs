@@ -1,0 +1,253 @@
+//! The soft classifier of GLSOR-3D (Sec. IV-B): a library of object models and
+//! `p(d | c, v) = (1/λ_c)·exp(−ρ(d, d^{c,v}) / λ_c)`, Eq. 7 as read in DESIGN.md (the printed
+//! `exp{(−ρ/λ)/λ}` is garbled; the 1/λ factor normalises the exponential law of ρ).
+//!
+//! A query descriptor is compared with every stored view **once** ([`ModelLibrary::likelihoods`]);
+//! a particle filter then looks up `p(d | c, v)` for each particle's view angle in the
+//! resulting [`LikelihoodTable`] (interpolating between stored views), at O(log V) per lookup.
+
+use crate::distance::DistanceConfig;
+use crate::object_model::{LambdaRule, MODEL_VERSION, interpolate_view};
+use crate::{DescriptorBank, ObjectModel, Pvhk, PvhkError};
+use objloc_core::FormatError;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// Several object models with their descriptors packed for fast comparison.
+#[derive(Debug, Clone)]
+pub struct ModelLibrary {
+    models: Vec<ObjectModel>,
+    banks: Vec<DescriptorBank>,
+}
+
+#[derive(Serialize, Deserialize)]
+struct LibraryFile {
+    version: u32,
+    models: Vec<ObjectModel>,
+}
+
+/// ρ and Eq. 7 of one query against every stored view of every model.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LikelihoodTable {
+    /// One row per model, in library order.
+    pub classes: Vec<ClassLikelihoods>,
+}
+
+/// One model's row of a [`LikelihoodTable`].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClassLikelihoods {
+    /// The class.
+    pub class: String,
+    /// Symmetry order of the model.
+    pub symmetry_order: u32,
+    /// λ of the model.
+    pub lambda: f64,
+    /// Stored view angles (sorted).
+    pub view_angles: Vec<f64>,
+    /// ρ(d, d^{c,v}) per stored view.
+    pub rho: Vec<f64>,
+}
+
+impl ModelLibrary {
+    /// A library of `models`; all must share the descriptor length L.
+    pub fn new(models: Vec<ObjectModel>) -> Result<Self, PvhkError> {
+        let l = models
+            .first()
+            .and_then(|m| m.views.first())
+            .map_or(0, |v| v.descriptor.values.len());
+        let mut banks = Vec::with_capacity(models.len());
+        for m in &models {
+            m.validate()?;
+            let mut bank = DescriptorBank::new(l);
+            for v in &m.views {
+                bank.push(&v.descriptor)?;
+            }
+            banks.push(bank);
+        }
+        Ok(Self { models, banks })
+    }
+
+    /// The models.
+    #[must_use]
+    pub fn models(&self) -> &[ObjectModel] {
+        &self.models
+    }
+
+    /// Compares `d` with every stored view of every model (each model with its own ρ).
+    pub fn likelihoods(&self, d: &Pvhk) -> Result<LikelihoodTable, PvhkError> {
+        let mut classes = Vec::with_capacity(self.models.len());
+        for (m, bank) in self.models.iter().zip(&self.banks) {
+            let mut rho = Vec::new();
+            bank.distances(d, &m.distance, &mut rho)?;
+            classes.push(ClassLikelihoods {
+                class: m.class.clone(),
+                symmetry_order: m.symmetry_order,
+                lambda: m.lambda,
+                view_angles: m.views.iter().map(|v| v.view_angle).collect(),
+                rho,
+            });
+        }
+        Ok(LikelihoodTable { classes })
+    }
+
+    /// `p(c | d)` for each model, classifying by the **max over views** (DESIGN.md: the sum
+    /// favours classes whose views all look alike); `priors` default to uniform.
+    pub fn class_posterior(
+        &self,
+        d: &Pvhk,
+        priors: Option<&[f64]>,
+    ) -> Result<Vec<(String, f64)>, PvhkError> {
+        let table = self.likelihoods(d)?;
+        let post = table.class_posterior(priors);
+        Ok(table
+            .classes
+            .iter()
+            .map(|c| c.class.clone())
+            .zip(post)
+            .collect())
+    }
+
+    /// Sets every model's λ to the mean ρ over pairs of descriptors of the whole library
+    /// ([`LambdaRule::WholeLibrary`]), with the first model's ρ; pairs are taken with a fixed
+    /// stride so that at most `max_pairs` are evaluated.
+    pub fn set_whole_library_lambda(&mut self, max_pairs: usize) -> f64 {
+        let all: Vec<&Pvhk> = self
+            .models
+            .iter()
+            .flat_map(|m| m.views.iter().map(|v| &v.descriptor))
+            .collect();
+        let cfg: DistanceConfig = self.models.first().map(|m| m.distance).unwrap_or_default();
+        let n = all.len();
+        let total = n * n.saturating_sub(1) / 2;
+        let stride = total.div_ceil(max_pairs.max(1)).max(1);
+        let (mut sum, mut count) = (0.0, 0usize);
+        let mut k = 0usize;
+        for i in 0..n {
+            for j in i + 1..n {
+                if k % stride == 0 {
+                    sum += crate::rho(all[i], all[j], &cfg);
+                    count += 1;
+                }
+                k += 1;
+            }
+        }
+        let lambda = if count > 0 {
+            (sum / count as f64).max(crate::object_model::LAMBDA_FLOOR)
+        } else {
+            1.0
+        };
+        for m in &mut self.models {
+            m.lambda = lambda;
+            m.lambda_rule = LambdaRule::WholeLibrary;
+        }
+        lambda
+    }
+
+    /// Reads a library file `{ "version": 1, "models": [...] }`.
+    pub fn load(path: &Path) -> Result<Self, PvhkError> {
+        let text = objloc_core::error::read_text_limited(path, objloc_core::error::TEXT_LIMIT)?;
+        let file: LibraryFile =
+            serde_json::from_str(&text).map_err(|e| FormatError::json(path, &e))?;
+        if file.version != MODEL_VERSION {
+            return Err(FormatError::field(
+                path,
+                "version",
+                format!("{} (expected {MODEL_VERSION})", file.version),
+            )
+            .into());
+        }
+        Self::new(file.models).map_err(|e| FormatError::file(path, e.to_string()).into())
+    }
+
+    /// Writes the library as JSON (atomically).
+    pub fn save(&self, path: &Path) -> Result<(), PvhkError> {
+        let file = LibraryFile {
+            version: MODEL_VERSION,
+            models: self.models.clone(),
+        };
+        let text =
+            serde_json::to_string(&file).map_err(|e| FormatError::file(path, e.to_string()))?;
+        Ok(objloc_core::error::write_atomic(path, text.as_bytes())?)
+    }
+}
+
+impl LikelihoodTable {
+    /// The row of class `class`.
+    #[must_use]
+    pub fn class_index(&self, class: &str) -> Option<usize> {
+        self.classes.iter().position(|c| c.class == class)
+    }
+
+    /// ρ interpolated at view angle `v` for model `k`.
+    #[must_use]
+    pub fn rho_at(&self, k: usize, v: f64) -> f64 {
+        let c = &self.classes[k];
+        interpolate_view(&c.view_angles, &c.rho, c.symmetry_order, v)
+    }
+
+    /// `ln p(d | c_k, v) = −ln λ − ρ/λ` (Eq. 7), ρ interpolated between stored views.
+    #[must_use]
+    pub fn log_likelihood(&self, k: usize, v: f64) -> f64 {
+        let c = &self.classes[k];
+        -c.lambda.ln() - self.rho_at(k, v) / c.lambda
+    }
+
+    /// `p(d | c_k, v)` of Eq. 7.
+    #[must_use]
+    pub fn likelihood(&self, k: usize, v: f64) -> f64 {
+        self.log_likelihood(k, v).exp()
+    }
+
+    /// `max_v ln p(d | c_k, v)` over stored views.
+    #[must_use]
+    pub fn best_log_likelihood(&self, k: usize) -> f64 {
+        let c = &self.classes[k];
+        let best = c.rho.iter().copied().fold(f64::INFINITY, f64::min);
+        -c.lambda.ln() - best / c.lambda
+    }
+
+    /// `p(c | d) ∝ prior_c · max_v p(d | c, v)`, normalised in the log domain.
+    #[must_use]
+    pub fn class_posterior(&self, priors: Option<&[f64]>) -> Vec<f64> {
+        let logs: Vec<f64> = (0..self.classes.len())
+            .map(|k| {
+                self.best_log_likelihood(k)
+                    + priors
+                        .and_then(|p| p.get(k))
+                        .map_or(0.0, |p| p.max(0.0).ln())
+            })
+            .collect();
+        let max = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let w: Vec<f64> = logs
+            .iter()
+            .map(|l| {
+                if max.is_finite() {
+                    (l - max).exp()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        let s: f64 = w.iter().sum();
+        w.iter()
+            .map(|x| if s > 0.0 { x / s } else { 0.0 })
+            .collect()
+    }
+
+    /// The `n` stored views of model `k` with the highest likelihood, as `(angle, p(d | c, v))`.
+    #[must_use]
+    pub fn most_likely_views(&self, k: usize, n: usize) -> Vec<(f64, f64)> {
+        let c = &self.classes[k];
+        let mut idx: Vec<usize> = (0..c.rho.len()).collect();
+        idx.sort_by(|&a, &b| c.rho[a].total_cmp(&c.rho[b]));
+        idx.iter()
+            .take(n)
+            .map(|&i| {
+                (
+                    c.view_angles[i],
+                    (-c.lambda.ln() - c.rho[i] / c.lambda).exp(),
+                )
+            })
+            .collect()
+    }
+}
