@@ -6,6 +6,7 @@
 //! points fall into one bin the nearest wins, as a z-buffer would see it. A 180° laser scan
 //! fills bins 270…359 and 0…90 and leaves the others missing.
 
+pub use crate::render::render;
 use std::f64::consts::TAU;
 
 /// Number of bins: one per degree.
@@ -62,6 +63,21 @@ impl DepthMap360 {
         map
     }
 
+    /// Samples the polyline through `points` (in scan order) at every whole degree: the range
+    /// where the ray at h degrees crosses the segment between two consecutive points (see
+    /// [`render`]). This is the paper's reading of a depth map, depth *at* h degrees, and avoids
+    /// the up-to-½° aliasing of [`DepthMap360::from_points`].
+    #[must_use]
+    pub fn from_polyline(points: &[[f64; 2]]) -> Self {
+        let mut dense = [f64::INFINITY; BINS];
+        render(points.iter().copied(), &mut dense);
+        let mut map = DepthMap360::default();
+        for (slot, r) in map.bins.iter_mut().zip(dense) {
+            *slot = r.is_finite().then_some(r);
+        }
+        map
+    }
+
     /// The range in bin `h` (degrees, taken modulo 360), or `None` when missing.
     #[must_use]
     pub fn get(&self, h: usize) -> Option<f64> {
@@ -94,6 +110,34 @@ impl DepthMap360 {
             .collect()
     }
 
+    /// The valid bins as points in bin order, starting just after a missing bin so that the
+    /// sequence does not break inside a run across 359° → 0°; a full map repeats its first point
+    /// at the end to close the loop. The input [`render`] expects.
+    #[must_use]
+    pub fn to_polyline(&self) -> Vec<[f64; 2]> {
+        let start = (0..BINS)
+            .find(|&h| self.bins[h].is_some() && self.bins[(h + BINS - 1) % BINS].is_none());
+        let points = self.to_points();
+        let Some(start) = start else {
+            let mut closed = points.clone();
+            closed.extend(points.first());
+            return closed;
+        };
+        let mut order: Vec<usize> = (0..BINS)
+            .map(|k| (start + k) % BINS)
+            .filter(|&h| self.bins[h].is_some())
+            .collect();
+        order.dedup();
+        order
+            .iter()
+            .map(|&h| {
+                let (s, c) = (h as f64).to_radians().sin_cos();
+                let r = self.bins[h].unwrap_or(0.0);
+                [r * c, r * s]
+            })
+            .collect()
+    }
+
     /// The ranges as a dense array with `f64::INFINITY` for missing bins (the form the
     /// stochastic scan matcher's inner loop uses).
     #[must_use]
@@ -121,6 +165,32 @@ mod tests {
         assert_eq!(bin_of((-1.0f64).to_radians()), 359);
         assert_eq!(bin_of(90f64.to_radians()), 90);
         assert_eq!(bin_of(-90f64.to_radians()), 270);
+    }
+
+    #[test]
+    fn polyline_samples_a_wall_at_whole_degrees() {
+        // A wall at x = 2 sampled by beams at half-degree offsets: the polyline gives the exact
+        // range at each whole degree, 2 / cos h.
+        let pts: Vec<[f64; 2]> = (0..40)
+            .map(|k| (-10.25 + 0.5 * k as f64).to_radians())
+            .map(|a| [2.0, 2.0 * a.tan()])
+            .collect();
+        let map = DepthMap360::from_polyline(&pts);
+        for h in [350usize, 355, 0, 5, 9] {
+            let want = 2.0 / (h as f64).to_radians().cos();
+            assert!(
+                (map.get(h).unwrap() - want).abs() < 1e-4,
+                "bin {h}: {:?} vs {want}",
+                map.get(h)
+            );
+        }
+        assert_eq!(map.get(11), None);
+        assert_eq!(map.get(180), None);
+        // A depth jump is not bridged: the far wall's bins stay far, the gap stays empty.
+        let jump = [[2.0, -0.1], [2.0, 0.0], [5.0, 0.2], [5.0, 0.3]];
+        let m = DepthMap360::from_polyline(&jump);
+        assert!((m.get(0).unwrap() - 2.0).abs() < 1e-9);
+        assert!(m.get(2).is_none() || m.get(2).unwrap() > 4.9);
     }
 
     #[test]

@@ -22,9 +22,12 @@ pub mod icp_point_to_point;
 pub mod kabsch;
 pub mod likelihood_grid;
 pub mod matcher;
+pub mod methods;
 pub mod nearest;
+pub mod render;
 pub mod scan;
 pub mod similarity;
+pub mod ssm_config;
 pub mod stochastic_scan_matching;
 pub mod trials;
 

@@ -7,7 +7,7 @@
 //! the bins valid in both maps (the printed Eq. 22 is a sum, but Eq. 23 and 28 only make sense
 //! for a mean), in millimetres as in the paper.
 
-use crate::depth_map::{BINS, DepthMap360};
+use crate::depth_map::{BINS, DepthMap360, render};
 use objloc_core::Se2;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -60,6 +60,7 @@ pub fn fast_atan2(y: f64, x: f64) -> f64 {
 #[derive(Debug, Clone)]
 pub struct DepthComparator {
     reference: [f64; BINS],
+    cap_m: f64,
     current: Vec<[f64; 2]>,
 }
 
@@ -68,9 +69,18 @@ impl DepthComparator {
     #[must_use]
     pub fn new(reference: &DepthMap360, current: &DepthMap360) -> Self {
         DepthComparator {
+            cap_m: f64::INFINITY,
             reference: reference.to_dense(),
-            current: current.to_points(),
+            current: current.to_polyline(),
         }
+    }
+
+    /// Caps each bin's |Δz| at `cap_m` metres (a truncated, robust mean; not in the paper,
+    /// where the cap is infinite).
+    #[must_use]
+    pub fn with_cap(mut self, cap_m: f64) -> Self {
+        self.cap_m = if cap_m > 0.0 { cap_m } else { f64::INFINITY };
+        self
     }
 
     /// Number of valid bins of the current map.
@@ -84,20 +94,18 @@ impl DepthComparator {
     pub fn similarity(&self, pose: &Se2) -> Similarity {
         let mut moved = [f64::INFINITY; BINS];
         let (s, c) = pose.theta.sin_cos();
-        for p in &self.current {
-            // Eq. 21, then back to polar coordinates in the reference frame.
-            let (x, y) = (c * p[0] - s * p[1] + pose.x, s * p[0] + c * p[1] + pose.y);
-            let r = x.hypot(y);
-            let deg = fast_atan2(y, x).to_degrees();
-            let h = (deg.round() as i64).rem_euclid(BINS as i64) as usize;
-            if r < moved[h] {
-                moved[h] = r;
-            }
-        }
+        // Eq. 21, then back to polar coordinates z_st(h') in the reference frame, sampled at whole
+        // degrees along the current map's polyline (nearest-bin re-binning would alias by up to
+        // ½° and favour rotations by whole degrees).
+        let moved_points = self
+            .current
+            .iter()
+            .map(|p| [c * p[0] - s * p[1] + pose.x, s * p[0] + c * p[1] + pose.y]);
+        render(moved_points, &mut moved);
         let (mut sum, mut count) = (0.0, 0usize);
         for (a, b) in self.reference.iter().zip(&moved) {
             if a.is_finite() && b.is_finite() {
-                sum += (a - b).abs();
+                sum += (a - b).abs().min(self.cap_m);
                 count += 1;
             }
         }

@@ -13,122 +13,25 @@
 //! 4. Estimate (Eq. 27): the weighted mean of the samples (circular mean for θ); confidence
 //!    (Eq. 28) from the sample with the smallest d_t.
 //!
-//! Options beyond the paper, off in [`SsmConfig::paper`]: `anneal` continues after convergence
-//! with B shrunk by a factor per iteration (so the estimate is not blurred by e_θ = 5° noise),
-//! and `polish` ends with point-to-point ICP on the raw points.
+//! Options beyond the paper, off in [`SsmConfig::paper`] and on in [`SsmConfig::tuned`]: a
+//! uniform initial spread, a cap on each bin's |Δz| (a truncated mean), `anneal` (after
+//! convergence, B shrunk by a factor per iteration, so the estimate is not blurred by the
+//! e_θ = 5° prediction noise), and `polish`, a final point-to-point ICP on the raw points.
+//!
+//! Both scans become depth maps by [`DepthMap360::from_polyline`] (depth *at* each whole
+//! degree), and the moved current map is sampled the same way (see [`crate::similarity`]).
 
 use crate::depth_map::DepthMap360;
-use crate::icp_point_to_point::{IcpConfig, IcpPointToPoint};
+use crate::icp_point_to_point::IcpPointToPoint;
 use crate::matcher::{MatchResult, ScanMatcher};
 use crate::scan::Scan;
 use crate::similarity::{DepthComparator, Similarity, confidence};
+pub use crate::ssm_config::{Anneal, InitialSpread, SsmConfig};
 use objloc_core::Se2;
 use objloc_core::angle::circular_mean;
 use objloc_core::rng::Rng;
 use rand::RngExt;
 use rand_distr::StandardNormal;
-
-/// How the initial samples are spread around x̂₀.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum InitialSpread {
-    /// Eq. 17: Gaussian with standard deviations q·(e_x, e_y, e_θ).
-    Gaussian,
-    /// Uniform in x̂₀ ± (xy_m, xy_m, theta_deg), composed in the reference frame.
-    Uniform {
-        /// Half-width in x and y (metres).
-        xy_m: f64,
-        /// Half-width in θ (degrees).
-        theta_deg: f64,
-    },
-}
-
-/// Extra iterations after Eq. 26 holds, with B scaled by `factor`ᵏ.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Anneal {
-    /// Number of extra iterations.
-    pub iterations: usize,
-    /// Per-iteration factor on B (0 < factor ≤ 1).
-    pub factor: f64,
-}
-
-/// Parameters of SSM; defaults are the paper's (Sec. 4.3).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SsmConfig {
-    /// e_x (metres; the paper's 100 mm).
-    pub e_x_m: f64,
-    /// e_y (metres; 100 mm).
-    pub e_y_m: f64,
-    /// e_θ (degrees; 5°).
-    pub e_theta_deg: f64,
-    /// Initial noise scale q (10).
-    pub q: f64,
-    /// Samples n_s (300).
-    pub n_samples: usize,
-    /// Sharpening K of Eq. 24 (10).
-    pub sharpening_k: f64,
-    /// D_threshold of Eq. 26 (metres; 150 mm).
-    pub d_threshold_m: f64,
-    /// γ of Eq. 28 (per mm; 0.005).
-    pub gamma_per_mm: f64,
-    /// Confidence above which the estimate is accepted (0.5).
-    pub accept_confidence: f64,
-    /// Fewest overlapping bins for a defined d_t (4, Eq. 28).
-    pub min_valid_bins: usize,
-    /// Iteration cap (ours: 60).
-    pub max_iterations: usize,
-    /// Initial spread (Eq. 17 or uniform).
-    pub initial_spread: InitialSpread,
-    /// Annealing after convergence (not in the paper).
-    pub anneal: Option<Anneal>,
-    /// ICP polish of the estimate (not in the paper).
-    pub polish: Option<IcpConfig>,
-}
-
-impl SsmConfig {
-    /// The paper's SSM exactly (Gaussian start, no annealing, no polish).
-    #[must_use]
-    pub fn paper() -> Self {
-        SsmConfig {
-            e_x_m: 0.1,
-            e_y_m: 0.1,
-            e_theta_deg: 5.0,
-            q: 10.0,
-            n_samples: 300,
-            sharpening_k: 10.0,
-            d_threshold_m: 0.15,
-            gamma_per_mm: 0.005,
-            accept_confidence: 0.5,
-            min_valid_bins: 4,
-            max_iterations: 60,
-            initial_spread: InitialSpread::Gaussian,
-            anneal: None,
-            polish: None,
-        }
-    }
-
-    /// Our tuned variant for ±0.4 m / ±45° starts: uniform start over ±0.5 m / ±50°, then the
-    /// paper's iteration, then 8 annealing iterations halving... by 0.7 each.
-    #[must_use]
-    pub fn tuned() -> Self {
-        SsmConfig {
-            initial_spread: InitialSpread::Uniform {
-                xy_m: 0.5,
-                theta_deg: 50.0,
-            },
-            anneal: Some(Anneal {
-                iterations: 8,
-                factor: 0.7,
-            }),
-            ..SsmConfig::paper()
-        }
-    }
-}
-
-impl Default for SsmConfig {
-    fn default() -> Self {
-        SsmConfig::paper()
-    }
-}
 
 /// The stochastic scan matcher.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -252,7 +155,8 @@ impl StochasticScanMatching {
         rng: &mut Rng,
     ) -> MatchResult {
         let cfg = &self.config;
-        let cmp = DepthComparator::new(reference, current);
+        let cmp = DepthComparator::new(reference, current)
+            .with_cap(cfg.max_bin_difference_m.unwrap_or(f64::INFINITY));
         if cmp.current_bins() == 0 || reference.valid_count() == 0 {
             return MatchResult::failed(initial);
         }
@@ -318,7 +222,7 @@ impl ScanMatcher for StochasticScanMatching {
     fn name(&self) -> String {
         let c = &self.config;
         let mut name = String::from("ssm");
-        if matches!(c.initial_spread, InitialSpread::Uniform { .. }) || c.anneal.is_some() {
+        if (SsmConfig { polish: None, ..*c }) != SsmConfig::paper() {
             name.push_str("-tuned");
         }
         if c.polish.is_some() {
@@ -327,13 +231,14 @@ impl ScanMatcher for StochasticScanMatching {
         name
     }
 
-    /// Bins both scans into 360-bin depth maps (bins outside a 180° field of view stay missing)
+    /// Samples both scans (points in scan order) into 360-bin depth maps with
+    /// [`DepthMap360::from_polyline`] (bins outside a 180° field of view stay missing)
     /// and runs [`StochasticScanMatching::align_depth_maps`]; `score` is d_min (mm) and
     /// `confidence` Eq. 28 (of the SSM estimate, before any polish).
     fn align(&self, reference: &Scan, current: &Scan, initial: Se2, rng: &mut Rng) -> MatchResult {
         let (r, c) = (
-            DepthMap360::from_points(&reference.points),
-            DepthMap360::from_points(&current.points),
+            DepthMap360::from_polyline(&reference.points),
+            DepthMap360::from_polyline(&current.points),
         );
         let mut result = self.align_depth_maps(&r, &c, initial, rng);
         if let Some(config) = self.config.polish
