@@ -28,6 +28,7 @@ pub mod render;
 pub mod scan;
 pub mod similarity;
 pub mod ssm_config;
+mod ssm_sampling;
 pub mod stochastic_scan_matching;
 pub mod trials;
 

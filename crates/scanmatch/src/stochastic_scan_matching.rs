@@ -27,11 +27,9 @@ use crate::matcher::{MatchResult, ScanMatcher};
 use crate::scan::Scan;
 use crate::similarity::{DepthComparator, Similarity, confidence};
 pub use crate::ssm_config::{Anneal, InitialSpread, SsmConfig};
+use crate::ssm_sampling::{Samples, spread, weighted_mean};
 use objloc_core::Se2;
-use objloc_core::angle::circular_mean;
 use objloc_core::rng::Rng;
-use rand::RngExt;
-use rand_distr::StandardNormal;
 
 /// The stochastic scan matcher.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -40,113 +38,105 @@ pub struct StochasticScanMatching {
     pub config: SsmConfig,
 }
 
-/// The sample set of one iteration.
-struct Samples {
-    poses: Vec<Se2>,
-    weights: Vec<f64>,
-    best: Similarity,
+/// The outcome of SSM over several candidate nodes (Sec. 4.3.3).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct CandidateMatch {
+    /// Index of the node the samples converged into (the correct node).
+    pub node: usize,
+    /// The fine pose relative to that node, its d_min and confidence (Eq. 27, 28).
+    pub result: MatchResult,
 }
 
 impl StochasticScanMatching {
-    /// One normal draw of B·w scaled by `scale`.
-    fn noise(&self, rng: &mut Rng, scale: f64) -> Se2 {
-        let c = &self.config;
-        let (wx, wy, wt): (f64, f64, f64) = (
-            rng.sample(StandardNormal),
-            rng.sample(StandardNormal),
-            rng.sample(StandardNormal),
-        );
-        Se2 {
-            x: scale * c.e_x_m * wx,
-            y: scale * c.e_y_m * wy,
-            theta: scale * c.e_theta_deg.to_radians() * wt,
-        }
+    /// Step 4: all samples in one node and Eq. 26 holds there.
+    fn is_converged(&self, s: &Samples) -> bool {
+        s.nodes.iter().all(|&k| k == s.nodes[0]) && spread(&s.poses) < self.config.d_threshold_m
     }
 
-    /// Eq. 17 (or the uniform option).
-    fn initial_samples(&self, x0: Se2, rng: &mut Rng) -> Vec<Se2> {
-        (0..self.config.n_samples.max(1))
-            .map(|_| match self.config.initial_spread {
-                InitialSpread::Gaussian => add(x0, self.noise(rng, self.config.q)),
-                InitialSpread::Uniform { xy_m, theta_deg } => {
-                    let mut u = || 2.0 * rng.random::<f64>() - 1.0;
-                    add(
-                        x0,
-                        Se2 {
-                            x: xy_m * u(),
-                            y: xy_m * u(),
-                            theta: theta_deg.to_radians() * u(),
-                        },
-                    )
-                }
-            })
-            .collect()
-    }
-
-    /// Eq. 19–24: sharpened, normalised weights and the best similarity.
-    fn weigh(&self, cmp: &DepthComparator, poses: Vec<Se2>) -> Samples {
-        let sims: Vec<Similarity> = poses.iter().map(|p| cmp.similarity(p)).collect();
-        let p: Vec<f64> = sims
+    /// SSM over candidate nodes, each a reference depth map with the coarse pose of the robot
+    /// relative to it (Sec. 4.3): n_s samples per node (Eq. 17), pooled resampling until all
+    /// samples converge into one node (Step 4). `None` when no candidate can be compared.
+    pub fn align_candidates(
+        &self,
+        candidates: &[(&DepthMap360, Se2)],
+        current: &DepthMap360,
+        rng: &mut Rng,
+    ) -> Option<CandidateMatch> {
+        let cfg = &self.config;
+        let cap = cfg.max_bin_difference_m.unwrap_or(f64::INFINITY);
+        let cmps: Vec<DepthComparator> = candidates
             .iter()
-            .map(|s| {
-                if s.valid_bins >= self.config.min_valid_bins {
-                    1.0 / (1.0 + s.mean_abs_diff_mm)
-                } else {
-                    0.0
-                }
-            })
+            .map(|(r, _)| DepthComparator::new(r, current).with_cap(cap))
             .collect();
-        let p_max = p.iter().copied().fold(0.0, f64::max);
-        let best = *sims
+        if current.valid_count() == 0 || candidates.iter().all(|(r, _)| r.valid_count() == 0) {
+            return None;
+        }
+        let (mut poses, mut nodes) = (Vec::new(), Vec::new());
+        for (k, (_, x0)) in candidates.iter().enumerate() {
+            poses.extend(self.initial_samples(*x0, rng));
+            nodes.resize(poses.len(), k);
+        }
+        let mut samples = self.weigh(&cmps, poses, nodes);
+        let (mut iterations, mut converged) = (0, self.is_converged(&samples));
+        while !converged && iterations < cfg.max_iterations {
+            let (poses, nodes) = self.resample(&samples, rng, 1.0);
+            samples = self.weigh(&cmps, poses, nodes);
+            iterations += 1;
+            converged = self.is_converged(&samples);
+        }
+        for k in 1..=cfg.anneal.map_or(0, |a| a.iterations) {
+            let (poses, nodes) = self.resample(
+                &samples,
+                rng,
+                cfg.anneal.map_or(1.0, |a| a.factor).powi(k as i32),
+            );
+            samples = self.weigh(&cmps, poses, nodes);
+            iterations += 1;
+        }
+        Some(self.estimate(&samples, candidates, iterations, converged))
+    }
+
+    /// Sec. 4.3.3: the node holding the most weight, Eq. 27 over its samples, Eq. 28.
+    fn estimate(
+        &self,
+        s: &Samples,
+        candidates: &[(&DepthMap360, Se2)],
+        iterations: usize,
+        converged: bool,
+    ) -> CandidateMatch {
+        let mut mass = vec![0.0f64; candidates.len()];
+        s.nodes
             .iter()
-            .filter(|s| s.valid_bins >= self.config.min_valid_bins)
-            .min_by(|a, b| a.mean_abs_diff_mm.total_cmp(&b.mean_abs_diff_mm))
-            .unwrap_or(&Similarity {
+            .zip(&s.weights)
+            .for_each(|(&k, w)| mass[k] += w);
+        let node = (0..mass.len())
+            .max_by(|&a, &b| mass[a].total_cmp(&mass[b]))
+            .unwrap_or(0);
+        let mine: Vec<usize> = (0..s.poses.len()).filter(|&n| s.nodes[n] == node).collect();
+        let poses: Vec<Se2> = mine.iter().map(|&n| s.poses[n]).collect();
+        let weights: Vec<f64> = mine.iter().map(|&n| s.weights[n]).collect();
+        let pose = weighted_mean(&poses, &weights).unwrap_or(candidates[node].1);
+        // d_min of the chosen node (Eq. 28 is about the estimate's node).
+        let best = if s.best.1 == node {
+            s.best.0
+        } else {
+            Similarity {
                 mean_abs_diff_mm: f64::INFINITY,
                 valid_bins: 0,
-            });
-        let mut weights: Vec<f64> = if p_max > 0.0 {
-            // Eq. 24 with G = K / p_max: exp(−K·(1 − p/p_max)); zero-overlap samples stay at 0.
-            p.iter()
-                .map(|&pn| {
-                    if pn > 0.0 {
-                        (-self.config.sharpening_k * (1.0 - pn / p_max)).exp()
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
-        } else {
-            vec![1.0; p.len()]
+            }
         };
-        let total: f64 = weights.iter().sum();
-        weights.iter_mut().for_each(|w| *w /= total);
-        Samples {
-            poses,
-            weights,
-            best,
-        }
+        let confidence = confidence(&best, self.config.gamma_per_mm, self.config.min_valid_bins);
+        let result = MatchResult {
+            pose,
+            score: best.mean_abs_diff_mm,
+            confidence,
+            iterations,
+            converged,
+        };
+        CandidateMatch { node, result }
     }
 
-    /// Steps 1–2 (Eq. 25, 18): resample by binary subdivision of the cumulative weights, predict.
-    fn resample(&self, s: &Samples, rng: &mut Rng, scale: f64) -> Vec<Se2> {
-        let mut cumulative = Vec::with_capacity(s.weights.len());
-        let mut c = 0.0;
-        for w in &s.weights {
-            c += w;
-            cumulative.push(c);
-        }
-        let last = s.poses.len() - 1;
-        (0..s.poses.len())
-            .map(|_| {
-                let r: f64 = rng.random::<f64>() * c;
-                let j = cumulative.partition_point(|&cj| cj < r).min(last);
-                add(s.poses[j], self.noise(rng, scale))
-            })
-            .collect()
-    }
-
-    /// Aligns two horizontal depth maps (the paper's representation).
+    /// Aligns two horizontal depth maps (the paper's representation): one candidate node.
     pub fn align_depth_maps(
         &self,
         reference: &DepthMap360,
@@ -154,34 +144,8 @@ impl StochasticScanMatching {
         initial: Se2,
         rng: &mut Rng,
     ) -> MatchResult {
-        let cfg = &self.config;
-        let cmp = DepthComparator::new(reference, current)
-            .with_cap(cfg.max_bin_difference_m.unwrap_or(f64::INFINITY));
-        if cmp.current_bins() == 0 || reference.valid_count() == 0 {
-            return MatchResult::failed(initial);
-        }
-        let mut samples = self.weigh(&cmp, self.initial_samples(initial, rng));
-        let (mut iterations, mut converged) = (0, spread(&samples.poses) < cfg.d_threshold_m);
-        while !converged && iterations < cfg.max_iterations {
-            samples = self.weigh(&cmp, self.resample(&samples, rng, 1.0));
-            iterations += 1;
-            converged = spread(&samples.poses) < cfg.d_threshold_m;
-        }
-        if let Some(a) = cfg.anneal {
-            for k in 1..=a.iterations {
-                samples = self.weigh(&cmp, self.resample(&samples, rng, a.factor.powi(k as i32)));
-                iterations += 1;
-            }
-        }
-        let pose = weighted_mean(&samples.poses, &samples.weights).unwrap_or(initial);
-        let best = samples.best;
-        MatchResult {
-            pose,
-            score: best.mean_abs_diff_mm,
-            confidence: confidence(&best, cfg.gamma_per_mm, cfg.min_valid_bins),
-            iterations,
-            converged,
-        }
+        self.align_candidates(&[(reference, initial)], current, rng)
+            .map_or(MatchResult::failed(initial), |m| m.result)
     }
 
     /// Whether a result passes the paper's acceptance threshold (confidence > 0.5).
@@ -189,33 +153,6 @@ impl StochasticScanMatching {
     pub fn accepts(&self, result: &MatchResult) -> bool {
         result.confidence > self.config.accept_confidence
     }
-}
-
-/// Adds a perturbation componentwise in the reference frame (as Eq. 17 and 18 add vectors).
-fn add(a: Se2, d: Se2) -> Se2 {
-    Se2::new(a.x + d.x, a.y + d.y, a.theta + d.theta)
-}
-
-/// Eq. 26: mean distance of the sample positions to their mean (metres).
-fn spread(poses: &[Se2]) -> f64 {
-    let n = poses.len() as f64;
-    let (mx, my) = (
-        poses.iter().map(|p| p.x).sum::<f64>() / n,
-        poses.iter().map(|p| p.y).sum::<f64>() / n,
-    );
-    poses
-        .iter()
-        .map(|p| (p.x - mx).hypot(p.y - my))
-        .sum::<f64>()
-        / n
-}
-
-/// Eq. 27 with a circular mean for θ.
-fn weighted_mean(poses: &[Se2], weights: &[f64]) -> Option<Se2> {
-    let x = poses.iter().zip(weights).map(|(p, w)| p.x * w).sum::<f64>();
-    let y = poses.iter().zip(weights).map(|(p, w)| p.y * w).sum::<f64>();
-    let thetas: Vec<f64> = poses.iter().map(|p| p.theta).collect();
-    Some(Se2::new(x, y, circular_mean(&thetas, weights)?))
 }
 
 impl ScanMatcher for StochasticScanMatching {

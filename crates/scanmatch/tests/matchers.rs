@@ -128,3 +128,36 @@ fn ssm_is_reproducible_from_its_stream() {
     let b = ssm.align(&reference, &current, truth, &mut stream(6, &[1]));
     assert_eq!(a, b);
 }
+
+#[test]
+fn ssm_over_candidate_nodes_picks_the_right_node() {
+    let walls = common::room();
+    let node = Se2::new(-1.0, 0.0, 0.0);
+    let robot = Se2::new(-0.6, 0.3, 0.4);
+    let map = |walls: &[[[f64; 2]; 2]], pose| {
+        DepthMap360::from_polyline(&common::scan(walls, pose, 360, 360.0, 0.01).points)
+    };
+    let (right, wrong, current) = (
+        map(&walls, node),
+        map(&common::corridor(), Se2::IDENTITY),
+        map(&walls, robot),
+    );
+    let truth = node.between(&robot);
+    let coarse = truth * Se2::new(0.2, -0.25, 20f64.to_radians());
+    let ssm = StochasticScanMatching {
+        config: SsmConfig::tuned(),
+    };
+    for order in [[0usize, 1], [1, 0]] {
+        let nodes = [(&wrong, coarse), (&right, coarse)];
+        let candidates = [nodes[order[0]], nodes[order[1]]];
+        let m = ssm
+            .align_candidates(&candidates, &current, &mut stream(8, &[1]))
+            .unwrap();
+        assert_eq!(m.node, order.iter().position(|&k| k == 1).unwrap(), "{m:?}");
+        let (t, th) = error(&truth, &m.result.pose);
+        assert!(
+            t < 0.1 && th < 2.0 && ssm.accepts(&m.result),
+            "{t} m {th}° {m:?}"
+        );
+    }
+}
