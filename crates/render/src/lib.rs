@@ -1,0 +1,25 @@
+//! objloc's virtual sensors: what a robot's depth camera and horizontal scanner see of a 3D
+//! world.
+//!
+//! - [`scene`]: a [`Scene`] of posed meshes (instance id, class, SE(3) pose or a floor pose),
+//!   walls extruded from 2D polylines, and a floor.
+//! - [`camera`]: the [`DepthCamera`] (intrinsics, 0.4–8 m range, height, tilt) and its
+//!   optical frame.
+//! - [`render_frame`]: a z-buffer rasterization of the scene into a depth image and an
+//!   instance label image, with Kinect-like [`NoiseModel`] noise from a seeded stream.
+//! - [`render_scan`]: the hybrid-map paper's 360-bin horizontal depth map.
+//! - [`worlds`]: a furnished room for examples, tests and benchmarks.
+
+pub mod camera;
+mod frame;
+pub mod horizontal_scan;
+pub mod noise;
+mod raster;
+pub mod scene;
+pub mod worlds;
+
+pub use camera::{DepthCamera, floor_pose};
+pub use frame::{Frame, Renderer, render_frame, render_frame_from};
+pub use horizontal_scan::{HorizontalScan, ScanConfig, render_scan};
+pub use noise::{NoiseModel, Quantization};
+pub use scene::{NO_INSTANCE, Scene, SceneObject, Wall};
