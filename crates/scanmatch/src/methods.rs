@@ -24,7 +24,8 @@ pub enum Method {
     SsmTuned,
     /// Tuned SSM, then an ICP polish.
     SsmTunedIcp,
-    /// Point-to-point ICP started at the reference: the ceiling the logs allow.
+    /// Point-to-point ICP ([`IcpConfig::local`]) started at the reference: the ceiling the logs
+    /// allow.
     IcpAtReference,
 }
 
@@ -46,9 +47,10 @@ impl Method {
     pub fn matcher(&self) -> Box<dyn ScanMatcher> {
         let ssm = |config: SsmConfig| Box::new(StochasticScanMatching { config });
         match self {
-            Method::IcpPointToPoint | Method::IcpAtReference => {
-                Box::new(IcpPointToPoint::default())
-            }
+            Method::IcpPointToPoint => Box::new(IcpPointToPoint::default()),
+            Method::IcpAtReference => Box::new(IcpPointToPoint {
+                config: IcpConfig::local(),
+            }),
             Method::IcpPointToLine => Box::new(IcpPointToLine::default()),
             Method::CorrelativeIcp => Box::new(Correlative::default()),
             Method::Ssm => ssm(SsmConfig::paper()),
