@@ -43,13 +43,25 @@ pub struct Estimate {
     pub weight_near: f64,
 }
 
-/// A uniform grid of cell `τ` over the particles, so that neighbourhood sums are O(local density).
+/// Cells per τ in the estimate's grid: the anchor's neighbourhood is the set of cells whose
+/// centres lie within τ of the anchor's cell centre, a disc discretized at τ/4 (7.5 cm).
+const CELLS_PER_TAU: f64 = 4.0;
+
+/// A uniform grid over the particles (compressed rows) with the weight held by each cell, so
+/// that an anchor's neighbourhood weight costs ~50 cell reads however dense the cloud is.
+///
+/// Cells are stored densely while the cloud's bounding box holds at most a few cells per
+/// particle; a sparse cloud (few particles spread over a large map) keeps only its occupied
+/// cells, sorted by key, so memory and time stay O(J) either way.
 struct Grid {
     origin: [f64; 2],
-    inv: f64,
+    cell: f64,
     dims: [usize; 2],
+    /// Occupied cell keys (`j·dims[0] + i`), sorted; empty when the grid is dense.
+    sparse_keys: Vec<u64>,
     starts: Vec<u32>,
     members: Vec<u32>,
+    weight: Vec<f64>,
 }
 
 impl Grid {
@@ -66,57 +78,125 @@ impl Grid {
                 ((hi[1] - lo[1]) / c) as usize + 1,
             ]
         };
-        while dims_for(cell)[0].saturating_mul(dims_for(cell)[1]) > (1 << 22) {
+        // Keys must fit in u64 and cell indices in i64: coarsen absurdly large extents.
+        while dims_for(cell)[0].saturating_mul(dims_for(cell)[1]) > (1usize << 40) {
             cell *= 2.0;
         }
         let dims = dims_for(cell);
-        let inv = 1.0 / cell;
-        let key = |x: f64, y: f64| {
-            (((y - lo[1]) * inv) as usize).min(dims[1] - 1) * dims[0]
-                + (((x - lo[0]) * inv) as usize).min(dims[0] - 1)
+        let mut g = Grid {
+            origin: lo,
+            cell,
+            dims,
+            sparse_keys: Vec::new(),
+            starts: Vec::new(),
+            members: vec![0u32; p.len()],
+            weight: Vec::new(),
         };
-        let mut starts = vec![0u32; dims[0] * dims[1] + 1];
-        for j in 0..p.len() {
-            starts[key(p.x[j], p.y[j]) + 1] += 1;
+        let cells = dims[0] * dims[1];
+        let keys: Vec<u64> = (0..p.len()).map(|j| g.key(p.x[j], p.y[j])).collect();
+        let slot: Vec<usize> = if cells <= 4 * p.len() + 65_536 {
+            keys.iter().map(|&k| k as usize).collect()
+        } else {
+            let mut sorted = keys.clone();
+            sorted.sort_unstable();
+            sorted.dedup();
+            g.sparse_keys = sorted;
+            keys.iter()
+                .map(|k| {
+                    g.sparse_keys
+                        .binary_search(k)
+                        .expect("every key is present")
+                })
+                .collect()
+        };
+        let slots = if g.sparse_keys.is_empty() {
+            cells
+        } else {
+            g.sparse_keys.len()
+        };
+        g.starts = vec![0u32; slots + 1];
+        g.weight = vec![0.0; slots];
+        for (j, &c) in slot.iter().enumerate() {
+            g.starts[c + 1] += 1;
+            g.weight[c] += p.weight[j];
         }
-        for c in 1..starts.len() {
-            starts[c] += starts[c - 1];
+        for c in 1..g.starts.len() {
+            g.starts[c] += g.starts[c - 1];
         }
-        let mut fill = starts.clone();
-        let mut members = vec![0u32; p.len()];
-        for j in 0..p.len() {
-            let c = key(p.x[j], p.y[j]);
-            members[fill[c] as usize] = j as u32;
+        let mut fill = g.starts.clone();
+        for (j, &c) in slot.iter().enumerate() {
+            g.members[fill[c] as usize] = j as u32;
             fill[c] += 1;
         }
-        Grid {
-            origin: lo,
-            inv,
-            dims,
-            starts,
-            members,
+        g
+    }
+
+    fn cell_of(&self, x: f64, y: f64) -> (i64, i64) {
+        (
+            ((x - self.origin[0]) / self.cell) as i64,
+            ((y - self.origin[1]) / self.cell) as i64,
+        )
+    }
+
+    fn key(&self, x: f64, y: f64) -> u64 {
+        let (i, j) = self.cell_of(x, y);
+        (j.clamp(0, self.dims[1] as i64 - 1) as u64) * self.dims[0] as u64
+            + i.clamp(0, self.dims[0] as i64 - 1) as u64
+    }
+
+    /// The storage slot of cell `(i, j)`, if it holds particles.
+    fn slot(&self, i: i64, j: i64) -> Option<usize> {
+        let key = j as u64 * self.dims[0] as u64 + i as u64;
+        if self.sparse_keys.is_empty() {
+            Some(key as usize)
+        } else {
+            self.sparse_keys.binary_search(&key).ok()
         }
     }
 
-    fn for_each_within(&self, p: &Particles, x: f64, y: f64, r: f64, mut f: impl FnMut(usize)) {
-        let ci = ((x - self.origin[0]) * self.inv) as i64;
-        let cj = ((y - self.origin[1]) * self.inv) as i64;
-        let reach = (r * self.inv).ceil() as i64;
+    /// Calls `f(di, dj, slot)` for the occupied cells within `reach` cells of `(ci, cj)`.
+    fn for_each_cell(&self, (ci, cj): (i64, i64), reach: i64, mut f: impl FnMut(i64, i64, usize)) {
         for j in (cj - reach).max(0)..=(cj + reach).min(self.dims[1] as i64 - 1) {
             for i in (ci - reach).max(0)..=(ci + reach).min(self.dims[0] as i64 - 1) {
-                let c = j as usize * self.dims[0] + i as usize;
-                for &m in &self.members[self.starts[c] as usize..self.starts[c + 1] as usize] {
-                    let m = m as usize;
-                    if (p.x[m] - x).powi(2) + (p.y[m] - y).powi(2) <= r * r {
-                        f(m);
-                    }
+                if let Some(c) = self.slot(i, j) {
+                    f(i - ci, j - cj, c);
                 }
             }
         }
     }
+
+    /// The weight in the cells whose centres are within `r` of the centre of `(x, y)`'s cell.
+    fn disc_weight(&self, x: f64, y: f64, r: f64) -> f64 {
+        let reach = (r / self.cell).floor() as i64;
+        let r2 = (r / self.cell).powi(2);
+        let mut w = 0.0;
+        self.for_each_cell(self.cell_of(x, y), reach, |di, dj, c| {
+            if ((di * di + dj * dj) as f64) <= r2 {
+                w += self.weight[c];
+            }
+        });
+        w
+    }
+
+    /// Calls `f(j)` for every particle within exactly `r` of `(x, y)`.
+    fn for_each_within(&self, p: &Particles, x: f64, y: f64, r: f64, mut f: impl FnMut(usize)) {
+        let reach = (r / self.cell).ceil() as i64 + 1;
+        self.for_each_cell(self.cell_of(x, y), reach, |_, _, c| {
+            for &m in &self.members[self.starts[c] as usize..self.starts[c + 1] as usize] {
+                let m = m as usize;
+                if (p.x[m] - x).powi(2) + (p.y[m] - y).powi(2) <= r * r {
+                    f(m);
+                }
+            }
+        });
+    }
 }
 
 /// The anchor estimate of the weighted particle set; `None` for an empty set.
+///
+/// Anchors are scored by the weight (not the count, as in the paper: the two agree after
+/// resampling) in their discretized τ-disc; the winner's neighbourhood is then gathered exactly.
+/// At most `max_anchors` anchors are drawn, which departs from "1 %" only above 200 000 particles.
 #[must_use]
 pub fn estimate_pose(
     p: &Particles,
@@ -127,15 +207,14 @@ pub fn estimate_pose(
     if p.is_empty() {
         return None;
     }
-    let grid = Grid::new(p, cfg.tau);
+    let grid = Grid::new(p, cfg.tau / CELLS_PER_TAU);
     let anchors =
         ((p.len() as f64 * cfg.anchor_fraction).ceil() as usize).clamp(1, cfg.max_anchors);
     let mut rng = stream(seed, &[label::ESTIMATE, step]);
     let (mut best, mut best_weight) = (0usize, f64::NEG_INFINITY);
     for _ in 0..anchors {
         let a = rng.random_range(0..p.len());
-        let mut w = 0.0;
-        grid.for_each_within(p, p.x[a], p.y[a], cfg.tau, |m| w += p.weight[m]);
+        let w = grid.disc_weight(p.x[a], p.y[a], cfg.tau);
         if w > best_weight {
             (best, best_weight) = (a, w);
         }
@@ -176,6 +255,34 @@ pub fn estimate_pose(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sparse_and_dense_grids_find_the_same_neighbours() {
+        // Two tight clusters 500 m apart force the sparse layout.
+        let mut p = Particles::with_len(400);
+        for j in 0..400 {
+            let f = j as f64;
+            let base = if j % 2 == 0 { 0.0 } else { 500.0 };
+            p.set_pose(
+                j,
+                Se2::new(
+                    base + 0.3 * (f * 0.37).sin(),
+                    base + 0.3 * (f * 0.71).cos(),
+                    0.0,
+                ),
+            );
+        }
+        let g = Grid::new(&p, 0.075);
+        assert!(!g.sparse_keys.is_empty());
+        for j in 0..400 {
+            let mut got = 0;
+            g.for_each_within(&p, p.x[j], p.y[j], 0.3, |_| got += 1);
+            let want = (0..400)
+                .filter(|&m| (p.x[m] - p.x[j]).hypot(p.y[m] - p.y[j]) <= 0.3)
+                .count();
+            assert_eq!(got, want);
+        }
+    }
 
     #[test]
     fn the_densest_cluster_wins_over_a_wider_one() {

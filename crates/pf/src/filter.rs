@@ -3,6 +3,7 @@
 
 use crate::anchor_estimate::{Estimate, EstimateConfig, estimate_pose};
 use crate::augmented_mcl::{LikelihoodAverages, RecoveryConfig};
+use crate::free_space::FreeSpace;
 use crate::global_initialization::{InitError, draw_free_pose, initialize_uniform};
 use crate::landmark_index::LandmarkIndex;
 use crate::landmark_likelihood::Appearance;
@@ -77,7 +78,7 @@ pub struct ParticleFilter {
     step: usize,
     particles: Particles,
     index: LandmarkIndex,
-    map: ObjectMap,
+    free: FreeSpace,
     averages: LikelihoodAverages,
     last_odometry: Option<Se2>,
 }
@@ -85,7 +86,8 @@ pub struct ParticleFilter {
 impl ParticleFilter {
     /// A filter with particles spread uniformly over the map's free space.
     pub fn new(map: &ObjectMap, cfg: FilterConfig, seed: u64) -> Result<Self, InitError> {
-        let particles = initialize_uniform(map, cfg.particles, seed)?;
+        let free = FreeSpace::new(map);
+        let particles = initialize_uniform(&free, cfg.particles, seed)?;
         let index = LandmarkIndex::new(map, cfg.update.gate_radius());
         Ok(ParticleFilter {
             cfg,
@@ -93,7 +95,7 @@ impl ParticleFilter {
             step: 0,
             particles,
             index,
-            map: map.clone(),
+            free,
             averages: LikelihoodAverages::default(),
             last_odometry: None,
         })
@@ -194,7 +196,7 @@ impl ParticleFilter {
         let mut rng = stream(self.seed, &[label::INJECT, self.step as u64]);
         let seeded = (n as f64 * rc.from_observations).round() as usize;
         let mut poses = seed_from_observations(
-            &self.map,
+            &self.free,
             &self.index,
             positions,
             self.cfg.update.sigma_position,
@@ -202,7 +204,7 @@ impl ParticleFilter {
             &mut rng,
         );
         while poses.len() < n {
-            match draw_free_pose(&self.map, &mut rng).0 {
+            match draw_free_pose(&self.free, &mut rng).0 {
                 Some(p) => poses.push(p),
                 None => break,
             }

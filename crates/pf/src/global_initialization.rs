@@ -1,9 +1,9 @@
 //! Uniform global initialization over the free space `S` of the map: the robot may be anywhere,
 //! with any heading (the global localization problem of GLSOR-3D).
 
+use crate::free_space::FreeSpace;
 use crate::particles::Particles;
 use objloc_core::Se2;
-use objloc_core::object_map::ObjectMap;
 use objloc_core::rng::{label, stream};
 use rand::RngExt;
 use rayon::prelude::*;
@@ -33,7 +33,7 @@ pub enum InitError {
 /// rejection sampling within the bounds ([`draw_free_pose`]), so a map whose free space is empty
 /// fails instead of looping.
 pub fn initialize_uniform(
-    map: &ObjectMap,
+    free: &FreeSpace,
     count: usize,
     seed: u64,
 ) -> Result<Particles, InitError> {
@@ -50,7 +50,7 @@ pub fn initialize_uniform(
                 let mut rng = stream(seed, &[label::INIT, c as u64]);
                 let mut tried = 0usize;
                 for j in 0..xs.len() {
-                    let (pose, draws) = draw_free_pose(map, &mut rng);
+                    let (pose, draws) = draw_free_pose(free, &mut rng);
                     tried += draws;
                     let Some(p) = pose else { return (j, tried) };
                     (xs[j], ys[j], ts[j]) = (p.x, p.y, p.theta);
@@ -73,12 +73,15 @@ pub const MAX_DRAWS: usize = 1000;
 
 /// One pose uniform over the free space (position) and the circle (heading), by rejection within
 /// the bounds; `None` after [`MAX_DRAWS`] draws fell outside. Also returns the draws used.
-pub fn draw_free_pose<R: rand::Rng + ?Sized>(map: &ObjectMap, rng: &mut R) -> (Option<Se2>, usize) {
-    let b = map.bounds;
+pub fn draw_free_pose<R: rand::Rng + ?Sized>(
+    free: &FreeSpace,
+    rng: &mut R,
+) -> (Option<Se2>, usize) {
+    let b = free.map().bounds;
     for draws in 1..=MAX_DRAWS {
         let x = b.min[0] + rng.random::<f64>() * (b.max[0] - b.min[0]);
         let y = b.min[1] + rng.random::<f64>() * (b.max[1] - b.min[1]);
-        if map.is_free(x, y) {
+        if free.contains(x, y) {
             return (
                 Some(Se2::new(x, y, rng.random::<f64>() * std::f64::consts::TAU)),
                 draws,
@@ -91,7 +94,7 @@ pub fn draw_free_pose<R: rand::Rng + ?Sized>(map: &ObjectMap, rng: &mut R) -> (O
 #[cfg(test)]
 mod tests {
     use super::*;
-    use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject};
+    use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
 
     fn map() -> ObjectMap {
         ObjectMap {
@@ -114,7 +117,7 @@ mod tests {
 
     #[test]
     fn particles_are_free_and_cover_the_bounds() {
-        let p = initialize_uniform(&map(), 10_000, 1).unwrap();
+        let p = initialize_uniform(&FreeSpace::new(&map()), 10_000, 1).unwrap();
         let m = map();
         assert!((0..p.len()).all(|j| m.is_free(p.x[j], p.y[j])));
         let right = p.x.iter().filter(|&&x| x > 2.0).count() as f64 / p.len() as f64;
@@ -126,12 +129,12 @@ mod tests {
     #[test]
     fn same_seed_same_particles() {
         assert_eq!(
-            initialize_uniform(&map(), 9000, 5).unwrap(),
-            initialize_uniform(&map(), 9000, 5).unwrap()
+            initialize_uniform(&FreeSpace::new(&map()), 9000, 5).unwrap(),
+            initialize_uniform(&FreeSpace::new(&map()), 9000, 5).unwrap()
         );
         assert_ne!(
-            initialize_uniform(&map(), 100, 5).unwrap(),
-            initialize_uniform(&map(), 100, 6).unwrap()
+            initialize_uniform(&FreeSpace::new(&map()), 100, 5).unwrap(),
+            initialize_uniform(&FreeSpace::new(&map()), 100, 6).unwrap()
         );
     }
 
@@ -140,7 +143,7 @@ mod tests {
         let mut m = map();
         m.objects[0].radius = Some(100.0);
         assert!(matches!(
-            initialize_uniform(&m, 10, 1),
+            initialize_uniform(&FreeSpace::new(&m), 10, 1),
             Err(InitError::NoFreeSpace { .. })
         ));
     }

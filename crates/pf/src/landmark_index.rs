@@ -15,6 +15,8 @@ pub struct Landmark {
     pub theta: f64,
     /// Index of the object's class in [`LandmarkIndex::classes`].
     pub class: usize,
+    /// Footprint radius (metres; 0 for a point object).
+    pub radius: f64,
 }
 
 /// Map objects bucketed in square cells of side `cell` (compressed rows: `starts[c]..starts[c+1]`).
@@ -47,6 +49,7 @@ impl LandmarkIndex {
                 y: o.y,
                 theta: o.theta,
                 class: classes.binary_search(&o.class).unwrap_or(0),
+                radius: o.radius.unwrap_or(0.0),
             })
             .collect();
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);

@@ -2,7 +2,7 @@
 //!
 //! | stage | module | paper |
 //! |---|---|---|
-//! | global initialization | [`global_initialization`] | uniform over `S` |
+//! | global initialization | [`global_initialization`], [`free_space`] | uniform over `S` |
 //! | prediction | [`prediction`] | odometry motion model (Probabilistic Robotics, Table 5.6) |
 //! | `p(z_n | s, o_k)` | [`landmark_likelihood`] | Eq. 4, Eq. 5, Eq. 6, Eq. 7 |
 //! | Σ_γ Π_n over assignments | [`assignment_permanent`] | Eq. 5 (DESIGN.md reading 1) |
@@ -19,6 +19,7 @@ pub mod anchor_estimate;
 pub mod assignment_permanent;
 pub mod augmented_mcl;
 pub mod filter;
+pub mod free_space;
 pub mod global_initialization;
 pub mod landmark_index;
 pub mod landmark_likelihood;

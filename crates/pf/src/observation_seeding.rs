@@ -7,16 +7,16 @@
 //! alignment); with one, the robot lies on the circle of radius `‖T̃‖` around a map object, with
 //! its heading fixed by the bearing. Each seed is jittered by σ_T and must lie in free space.
 
+use crate::free_space::FreeSpace;
 use crate::landmark_index::LandmarkIndex;
 use objloc_core::Se2;
-use objloc_core::object_map::ObjectMap;
 use objloc_core::odometry::standard_normal;
 use rand::{Rng, RngExt};
 
 /// Draws up to `count` poses consistent with the observed positions `T̃_n` (robot frame).
 /// Returns fewer (possibly none) when few consistent free poses exist; at most `50·count` draws.
 pub fn seed_from_observations<R: Rng + ?Sized>(
-    map: &ObjectMap,
+    free: &FreeSpace,
     index: &LandmarkIndex,
     positions: &[[f64; 2]],
     sigma: f64,
@@ -45,7 +45,7 @@ pub fn seed_from_observations<R: Rng + ?Sized>(
                 + 0.5 * sigma / positions[0][0].hypot(positions[0][1]).max(0.5)
                     * standard_normal(rng),
         );
-        if map.is_free(p.x, p.y) {
+        if free.contains(p.x, p.y) {
             out.push(p);
         }
     }
@@ -90,7 +90,7 @@ fn seed_pair<R: Rng + ?Sized>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject};
+    use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
     use objloc_core::rng::stream;
 
     #[test]
@@ -120,8 +120,14 @@ mod tests {
             .iter()
             .map(|o| inv.transform_point([o.x, o.y]))
             .collect();
-        let seeds =
-            seed_from_observations(&map, &index, &positions, 0.05, 500, &mut stream(1, &[]));
+        let seeds = seed_from_observations(
+            &FreeSpace::new(&map),
+            &index,
+            &positions,
+            0.05,
+            500,
+            &mut stream(1, &[]),
+        );
         assert_eq!(seeds.len(), 500);
         let near = seeds
             .iter()
