@@ -142,31 +142,8 @@ impl ZBuffer {
             p.swap(1, 2);
         }
         let area = area.abs();
-        let (w, h) = (f64::from(self.k.width), f64::from(self.k.height));
-        let vmin = p
-            .iter()
-            .map(|q| q[1])
-            .fold(f64::INFINITY, f64::min)
-            .ceil()
-            .max(0.0);
-        let vmax = p
-            .iter()
-            .map(|q| q[1])
-            .fold(f64::NEG_INFINITY, f64::max)
-            .floor()
-            .min(h - 1.0);
-        let umin = p
-            .iter()
-            .map(|q| q[0])
-            .fold(f64::INFINITY, f64::min)
-            .ceil()
-            .max(0.0);
-        let umax = p
-            .iter()
-            .map(|q| q[0])
-            .fold(f64::NEG_INFINITY, f64::max)
-            .floor()
-            .min(w - 1.0);
+        let (umin, umax) = pixel_range(p.map(|q| q[0]), self.k.width);
+        let (vmin, vmax) = pixel_range(p.map(|q| q[1]), self.k.height);
         if vmin > vmax || umin > umax {
             return;
         }
@@ -186,9 +163,9 @@ impl ZBuffer {
             for &(ea, eb, ec) in &edges {
                 let row = eb * vf + ec;
                 if ea > 0.0 {
-                    lo = lo.max((-row / ea).ceil());
+                    lo = lo.max(ceil(-row / ea));
                 } else if ea < 0.0 {
-                    hi = hi.min((-row / ea).floor());
+                    hi = hi.min(floor(-row / ea));
                 } else if row < 0.0 {
                     hi = -1.0;
                 }
@@ -214,6 +191,27 @@ impl ZBuffer {
 /// `(u, v)` with v down, i.e. clockwise as displayed).
 fn edge(a: [f64; 3], b: [f64; 3], c: [f64; 3]) -> f64 {
     (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+}
+
+/// The pixel centres (integers) between the smallest and largest of `x`, clamped to
+/// `[0, size − 1]`; empty when the first exceeds the second.
+fn pixel_range(x: [f64; 3], size: u32) -> (f64, f64) {
+    let lo = ceil(x[0].min(x[1]).min(x[2]).max(-1.0));
+    let hi = floor(x[0].max(x[1]).max(x[2]).min(f64::from(size)));
+    (lo.max(0.0), hi.min(f64::from(size) - 1.0))
+}
+
+/// `x.ceil()` without a libm call (baseline x86-64 has no rounding instruction), exact
+/// within ±2⁶², saturating beyond (callers clamp to the image anyway).
+fn ceil(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t < x { t + 1.0 } else { t }
+}
+
+/// `x.floor()`, as [`ceil`].
+fn floor(x: f64) -> f64 {
+    let t = x as i64 as f64;
+    if t > x { t - 1.0 } else { t }
 }
 
 /// The part of a triangle in front of the near plane: a triangle or a quadrilateral.
