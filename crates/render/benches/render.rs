@@ -3,7 +3,7 @@
 //! present, with the real AWS small-house meshes (1–7 thousand triangles each).
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use objloc_render::worlds::{builtin_room, furnished_room, room_viewpoint};
+use objloc_render::world::{builtin_room, furnished_room, room_viewpoint};
 use objloc_render::{DepthCamera, NoiseModel, ScanConfig, render_frame, render_scan};
 use std::hint::black_box;
 use std::path::PathBuf;

@@ -8,7 +8,7 @@
 //! built-in `chair_a`. With `--room`, renders the built-in furnished room instead.
 
 use objloc_core::Se2;
-use objloc_render::worlds::{builtin_room, room_viewpoint};
+use objloc_render::world::{builtin_room, room_viewpoint};
 use objloc_render::{DepthCamera, Frame, NoiseModel, Scene, SceneObject, render_frame};
 use std::error::Error;
 use std::path::{Path, PathBuf};

@@ -8,7 +8,8 @@
 //! - [`render_frame`]: a z-buffer rasterization of the scene into a depth image and an
 //!   instance label image, with Kinect-like [`NoiseModel`] noise from a seeded stream.
 //! - [`render_scan`]: the hybrid-map paper's 360-bin horizontal depth map.
-//! - [`worlds`]: a furnished room for examples, tests and benchmarks.
+//! - [`world`]: scenes from objloc object maps, with models from files or the built-ins, and
+//!   a furnished room for examples, tests and benchmarks.
 
 pub mod camera;
 mod frame;
@@ -16,10 +17,11 @@ pub mod horizontal_scan;
 pub mod noise;
 mod raster;
 pub mod scene;
-pub mod worlds;
+pub mod world;
 
 pub use camera::{DepthCamera, floor_pose};
 pub use frame::{Frame, Renderer, render_frame, render_frame_from};
 pub use horizontal_scan::{HorizontalScan, ScanConfig, render_scan};
 pub use noise::{NoiseModel, Quantization};
 pub use scene::{NO_INSTANCE, Scene, SceneObject, Wall};
+pub use world::{ModelLibrary, WorldError, scene_from_map};

@@ -4,7 +4,7 @@
 use nalgebra::{Point3, Vector3};
 use objloc_core::Se2;
 use objloc_mesh::TriMesh;
-use objloc_render::worlds::{builtin_room, room_viewpoint};
+use objloc_render::world::{builtin_room, room_viewpoint};
 use objloc_render::{DepthCamera, NoiseModel, Scene, SceneObject, render_frame};
 
 /// Distance from `p` to triangle `t` of `mesh` (Ericson, Real-Time Collision Detection 5.1.5).
