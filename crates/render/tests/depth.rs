@@ -196,3 +196,72 @@ fn the_floor_is_lost_at_grazing_angles() {
         "{wrong} of {checked} pixels disagree with the 78° cut"
     );
 }
+
+/// The optical depth at which pixel (u, v) first meets the box room `[-a, a] × [-b, b] ×
+/// [0, top]` (walls and floor, no ceiling) from inside, or `Some(NAN)` near an edge.
+fn expected_room_depth(
+    cam: &DepthCamera,
+    robot: Se2,
+    u: u32,
+    v: u32,
+    (a, b, top): (f64, f64, f64),
+) -> Option<f64> {
+    let k = cam.intrinsics;
+    let ray = Vector3::new(
+        (f64::from(u) - k.cx) / k.fx,
+        (f64::from(v) - k.cy) / k.fy,
+        1.0,
+    );
+    let pose = cam.world_from_camera(robot);
+    let (o, r) = (pose.translation.vector, pose.rotation * ray);
+    let planes = [(0, a), (0, -a), (1, b), (1, -b), (2, 0.0)];
+    let t = planes
+        .iter()
+        .filter(|(axis, _)| r[*axis] != 0.0)
+        .map(|&(axis, c)| (c - o[axis]) / r[axis])
+        .filter(|&t| t > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let hit = o + r * t;
+    let near_edge = |x: f64, lim: f64| (x.abs() - lim).abs() < 1e-6;
+    if near_edge(hit.x, a) as u8 + near_edge(hit.y, b) as u8 + (hit.z.abs() < 1e-6) as u8 > 1
+        || (hit.z - top).abs() < 1e-6
+    {
+        return Some(f64::NAN);
+    }
+    (hit.z <= top).then_some(t)
+}
+
+#[test]
+fn a_room_around_the_camera_is_clipped_and_covered_exactly() {
+    let dims = (2.0, 1.5, 2.5);
+    let scene = Scene::room(2.0 * dims.0, 2.0 * dims.1, dims.2);
+    let cam = DepthCamera {
+        min_range: 0.0,
+        max_range: 100.0,
+        ..DepthCamera::default()
+    };
+    for (robot, tilt) in [
+        (Se2::new(0.0, 0.0, 0.0), 0.0),
+        (Se2::new(1.2, -0.9, 2.2), 0.3),
+        (Se2::new(-1.7, 1.2, -0.8), -0.2),
+    ] {
+        let cam = cam.with_tilt(tilt);
+        let f = render_frame(&scene, &cam, robot, &NoiseModel::noiseless(), 1);
+        let (mut worst, mut mismatched) = (0.0f64, 0);
+        for v in 0..480 {
+            for u in 0..640 {
+                match (
+                    f.depth.depth(u, v).map(f64::from),
+                    expected_room_depth(&cam, robot, u, v, dims),
+                ) {
+                    (_, Some(e)) if e.is_nan() => {}
+                    (Some(g), Some(e)) => worst = worst.max((g - e).abs() / e),
+                    (None, None) => {}
+                    _ => mismatched += 1,
+                }
+            }
+        }
+        assert!(worst < 1e-6, "{robot:?}: worst relative error {worst}");
+        assert_eq!(mismatched, 0, "{robot:?}");
+    }
+}
