@@ -1,12 +1,87 @@
-//! Builds PVHK models of ray-cast synthetic objects (chair, box, trash can) every 5°, prints
-//! the per-view cost and classification of off-grid test views, and writes Fig. 4(b)-like
-//! figures. Run: `cargo run --release -p objloc-pvhk --example synthetic_model -- [out_dir]`.
+//! Builds PVHK models of ray-cast synthetic objects (chair, box, trash can) every 5°, writes
+//! Fig. 4(b)-like figures, and classifies off-grid test views (other angles and ranges) with
+//! λ from each of the three readings of Eq. 7 of GLSOR-3D.
+//! Run: `cargo run --release -p objloc-pvhk --example synthetic_model -- [out_dir]`.
 
+use objloc_core::angle::angle_diff;
 use objloc_pvhk::synthetic::{SyntheticCamera, SyntheticObject};
 use objloc_pvhk::{
-    DistanceConfig, ModelLibrary, PvhkConfig, build_model, compute_descriptor, describe,
+    DistanceConfig, ModelLibrary, ObjectModel, Pvhk, PvhkConfig, build_model, compute_descriptor,
 };
 use std::time::Instant;
+
+type Views = Vec<(usize, f64, Pvhk)>;
+
+fn views_at(
+    objects: &[(&str, u32, SyntheticObject)],
+    cam: SyntheticCamera,
+    cfg: &PvhkConfig,
+    angles: &[f64],
+    dists: &[f64],
+) -> Views {
+    let mut out = Vec::new();
+    for (c, (_, _, obj)) in objects.iter().enumerate() {
+        for (k, &v) in angles.iter().enumerate() {
+            let cam = SyntheticCamera {
+                distance: dists[k % dists.len()],
+                ..cam
+            };
+            out.push((
+                c,
+                v,
+                compute_descriptor(&cam.render(obj, v), cfg).expect("descriptor"),
+            ));
+        }
+    }
+    out
+}
+
+fn evaluate(label: &str, lib: &ModelLibrary, test: &Views) {
+    let (mut correct, mut ratios) = (0, Vec::new());
+    let mut errs: Vec<Vec<f64>> = vec![Vec::new(); lib.models().len()];
+    for (c, v, d) in test {
+        let table = lib.likelihoods(d).expect("table");
+        let post = table.class_posterior(None);
+        let best = (0..post.len())
+            .max_by(|&a, &b| post[a].total_cmp(&post[b]))
+            .unwrap_or(0);
+        correct += usize::from(best == *c);
+        let model = &lib.models()[*c];
+        // Likelihood of the truth (true class, true angle) over the best wrong class (any angle).
+        let wrong = (0..post.len())
+            .filter(|k| k != c)
+            .map(|k| table.best_log_likelihood(k))
+            .fold(f64::NEG_INFINITY, f64::max);
+        ratios.push((table.log_likelihood(*c, *v) - wrong).exp());
+        if model.symmetry_order != 0 {
+            let top = table.most_likely_views(*c, 1)[0].0;
+            let p = model.period();
+            let e = angle_diff(top, *v).abs() % p;
+            errs[*c].push(e.min(p - e).to_degrees());
+        }
+    }
+    ratios.sort_by(f64::total_cmp);
+    let med = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied().unwrap_or(f64::NAN)
+    };
+    let view_errs: Vec<String> = lib
+        .models()
+        .iter()
+        .zip(errs.iter_mut())
+        .map(|(m, e)| format!("{} {:.1}°", m.class, med(e)))
+        .collect();
+    println!(
+        "{label:>15}: λ = {:?}; class accuracy {correct}/{}; median p(truth)/p(best wrong) = {:.3}; median view error (mod symmetry) {}",
+        lib.models()
+            .iter()
+            .map(|m| (m.lambda * 1e4).round() / 1e4)
+            .collect::<Vec<_>>(),
+        test.len(),
+        ratios[ratios.len() / 2],
+        view_errs.join(", ")
+    );
+}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let out = std::path::PathBuf::from(
@@ -27,23 +102,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (name, order, obj) in &objects {
         let views: Vec<(f64, _)> = (0..72)
             .map(|k| {
-                let v = (k as f64 * 5.0).to_radians();
-                (v, cam.render(obj, v))
+                (
+                    (k as f64 * 5.0).to_radians(),
+                    cam.render(obj, (k as f64 * 5.0).to_radians()),
+                )
             })
             .collect();
         let t0 = Instant::now();
         let model = build_model(name, *order, &views, &cfg, &dist)?;
-        let per_view = t0.elapsed().as_secs_f64() * 1e3 / views.len() as f64;
-        let info = describe(&views[7].1, &cfg)?;
         println!(
-            "{name}: {} views, λ = {:.4}, {per_view:.2} ms/view; view 35°: {} vertices, stride {}, {} solves, t = {:.3e}, reached {}",
+            "{name}: {} views, {:.2} ms per descriptor",
             model.views.len(),
-            model.lambda,
-            info.mesh.vertices.len(),
-            info.mesh.stride,
-            info.heat.steps,
-            info.heat.t,
-            info.heat.reached
+            t0.elapsed().as_secs_f64() * 1e3 / 72.0
         );
         objloc_pvhk::write_model_image(&model, &out.join(format!("{name}_descriptors.png")))?;
         objloc_pvhk::write_distance_matrix_image(
@@ -52,35 +122,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         )?;
         models.push(model);
     }
-    let library = ModelLibrary::new(models)?;
-    let (mut correct, mut total, mut view_err) = (0, 0, Vec::new());
-    for (name, _, obj) in &objects {
-        for k in 0..24 {
-            let v = (k as f64 * 15.0 + 2.5).to_radians();
-            let mut test_cam = cam;
-            test_cam.distance = 1.7 + 0.05 * (k % 7) as f64;
-            let d = compute_descriptor(&test_cam.render(obj, v), &cfg)?;
-            let post = library.class_posterior(&d, None)?;
-            let best = post
-                .iter()
-                .max_by(|a, b| a.1.total_cmp(&b.1))
-                .map(|p| p.0.clone())
-                .unwrap_or_default();
-            total += 1;
-            if &best == name {
-                correct += 1;
-            }
-            if *name == "chair" {
-                let table = library.likelihoods(&d)?;
-                let top = table.most_likely_views(0, 1)[0].0;
-                view_err.push(objloc_core::angle::angle_diff(top, v).abs().to_degrees());
-            }
-        }
-    }
-    view_err.sort_by(f64::total_cmp);
-    println!(
-        "class accuracy {correct}/{total}; chair median view error {:.1}°",
-        view_err[view_err.len() / 2]
+    let test_angles: Vec<f64> = (0..24)
+        .map(|k| (k as f64 * 15.0 + 2.5).to_radians())
+        .collect();
+    let test = views_at(
+        &objects,
+        cam,
+        &cfg,
+        &test_angles,
+        &[1.7, 1.8, 1.9, 2.0, 2.1, 2.2, 2.3],
     );
+    let held_angles: Vec<f64> = (0..12)
+        .map(|k| (k as f64 * 30.0 + 11.0).to_radians())
+        .collect();
+    let held = views_at(&objects, cam, &cfg, &held_angles, &[1.75, 2.25, 1.95]);
+
+    let neighbour = ModelLibrary::new(models.clone())?;
+    evaluate("neighbour views", &neighbour, &test);
+    let mut whole = ModelLibrary::new(models.clone())?;
+    whole.set_whole_library_lambda(200_000);
+    evaluate("whole library", &whole, &test);
+    let calibrated: Vec<ObjectModel> = models
+        .into_iter()
+        .enumerate()
+        .map(|(c, mut m)| {
+            let own: Vec<(f64, Pvhk)> = held
+                .iter()
+                .filter(|h| h.0 == c)
+                .map(|h| (h.1, h.2.clone()))
+                .collect();
+            m.calibrate_lambda(&own).map(|_| m)
+        })
+        .collect::<Result<_, _>>()?;
+    evaluate("held out", &ModelLibrary::new(calibrated)?, &test);
+    println!("figures in {}", out.display());
     Ok(())
 }

@@ -146,9 +146,11 @@ pub struct LoopPoint {
 }
 
 /// The anchor where the L samples start: the boundary point **straight below** the reference
-/// pixel — of the crossings of the column `u = u_ref` below it, the lowest one, where the
-/// downward ray leaves the outline for good. Fallback (no crossing, e.g. a reference on the
-/// outline itself): the loop vertex whose direction from the reference is closest to straight down.
+/// pixel — of the crossings of the column `u = u_ref` below it, the nearest one, where the
+/// downward ray first leaves the outline. (The lowest crossing was tried and rejected: on a
+/// chair it jumps to a leg's foot whenever a leg passes under the reference column.)
+/// Fallback (no crossing, e.g. a reference on the outline itself): the loop vertex whose
+/// direction from the reference is closest to straight down.
 #[must_use]
 pub fn anchor_below(
     mesh: &PartialViewMesh,
@@ -166,7 +168,7 @@ pub fn anchor_below(
         }
         let s = (reference[0] - p[0]) / (q[0] - p[0]);
         let v = p[1] + s * (q[1] - p[1]);
-        if v > reference[1] && best.is_none_or(|(bv, _)| v > bv) {
+        if v > reference[1] && best.is_none_or(|(bv, _)| v < bv) {
             best = Some((
                 v,
                 LoopPoint {

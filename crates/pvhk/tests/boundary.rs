@@ -123,7 +123,7 @@ fn the_anchor_is_straight_below_the_reference_and_samples_are_equally_spaced() {
 }
 
 #[test]
-fn on_a_u_shaped_outline_the_lowest_crossing_is_the_anchor() {
+fn the_anchor_is_the_nearest_crossing_below_the_reference() {
     // An upside-down U: the column below the reference point crosses the inner arch first.
     let m = full_mesh(&flat_cloud(21, 21, 0.01, 1.0, |x, y| {
         y < -0.03 || x.abs() > 0.05
@@ -133,7 +133,7 @@ fn on_a_u_shaped_outline_the_lowest_crossing_is_the_anchor() {
     let p = m.pixels[outer.vertices[a.edge]];
     let q = m.pixels[outer.vertices[(a.edge + 1) % outer.vertices.len()]];
     let v = p[1] + a.s * (q[1] - p[1]);
-    // The arch's underside is row 6 (y < −0.03); the column u = 10 leaves the outline there for good.
+    // The nearest crossing (the arch's underside) is the anchor, not the foot's sole.
     assert!((v - 6.0).abs() < 1e-12, "anchor row {v}");
     // Fallback: a reference below every boundary point picks the most downward-pointing vertex.
     let f = anchor_below(&m, &outer, [10.0, 40.0]);
