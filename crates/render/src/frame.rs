@@ -11,6 +11,7 @@ use objloc_core::error::FormatError;
 use objloc_core::rng::{label, stream};
 use objloc_mesh::png16::{write_depth_png, write_label_png};
 use objloc_mesh::{DepthImage, LabelImage, OrganizedCloud};
+use serde::Serialize;
 use std::path::Path;
 
 /// Sub-stream of [`label::SENSOR`] used for depth frames.
@@ -37,6 +38,36 @@ impl Frame {
             .expect("intrinsics resized to the image")
     }
 
+    /// What the frame shows, for reports: valid pixels, depth range, pixels per instance.
+    #[must_use]
+    pub fn summary(&self, scene: &Scene) -> FrameSummary {
+        let valid: Vec<f32> = self
+            .depth
+            .data
+            .iter()
+            .copied()
+            .filter(|&z| z > 0.0)
+            .collect();
+        let instances = self
+            .labels
+            .instances()
+            .into_iter()
+            .map(|id| InstancePixels {
+                instance: id,
+                class: scene.object(id).map(|o| o.class.clone()),
+                pixels: self.labels.count(id),
+            })
+            .collect();
+        FrameSummary {
+            width: self.depth.width,
+            height: self.depth.height,
+            valid_pixels: valid.len(),
+            min_depth: valid.iter().copied().reduce(f32::min),
+            max_depth: valid.iter().copied().reduce(f32::max),
+            instances,
+        }
+    }
+
     /// Writes the depth as a 16-bit TUM PNG and, if asked, the labels as a 16-bit PNG.
     ///
     /// # Errors
@@ -45,6 +76,34 @@ impl Frame {
         write_depth_png(depth, &self.depth)?;
         labels.map_or(Ok(()), |p| write_label_png(p, &self.labels))
     }
+}
+
+/// A [`Frame`] in numbers (JSON-serializable for the CLI).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FrameSummary {
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// Pixels with a depth.
+    pub valid_pixels: usize,
+    /// Nearest depth (metres), if any pixel is valid.
+    pub min_depth: Option<f32>,
+    /// Farthest depth (metres), if any pixel is valid.
+    pub max_depth: Option<f32>,
+    /// Labelled pixels per instance, ascending ids.
+    pub instances: Vec<InstancePixels>,
+}
+
+/// How much of one instance a frame shows.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct InstancePixels {
+    /// The instance id.
+    pub instance: u16,
+    /// Its class, when the scene knows the id.
+    pub class: Option<String>,
+    /// Pixels labelled with it.
+    pub pixels: usize,
 }
 
 /// Renders what `camera` on the robot at planar pose `robot` sees of `scene`, with sensor

@@ -20,7 +20,7 @@ pub mod scene;
 pub mod world;
 
 pub use camera::{DepthCamera, floor_pose};
-pub use frame::{Frame, Renderer, render_frame, render_frame_from};
+pub use frame::{Frame, FrameSummary, InstancePixels, Renderer, render_frame, render_frame_from};
 pub use horizontal_scan::{HorizontalScan, ScanConfig, render_scan};
 pub use noise::{NoiseModel, Quantization};
 pub use scene::{NO_INSTANCE, Scene, SceneObject, Wall};

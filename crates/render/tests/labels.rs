@@ -82,6 +82,15 @@ fn labelled_pixels_lie_on_their_objects() {
     let cam = DepthCamera::default();
     let counts = check_labels(&room, &cam, room_viewpoint());
     let ids: Vec<u16> = counts.iter().map(|c| c.0).collect();
+    let summary =
+        render_frame(&room, &cam, room_viewpoint(), &NoiseModel::noiseless(), 3).summary(&room);
+    let listed: Vec<(u16, usize)> = summary
+        .instances
+        .iter()
+        .map(|i| (i.instance, i.pixels))
+        .collect();
+    assert_eq!(listed, counts);
+    assert_eq!(summary.instances[0].class.as_deref(), Some("table"));
     assert_eq!(ids, vec![2, 3, 4, 6, 8], "{counts:?}");
     assert!(counts.iter().all(|&(_, n)| n > 500), "{counts:?}");
     // Other places, heights and a downward tilt.
