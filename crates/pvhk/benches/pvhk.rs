@@ -1,2 +1,101 @@
-//! PVHK benchmarks (being written).
-fn main() {}
+//! Speed targets of issue #4: one descriptor from a ~20 000-vertex partial view (< 15 ms), and
+//! one descriptor against a 5 classes × 360 views library (< 2 ms). Single-threaded.
+//! Run: `cargo bench -p objloc-pvhk --bench pvhk`.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use objloc_pvhk::synthetic::{SyntheticCamera, SyntheticObject};
+use objloc_pvhk::{DistanceConfig, ModelLibrary, PvhkConfig, build_model, compute_descriptor};
+use std::hint::black_box;
+
+fn descriptor(c: &mut Criterion) {
+    // A chair filling a 640×480 Kinect frame at 2 m: 20 567 vertices at full resolution.
+    let cam = SyntheticCamera {
+        width: 640,
+        height: 480,
+        focal: 525.0,
+        ..SyntheticCamera::default()
+    };
+    let cloud = cam.render(&SyntheticObject::chair(), 0.6);
+    let full = PvhkConfig {
+        mesh: objloc_pvhk::MeshConfig {
+            max_vertices: None,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let default = PvhkConfig::default();
+    let mut g = c.benchmark_group("descriptor");
+    g.sample_size(20);
+    g.bench_function("chair_640x480_20k_vertices_full_resolution", |b| {
+        b.iter(|| compute_descriptor(black_box(&cloud), &full).unwrap())
+    });
+    g.bench_function("chair_640x480_default_decimation", |b| {
+        b.iter(|| compute_descriptor(black_box(&cloud), &default).unwrap())
+    });
+    let small = SyntheticCamera::default().render(&SyntheticObject::chair(), 0.6);
+    g.bench_function("chair_320x240_5k_vertices", |b| {
+        b.iter(|| compute_descriptor(black_box(&small), &default).unwrap())
+    });
+    g.finish();
+}
+
+fn library(c: &mut Criterion) {
+    // 5 classes × 360 views (1°), rendered at 160×120 to keep the setup short.
+    let cam = SyntheticCamera {
+        width: 160,
+        height: 120,
+        focal: 131.25,
+        ..SyntheticCamera::default()
+    };
+    let cfg = PvhkConfig::default();
+    let objects = [
+        ("chair", 1, SyntheticObject::chair()),
+        ("table", 2, SyntheticObject::table()),
+        ("box", 2, SyntheticObject::cuboid(0.8, 0.4, 0.5)),
+        ("night_stand", 4, SyntheticObject::cuboid(0.45, 0.45, 0.6)),
+        ("trash", 0, SyntheticObject::cylinder(0.15, 0.6)),
+    ];
+    let models = objects
+        .iter()
+        .map(|(name, order, obj)| {
+            // Stored over the full circle whatever the symmetry, as a worst case of 360 views each.
+            let views: Vec<(f64, _)> = (0..360)
+                .map(|k| {
+                    (
+                        (k as f64).to_radians(),
+                        cam.render(obj, (k as f64).to_radians()),
+                    )
+                })
+                .collect();
+            let mut m = build_model(name, 1, &views, &cfg, &DistanceConfig::default()).unwrap();
+            m.symmetry_order = if *order == 0 { 0 } else { 1 };
+            m
+        })
+        .collect();
+    let lib = ModelLibrary::new(models).unwrap();
+    let query = compute_descriptor(
+        &SyntheticCamera {
+            distance: 1.8,
+            ..cam
+        }
+        .render(&SyntheticObject::chair(), 1.1),
+        &cfg,
+    )
+    .unwrap();
+    let mut g = c.benchmark_group("library");
+    g.bench_function("one_descriptor_vs_5x360_views", |b| {
+        b.iter(|| lib.likelihoods(black_box(&query)).unwrap())
+    });
+    let table = lib.likelihoods(&query).unwrap();
+    g.bench_function("lookup_2000_particles", |b| {
+        b.iter(|| {
+            (0..2000)
+                .map(|i| table.log_likelihood(i % 5, i as f64 * 0.0031))
+                .sum::<f64>()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, descriptor, library);
+criterion_main!(benches);

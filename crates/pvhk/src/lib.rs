@@ -36,6 +36,6 @@ pub use error::PvhkError;
 pub use figure::{write_distance_matrix_image, write_model_image};
 pub use heat::{HeatConfig, HeatSolution, StopRule};
 pub use laplacian::{LaplaceBeltrami, MassLumping};
-pub use object_model::{LambdaRule, ModelView, ObjectModel, build_model};
+pub use object_model::{LambdaRule, ModelView, ObjectModel, build_model, build_model_calibrated};
 pub use partial_view_mesh::{MeshConfig, PartialViewMesh};
 pub use soft_classifier::{LikelihoodTable, ModelLibrary};

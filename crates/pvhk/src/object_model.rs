@@ -85,6 +85,35 @@ pub fn build_model(
     ObjectModel::from_descriptors(class, symmetry_order, described, pvhk.clone(), *distance)
 }
 
+/// [`build_model`], then λ by [`LambdaRule::HeldOut`] on `held_out` views (other angles,
+/// ranges or heights than the stored ones) — the reading that also works for symmetric objects,
+/// whose neighbouring views are identical and give λ ≈ 0.
+pub fn build_model_calibrated(
+    class: &str,
+    symmetry_order: u32,
+    views: &[(f64, OrganizedCloud)],
+    held_out: &[(f64, OrganizedCloud)],
+    pvhk: &PvhkConfig,
+    distance: &DistanceConfig,
+) -> Result<ObjectModel, PvhkError> {
+    let mut model = build_model(class, symmetry_order, views, pvhk, distance)?;
+    let held = held_out
+        .iter()
+        .enumerate()
+        .map(|(index, (angle, cloud))| {
+            compute_descriptor(cloud, pvhk)
+                .map(|d| (*angle, d))
+                .map_err(|e| PvhkError::View {
+                    index: views.len() + index,
+                    angle: *angle,
+                    source: Box::new(e),
+                })
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    model.calibrate_lambda(&held)?;
+    Ok(model)
+}
+
 impl ObjectModel {
     /// A model from computed descriptors; angles are wrapped into the symmetry period and sorted.
     pub fn from_descriptors(

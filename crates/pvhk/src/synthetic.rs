@@ -85,6 +85,27 @@ impl SyntheticObject {
         Self { primitives: p }
     }
 
+    /// A table: a 1.2 × 0.8 m top at 0.72–0.76 m on four 5 cm legs.
+    #[must_use]
+    pub fn table() -> Self {
+        let (hx, hy, leg) = (0.6, 0.4, 0.05);
+        let mut p: Vec<Primitive> = [(-1.0, -1.0), (-1.0, 1.0), (1.0, -1.0), (1.0, 1.0)]
+            .iter()
+            .map(|&(a, b): &(f64, f64)| {
+                let (x, y) = (a * (hx - leg), b * (hy - leg));
+                Primitive::Cuboid {
+                    min: [x - leg / 2.0, y - leg / 2.0, 0.0],
+                    max: [x + leg / 2.0, y + leg / 2.0, 0.72],
+                }
+            })
+            .collect();
+        p.push(Primitive::Cuboid {
+            min: [-hx, -hy, 0.72],
+            max: [hx, hy, 0.76],
+        });
+        Self { primitives: p }
+    }
+
     /// Nearest hit `t > 0` of the ray `o + t·d`.
     #[must_use]
     pub fn intersect(&self, o: [f64; 3], d: [f64; 3]) -> Option<f64> {
