@@ -2,6 +2,7 @@
 //!
 //! - [`se2`]: planar poses (SE(2)) and their group laws; [`angle`]: wrapping and circular means.
 //! - [`object_map`]: the object map `m = (S, O)` of GLSOR-3D.
+//! - [`occupancy_grid`]: ROS map_server YAML + PGM floor plans.
 //! - [`dataset`]: a recorded or simulated run (odometry, observations, ground truth).
 //! - [`tum`]: TUM trajectory files, read by `evo`.
 //! - [`odometry`]: the odometry motion model (Probabilistic Robotics, Table 5.6).
@@ -12,6 +13,7 @@ pub mod angle;
 pub mod dataset;
 pub mod error;
 pub mod object_map;
+pub mod occupancy_grid;
 pub mod odometry;
 pub mod rng;
 pub mod se2;

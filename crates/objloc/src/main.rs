@@ -22,6 +22,7 @@ enum Command {
     Simulate(cmd::simulate::Args),
     Localize(cmd::localize::Args),
     Eval(cmd::eval::Args),
+    ScanmatchBench(cmd::scanmatch_bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -31,6 +32,7 @@ fn main() -> ExitCode {
         Command::Simulate(a) => cmd::simulate::run(&a),
         Command::Localize(a) => cmd::localize::run(&a),
         Command::Eval(a) => cmd::eval::run(&a),
+        Command::ScanmatchBench(a) => cmd::scanmatch_bench::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
