@@ -87,7 +87,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let log = read_carmen(&a.log, &CarmenOptions::default())?;
     let (scans, poses) = scans_of(&log);
     if scans.len() < 2 {
-        let problem = format!("has {} laser scans, expected a CARMEN log with FLASER lines", scans.len());
+        let problem = format!(
+            "has {} laser scans, expected a CARMEN log with FLASER lines",
+            scans.len()
+        );
         return Err(objloc_core::FormatError::file(&a.log, problem).into());
     }
     let name = log_name(&a.log);
