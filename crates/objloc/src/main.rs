@@ -23,6 +23,7 @@ enum Command {
     Localize(cmd::localize::Args),
     Eval(cmd::eval::Args),
     ScanmatchBench(cmd::scanmatch_bench::Args),
+    Render(cmd::render::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +34,7 @@ fn main() -> ExitCode {
         Command::Localize(a) => cmd::localize::run(&a),
         Command::Eval(a) => cmd::eval::run(&a),
         Command::ScanmatchBench(a) => cmd::scanmatch_bench::run(&a),
+        Command::Render(a) => cmd::render::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -4,9 +4,11 @@
 //! - [`world`]: the world file (TOML) and the embedded default world.
 //! - [`trajectory`]: the robot's true path along the waypoints.
 //! - [`object_sensor`]: object observations in the field of view, with noise, misses, clutter.
+//! - [`scene3d`]: the 3D scene: meshes, walls, floor plans, people.
 //! - [`simulate`]: the whole run, with noisy odometry from the odometry motion model.
 
 pub mod object_sensor;
+pub mod scene3d;
 pub mod simulate;
 pub mod trajectory;
 pub mod world;

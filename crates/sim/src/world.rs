@@ -20,13 +20,14 @@
 //! clutter_per_frame = 0.0
 //! ```
 
+use crate::scene3d::SceneSpec;
 use objloc_core::FormatError;
 use objloc_core::dataset::ObjectSensorSpec;
 use objloc_core::error::{Location, TEXT_LIMIT, read_text_limited};
 use objloc_core::object_map::ObjectMap;
 use objloc_core::odometry::OdometryNoise;
 use serde::{Deserialize, Serialize};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The world file version this build reads.
 pub const WORLD_VERSION: u32 = 1;
@@ -122,6 +123,12 @@ pub struct World {
     /// The object sensor.
     #[serde(default)]
     pub sensor: SensorSettings,
+    /// The 3D scene: meshes, walls, people (see [`crate::scene3d`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene: Option<SceneSpec>,
+    /// The directory relative paths in the file are resolved against.
+    #[serde(skip)]
+    pub base_dir: PathBuf,
 }
 
 impl World {
@@ -135,9 +142,9 @@ impl World {
     /// Reads a world file; a `map_file` is resolved relative to it and loaded.
     pub fn load(path: &Path) -> Result<World, FormatError> {
         let mut w = World::from_toml(&read_text_limited(path, TEXT_LIMIT)?, path)?;
+        w.base_dir = path.parent().unwrap_or(Path::new(".")).to_path_buf();
         if let Some(file) = w.map_file.clone() {
-            let base = path.parent().unwrap_or(Path::new("."));
-            w.map = Some(ObjectMap::load(&base.join(file))?);
+            w.map = Some(ObjectMap::load(&w.base_dir.join(file))?);
         }
         Ok(w)
     }
@@ -250,6 +257,33 @@ impl World {
                     field,
                     format!("is out of range, expected {want}"),
                 ));
+            }
+        }
+        if let Some(sc) = &self.scene {
+            if !(sc.wall_height > 0.0 && sc.wall_height.is_finite()) {
+                return Err(FormatError::field(
+                    path,
+                    "scene.wall_height",
+                    "expected a positive height",
+                ));
+            }
+            for (i, p) in sc.people.iter().enumerate() {
+                if p.waypoints.is_empty() || !(p.radius > 0.0 && p.height > 0.0 && p.speed >= 0.0) {
+                    return Err(FormatError::field(
+                        path,
+                        format!("scene.people[{i}]"),
+                        "expected waypoints, radius > 0, height > 0, speed ≥ 0",
+                    ));
+                }
+            }
+            for (i, w) in sc.walls.iter().enumerate() {
+                if w.polyline.len() < 2 || !(w.height > 0.0) {
+                    return Err(FormatError::field(
+                        path,
+                        format!("scene.walls[{i}]"),
+                        "expected at least 2 corners and a positive height",
+                    ));
+                }
             }
         }
         Ok(())

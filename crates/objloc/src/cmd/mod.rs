@@ -3,6 +3,7 @@
 pub mod demo;
 pub mod eval;
 pub mod localize;
+pub mod render;
 pub mod scanmatch_bench;
 pub mod simulate;
 
