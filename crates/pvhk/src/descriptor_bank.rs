@@ -42,11 +42,7 @@ impl DescriptorBank {
     /// Number of stored descriptors.
     #[must_use]
     pub fn count(&self) -> usize {
-        if self.len == 0 {
-            0
-        } else {
-            self.values.len() / self.len
-        }
+        self.values.len().checked_div(self.len).unwrap_or(0)
     }
 
     /// Descriptor `k`.

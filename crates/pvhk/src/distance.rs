@@ -92,9 +92,126 @@ fn neighbours(i: usize, k: usize, l: usize, cyclic: bool) -> [Option<usize>; 2] 
     }
 }
 
-/// ρ(a, b) on raw value slices, exact below `cutoff` (a value ≥ `cutoff` means "at least cutoff").
+/// Both directed means `(h(a, b), h(b, a))` in one sweep over the diagonals of the distance
+/// matrix: cell `(i, j)` updates the nearest-neighbour distance of row i (a point of `a`) and
+/// of column j (a point of `b`) at once. Diagonal `k` lies at abscissa gap `k/L`, so the sweep
+/// stops, exactly, once `(k/L)²` exceeds every row's and column's best; the inner loops run over
+/// contiguous slices and vectorise.
+#[must_use]
+pub fn directed_means(a: &[f64], b: &[f64], cfg: &DistanceConfig) -> (f64, f64) {
+    let l = a.len().min(b.len());
+    if l == 0 {
+        return (0.0, 0.0);
+    }
+    let (a, b) = (&a[..l], &b[..l]);
+    let ys2 = cfg.value_scale * cfg.value_scale;
+    let dx = 1.0 / l as f64;
+    let mut row: Vec<f64> = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| ys2 * (x - y) * (x - y))
+        .collect();
+    let mut col = row.clone();
+    let reach = if cfg.cyclic { l / 2 } else { l - 1 };
+    for k in 1..=reach {
+        let g = (k as f64 * dx).powi(2);
+        // Rows and columns whose best is below the gap are final. When only a few remain
+        // (an outlier point far from the other curve) the vector sweep would mostly redo settled
+        // cells: finish those few one by one.
+        // Counting costs about one diagonal: do it every third.
+        if k % 3 == 1 {
+            let active: usize = row.iter().chain(&col).map(|&r| usize::from(r > g)).sum();
+            if active == 0 {
+                break;
+            }
+            if active <= FEW_ACTIVE {
+                finish_rows(a, b, ys2, dx, k, reach, cfg.cyclic, &mut row);
+                finish_rows(b, a, ys2, dx, k, reach, cfg.cyclic, &mut col);
+                break;
+            }
+        }
+        // Cells (i, i + k) and (i + k, i), then in cyclic mode the wrapped parts of both diagonals.
+        sweep(&a[..l - k], &b[k..], g, ys2, &mut row, 0, &mut col, k);
+        sweep(&a[k..], &b[..l - k], g, ys2, &mut row, k, &mut col, 0);
+        if cfg.cyclic {
+            sweep(&a[l - k..], &b[..k], g, ys2, &mut row, l - k, &mut col, 0);
+            sweep(&a[..k], &b[l - k..], g, ys2, &mut row, 0, &mut col, l - k);
+        }
+    }
+    let mean = |v: &[f64]| v.iter().map(|x| x.sqrt()).sum::<f64>() / l as f64;
+    (mean(&row), mean(&col))
+}
+
+/// Below this many unsettled rows + columns the sweep hands over to per-point searches.
+const FEW_ACTIVE: usize = 12;
+
+/// Per-point band search from diagonal `k0` on, for the rows of `best` still above the gap.
+#[allow(clippy::too_many_arguments)]
+fn finish_rows(
+    a: &[f64],
+    b: &[f64],
+    ys2: f64,
+    dx: f64,
+    k0: usize,
+    reach: usize,
+    cyclic: bool,
+    best: &mut [f64],
+) {
+    let l = a.len();
+    for i in 0..l {
+        let mut k = k0;
+        while k <= reach && (k as f64 * dx).powi(2) < best[i] {
+            let g = (k as f64 * dx).powi(2);
+            let (up, down) = if cyclic {
+                (Some((i + k) % l), Some((i + l - k) % l))
+            } else {
+                ((i + k < l).then_some(i + k), i.checked_sub(k))
+            };
+            for j in [up, down].into_iter().flatten() {
+                let d = g + ys2 * (a[i] - b[j]) * (a[i] - b[j]);
+                if d < best[i] {
+                    best[i] = d;
+                }
+            }
+            k += 1;
+        }
+    }
+}
+
+/// One diagonal segment: `a[t]` against `b[t]` at squared abscissa gap `g`. Written with
+/// zipped slices and `<` selects (x86 `minpd` semantics) so that it vectorises.
+#[allow(clippy::too_many_arguments)]
+#[inline]
+fn sweep(
+    a: &[f64],
+    b: &[f64],
+    g: f64,
+    ys2: f64,
+    row: &mut [f64],
+    r0: usize,
+    col: &mut [f64],
+    c0: usize,
+) {
+    let n = a.len();
+    let (row, col) = (&mut row[r0..r0 + n], &mut col[c0..c0 + n]);
+    for (((x, y), r), c) in a.iter().zip(b).zip(row.iter_mut()).zip(col.iter_mut()) {
+        let d = g + ys2 * (x - y) * (x - y);
+        *r = if d < *r { d } else { *r };
+        *c = if d < *c { d } else { *c };
+    }
+}
+
+/// ρ(a, b) on raw value slices, exact below `cutoff` (a value ≥ `cutoff` means "at least
+/// cutoff"). With an infinite cutoff both directed means come from one diagonal sweep.
 #[must_use]
 pub fn mhd_values(a: &[f64], b: &[f64], cfg: &DistanceConfig, cutoff: f64) -> f64 {
+    if cutoff == f64::INFINITY {
+        let (ab, ba) = directed_means(a, b, cfg);
+        return match cfg.variant {
+            MhdVariant::MaxOfMeans => ab.max(ba),
+            MhdVariant::MinOfMeans => ab.min(ba),
+        };
+    }
     match cfg.variant {
         MhdVariant::MaxOfMeans => {
             let ab = directed_mean(a, b, cfg, cutoff);

@@ -225,8 +225,7 @@ pub fn diffuse(
             Ok(finish(u, t, steps, true))
         }
         StopRule::MinOverMean { theta } => {
-            if !(theta > 0.0 && theta < 1.0) || !(cfg.dt_area_fraction > 0.0) || cfg.max_steps == 0
-            {
+            if !(theta > 0.0 && theta < 1.0 && cfg.dt_area_fraction > 0.0) || cfg.max_steps == 0 {
                 return Err(PvhkError::InvalidConfig(format!(
                     "θ = {theta} must be in (0, 1), dt_area_fraction = {} > 0, max_steps = {} ≥ 1",
                     cfg.dt_area_fraction, cfg.max_steps

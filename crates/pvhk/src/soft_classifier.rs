@@ -124,7 +124,7 @@ impl ModelLibrary {
         let mut k = 0usize;
         for i in 0..n {
             for j in i + 1..n {
-                if k % stride == 0 {
+                if k.is_multiple_of(stride) {
                     sum += crate::rho(all[i], all[j], &cfg);
                     count += 1;
                 }

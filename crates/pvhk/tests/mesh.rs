@@ -133,7 +133,8 @@ fn decimation_caps_the_vertex_count() {
     assert!(
         m.pixels
             .iter()
-            .all(|p| p[0] as usize % m.stride == 0 && p[1] as usize % m.stride == 0)
+            .all(|p| (p[0] as usize).is_multiple_of(m.stride)
+                && (p[1] as usize).is_multiple_of(m.stride))
     );
 }
 
