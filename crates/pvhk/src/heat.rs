@@ -39,7 +39,9 @@ pub enum StopRule {
 pub struct HeatConfig {
     /// The stopping rule.
     pub stop: StopRule,
-    /// Δt of the threshold rule as a fraction of the mesh area (scale-free step count).
+    /// Δt of the threshold rule as a fraction of the mesh area (scale-free step count). On the
+    /// synthetic chair/box/can set, 0.0025 … 0.04 all classify alike (the crossing is
+    /// interpolated); 0.01 needs 10–30 solves per view.
     pub dt_area_fraction: f64,
     /// At most this many steps for the threshold rule; the last one is kept if θ is not reached.
     pub max_steps: usize,
@@ -53,7 +55,7 @@ impl Default for HeatConfig {
     fn default() -> Self {
         Self {
             stop: StopRule::MinOverMean { theta: 0.1 },
-            dt_area_fraction: 0.005,
+            dt_area_fraction: 0.01,
             max_steps: 400,
             fixed_steps: 20,
             mass: crate::MassLumping::Barycentric,
