@@ -1,9 +1,9 @@
 //! Runs the hybrid-map experiment of Sec. 5 and prints its summary as JSON.
 //!
-//! `cargo run --release -p objloc-hybrid --example experiment -- home [dynamic] [quick] [paper|tuned|fast] [figures-dir]`
+//! `cargo run --release -p objloc-hybrid --example experiment -- home [dynamic] [quick] [paper|tuned|fast] [n=<positions>] [figures=<dir>] [trials]`
 
 use objloc_hybrid::environments::Environment;
-use objloc_hybrid::experiment::{ExperimentConfig, run_experiment_with};
+use objloc_hybrid::experiment::{ExperimentConfig, run_experiment_with, write_figures};
 use objloc_hybrid::localize::SsmPreset;
 
 fn main() {
@@ -26,7 +26,14 @@ fn main() {
         cfg.positions = n.parse().expect("n=<positions>");
     }
     let t = std::time::Instant::now();
-    let (mut result, _artifacts) = run_experiment_with(&cfg);
+    let (mut result, artifacts) = run_experiment_with(&cfg);
+    if let Some(dir) = args.iter().find_map(|a| a.strip_prefix("figures=")) {
+        for p in
+            write_figures(&result, &artifacts, std::path::Path::new(dir)).expect("figures written")
+        {
+            eprintln!("wrote {}", p.display());
+        }
+    }
     let per_trial = std::mem::take(&mut result.per_trial);
     println!(
         "{}",

@@ -84,11 +84,11 @@ pub fn home() -> World {
         walls: vec![Wall::rectangle(min, max, WALL_HEIGHT)],
         floor: Some([min, max]),
     };
-    // Bedroom | living room | kitchen, doors 1 m wide; a counter wall splits the kitchen.
+    // Bedroom | living room | kitchen, doors 1 m and 1.4 m wide; a counter wall splits the kitchen.
     wall(&mut s, [3.5, 0.0], [3.5, 2.0], WALL_HEIGHT);
     wall(&mut s, [3.5, 3.0], [3.5, 5.0], WALL_HEIGHT);
-    wall(&mut s, [7.0, 0.0], [7.0, 2.0], WALL_HEIGHT);
-    wall(&mut s, [7.0, 3.0], [7.0, 5.0], WALL_HEIGHT);
+    wall(&mut s, [7.0, 0.0], [7.0, 1.8], WALL_HEIGHT);
+    wall(&mut s, [7.0, 3.2], [7.0, 5.0], WALL_HEIGHT);
     wall(&mut s, [8.8, 2.6], [10.0, 2.6], 1.2);
     let mut bed = primitives::block(0.0, 0.0, 0.0, [2.0, 1.4, 0.55]);
     bed.merge(&primitives::block(-0.95, 0.0, 0.0, [0.1, 1.4, 1.1]));

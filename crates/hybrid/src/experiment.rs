@@ -10,12 +10,17 @@
 //! was recognized count as failures of both rates.
 
 use crate::environments::{Environment, World, world};
+use crate::experiment_trials::trial_observation;
 use crate::experiment_trials::{TrialRecord, run_trials};
-use crate::features::{FeatureConfig, sample_feature_objects, wall_clutter};
+use crate::features::{FeatureConfig, FeatureObject, sample_feature_objects, wall_clutter};
+use crate::figures;
+use crate::localize::localize;
 use crate::localize::{LocalizeConfig, SsmPreset};
 use crate::map_builder::{BuildConfig, build_hybrid_map};
 use crate::topological_map::HybridMap;
+use objloc_core::FormatError;
 use serde::Serialize;
+use std::path::{Path, PathBuf};
 
 /// Everything an experiment run depends on.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -115,6 +120,10 @@ pub struct ExperimentArtifacts {
     pub world: World,
     /// The map built.
     pub map: HybridMap,
+    /// The landmark features (and clutter).
+    pub objects: Vec<FeatureObject>,
+    /// How the map was built (its sensor is the test sensor too).
+    pub build: BuildConfig,
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -173,7 +182,15 @@ pub fn run_experiment_with(cfg: &ExperimentConfig) -> (ExperimentResult, Experim
     let loc = LocalizeConfig::with_preset(cfg.ssm);
     let records = run_trials(&w, &map, &objects, &loc, &build, cfg);
     let result = summarize(cfg, records, alignment);
-    (result, ExperimentArtifacts { world: w, map })
+    (
+        result,
+        ExperimentArtifacts {
+            world: w,
+            map,
+            objects,
+            build,
+        },
+    )
 }
 
 fn summarize(
@@ -214,4 +231,39 @@ fn summarize(
         alignment,
         per_trial: records,
     }
+}
+
+/// Writes Fig. 13, 16 and 20 of the run into `dir` (`fig13_alignment_map.png`,
+/// `fig16_sample_convergence.png`, `fig20_error_distribution.png`). Fig. 16 re-runs, traced,
+/// the first test position with the most candidate nodes among the first ten.
+///
+/// # Errors
+/// [`FormatError`] when a file cannot be written.
+pub fn write_figures(
+    result: &ExperimentResult,
+    art: &ExperimentArtifacts,
+    dir: &Path,
+) -> Result<Vec<PathBuf>, FormatError> {
+    std::fs::create_dir_all(dir).map_err(|e| FormatError::io(dir, e))?;
+    let names = [
+        "fig13_alignment_map.png",
+        "fig16_sample_convergence.png",
+        "fig20_error_distribution.png",
+    ];
+    let paths: Vec<PathBuf> = names.iter().map(|n| dir.join(n)).collect();
+    figures::alignment_map(&art.map, &art.world, &paths[0])?;
+    let pick = (0..result.per_trial.len().min(10))
+        .max_by_key(|&t| (result.per_trial[t].candidates, usize::MAX - t))
+        .unwrap_or(0);
+    let (truth, obs, seed) =
+        trial_observation(&art.world, &art.objects, &art.build, &result.config, pick);
+    let loc = LocalizeConfig {
+        trace: true,
+        ..LocalizeConfig::with_preset(result.config.ssm)
+    };
+    if let Ok(traced) = localize(&art.map, &obs, &loc, seed) {
+        figures::sample_convergence(&art.map, &art.world, &traced, truth, &paths[1])?;
+    }
+    figures::error_distribution(result, &art.world, &paths[2])?;
+    Ok(paths)
 }

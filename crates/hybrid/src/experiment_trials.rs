@@ -7,7 +7,7 @@ use crate::experiment::ExperimentConfig;
 use crate::features::FeatureObject;
 use crate::localize::{LocalizeConfig, localize};
 use crate::map_builder::BuildConfig;
-use crate::observation::observe;
+use crate::observation::{Observation, observe};
 use crate::topological_map::HybridMap;
 use nalgebra::Point3;
 use objloc_core::Se2;
@@ -43,6 +43,8 @@ pub struct TrialRecord {
     pub stage_ms: [f64; 3],
     /// Number of candidate nodes.
     pub candidates: usize,
+    /// SSM iterations.
+    pub iterations: usize,
 }
 
 /// Footprints (world AABBs, metres) of the scene's objects.
@@ -147,6 +149,28 @@ fn test_scene(
     (scene, feats)
 }
 
+/// Test position `t` of `cfg`: the true pose, what the robot perceives there, and the seed.
+#[must_use]
+pub fn trial_observation(
+    w: &World,
+    objects: &[FeatureObject],
+    build: &BuildConfig,
+    cfg: &ExperimentConfig,
+    t: usize,
+) -> (Se2, Observation, u64) {
+    let boxes = footprints(&w.scene);
+    let mut rng = stream(cfg.seed, &[label::EXPERIMENT, 400, t as u64]);
+    let p = free_place(w, &boxes, 0.35, &mut rng);
+    let truth = Se2::new(p[0], p[1], PI * (2.0 * rng.random::<f64>() - 1.0));
+    let (scene, feats) = test_scene(w, objects, truth, cfg, &mut rng);
+    let trial_seed = splitmix64(cfg.seed ^ splitmix64(0x7472_6961_6c00 + t as u64));
+    (
+        truth,
+        observe(&scene, &feats, truth, &build.sensor, trial_seed),
+        trial_seed,
+    )
+}
+
 /// Runs every test position of `cfg` (sequentially, so that the timings are not disturbed).
 #[must_use]
 pub fn run_trials(
@@ -157,15 +181,9 @@ pub fn run_trials(
     build: &BuildConfig,
     cfg: &ExperimentConfig,
 ) -> Vec<TrialRecord> {
-    let boxes = footprints(&w.scene);
     (0..cfg.positions)
         .map(|t| {
-            let mut rng = stream(cfg.seed, &[label::EXPERIMENT, 400, t as u64]);
-            let p = free_place(w, &boxes, 0.35, &mut rng);
-            let truth = Se2::new(p[0], p[1], PI * (2.0 * rng.random::<f64>() - 1.0));
-            let (scene, feats) = test_scene(w, objects, truth, cfg, &mut rng);
-            let trial_seed = splitmix64(cfg.seed ^ splitmix64(0x7472_6961_6c00 + t as u64));
-            let obs = observe(&scene, &feats, truth, &build.sensor, trial_seed);
+            let (truth, obs, trial_seed) = trial_observation(w, objects, build, cfg, t);
             let t0 = Instant::now();
             let out = localize(map, &obs, loc, trial_seed);
             let ms = t0.elapsed().as_secs_f64() * 1e3;
@@ -193,6 +211,7 @@ pub fn run_trials(
                             r.timing.fine_ms,
                         ],
                         candidates: r.candidates.len(),
+                        iterations: r.iterations,
                     }
                 }
                 Err(_) => TrialRecord {
@@ -206,6 +225,7 @@ pub fn run_trials(
                     ms,
                     stage_ms: [0.0; 3],
                     candidates: 0,
+                    iterations: 0,
                 },
             }
         })

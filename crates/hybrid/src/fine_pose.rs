@@ -23,6 +23,17 @@ use rand_distr::StandardNormal;
 use rayon::prelude::*;
 use serde::Serialize;
 
+/// Options of [`fine_pose`] beyond the SSM parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
+pub struct FineOptions {
+    /// Keep every iteration's samples (Fig. 16).
+    pub trace: bool,
+    /// Resample the pool down to this many samples after the first weighting (ours: the
+    /// paper keeps n_s per candidate node throughout; once the pool has mostly moved into one
+    /// node, n_s samples in all suffice). `None` keeps the pool size, as objloc-scanmatch does.
+    pub pool_samples: Option<usize>,
+}
+
 /// The samples of one iteration, for Fig. 16.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SampleSet {
@@ -147,7 +158,13 @@ fn weigh(cfg: &SsmConfig, cmps: &[DepthComparator], poses: Vec<Se2>, nodes: Vec<
 }
 
 /// Steps 1–2 (Eq. 25, 18).
-fn resample(cfg: &SsmConfig, s: &Samples, rng: &mut Rng, scale: f64) -> (Vec<Se2>, Vec<usize>) {
+fn resample(
+    cfg: &SsmConfig,
+    s: &Samples,
+    rng: &mut Rng,
+    scale: f64,
+    count: Option<usize>,
+) -> (Vec<Se2>, Vec<usize>) {
     let mut cumulative = Vec::with_capacity(s.weights.len());
     let mut c = 0.0;
     for w in &s.weights {
@@ -155,7 +172,7 @@ fn resample(cfg: &SsmConfig, s: &Samples, rng: &mut Rng, scale: f64) -> (Vec<Se2
         cumulative.push(c);
     }
     let last = s.poses.len() - 1;
-    (0..s.poses.len())
+    (0..count.unwrap_or(s.poses.len()).max(1))
         .map(|_| {
             let r: f64 = rng.random::<f64>() * c;
             let j = cumulative.partition_point(|&cj| cj < r).min(last);
@@ -189,8 +206,9 @@ pub fn fine_pose(
     current: &DepthMap360,
     cfg: &SsmConfig,
     rng: &mut Rng,
-    trace: bool,
+    options: FineOptions,
 ) -> Option<FinePose> {
+    let (trace, pool) = (options.trace, options.pool_samples);
     let cap = cfg.max_bin_difference_m.unwrap_or(f64::INFINITY);
     let cmps: Vec<DepthComparator> = candidates
         .iter()
@@ -219,7 +237,7 @@ pub fn fine_pose(
     let (mut iterations, mut done) = (0, converged(cfg, &samples));
     let anneal = cfg.anneal.map_or(0, |a| a.iterations);
     while !done && iterations < cfg.max_iterations {
-        let (poses, nodes) = resample(cfg, &samples, rng, 1.0);
+        let (poses, nodes) = resample(cfg, &samples, rng, 1.0, pool);
         record(iterations + 1, &poses, &nodes);
         samples = weigh(cfg, &cmps, poses, nodes);
         iterations += 1;
@@ -227,7 +245,7 @@ pub fn fine_pose(
     }
     for k in 1..=anneal {
         let scale = cfg.anneal.map_or(1.0, |a| a.factor).powi(k as i32);
-        let (poses, nodes) = resample(cfg, &samples, rng, scale);
+        let (poses, nodes) = resample(cfg, &samples, rng, scale, pool);
         record(iterations + 1, &poses, &nodes);
         samples = weigh(cfg, &cmps, poses, nodes);
         iterations += 1;

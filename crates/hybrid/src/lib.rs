@@ -18,6 +18,7 @@ pub mod environments;
 pub mod experiment;
 mod experiment_trials;
 pub mod features;
+pub mod figures;
 pub mod fine_pose;
 pub mod kabsch3d;
 pub mod localize;
@@ -26,13 +27,17 @@ pub mod map_file;
 pub mod node;
 pub mod node_alignment;
 pub mod observation;
+pub mod raster;
 pub mod recognition;
 pub mod spectral;
 pub mod stereo;
 pub mod topological_map;
 
 pub use environments::Environment;
-pub use experiment::{ExperimentConfig, ExperimentResult, run_experiment, run_experiment_with};
+pub use experiment::{
+    ExperimentArtifacts, ExperimentConfig, ExperimentResult, run_experiment, run_experiment_with,
+    write_figures,
+};
 pub use experiment_trials::TrialRecord;
 pub use localize::{HybridResult, LocalizeConfig, LocalizeError, SsmPreset, localize};
 pub use map_builder::{BuildConfig, build_hybrid_map};

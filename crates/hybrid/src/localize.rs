@@ -10,7 +10,7 @@
 
 use crate::candidate_nodes::{CandidateNode, VicinityConfig, vicinity_probability};
 use crate::coarse_pose::{CoarseConfig, CoarsePose, coarse_pose};
-use crate::fine_pose::{SampleSet, fine_pose};
+use crate::fine_pose::{FineOptions, SampleSet, fine_pose};
 use crate::observation::Observation;
 use crate::recognition::{RecognitionConfig, recognize_in_node};
 use crate::stereo::StereoConfig;
@@ -32,7 +32,8 @@ pub enum SsmPreset {
     /// objloc-scanmatch's tuned SSM ([`SsmConfig::tuned`]), for starts up to ±0.4 m / ±45°.
     Tuned,
     /// The tuned SSM narrowed to the coarse pose's accuracy: 100 samples per node in
-    /// ±0.25 m / ±15° (the coarse pose is typically within a few cm and 1–2°).
+    /// ±0.25 m / ±15° (the coarse pose is typically within a few cm and 1–2°), and a pool of
+    /// 100 samples after the first weighting ([`FineOptions::pool_samples`]).
     Fast,
 }
 
@@ -70,6 +71,8 @@ pub struct LocalizeConfig {
     pub stereo: StereoConfig,
     /// Keep the SSM sample sets (Fig. 16).
     pub trace: bool,
+    /// Pool size after the first SSM weighting ([`FineOptions::pool_samples`]).
+    pub pool_samples: Option<usize>,
 }
 
 impl Default for LocalizeConfig {
@@ -89,6 +92,7 @@ impl LocalizeConfig {
             ssm: preset.config(),
             stereo: StereoConfig::default(),
             trace: false,
+            pool_samples: (preset == SsmPreset::Fast).then_some(100),
         }
     }
 }
@@ -251,7 +255,16 @@ pub fn localize(
         .filter_map(|&i| Some((&map.nodes[candidates[i].node].depth_map, coarse[i]?.pose)))
         .collect();
     let mut rng = stream(seed, &[label::MATCHER, 2]);
-    let fine = fine_pose(&refs, &obs.depth_map, &cfg.ssm, &mut rng, cfg.trace);
+    let fine = fine_pose(
+        &refs,
+        &obs.depth_map,
+        &cfg.ssm,
+        &mut rng,
+        FineOptions {
+            trace: cfg.trace,
+            pool_samples: cfg.pool_samples,
+        },
+    );
     let fine_ms = ms(t2);
     let fallback = *entered
         .iter()

@@ -4,7 +4,7 @@
 //! relative pose that odometry measured while the robot was driven from one node to the
 //! other. All depth information is used, unpruned by the node boundary (Sec. 5.1.1).
 
-use crate::fine_pose::fine_pose;
+use crate::fine_pose::{FineOptions, fine_pose};
 use objloc_core::Se2;
 use objloc_core::rng::Rng;
 use objloc_scanmatch::DepthMap360;
@@ -53,6 +53,6 @@ pub fn align_nodes(
     ssm: &SsmConfig,
     rng: &mut Rng,
 ) -> MatchResult {
-    fine_pose(&[(from, odometry)], to, ssm, rng, false)
+    fine_pose(&[(from, odometry)], to, ssm, rng, FineOptions::default())
         .map_or(MatchResult::failed(odometry), |f| f.result)
 }

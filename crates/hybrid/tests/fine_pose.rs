@@ -2,7 +2,7 @@
 
 use objloc_core::Se2;
 use objloc_core::rng::stream;
-use objloc_hybrid::fine_pose::fine_pose;
+use objloc_hybrid::fine_pose::{FineOptions, fine_pose};
 use objloc_hybrid::stereo::{StereoConfig, horizontal_depth_map};
 use objloc_render::Scene;
 use objloc_scanmatch::stochastic_scan_matching::{SsmConfig, StochasticScanMatching};
@@ -27,7 +27,17 @@ fn fine_pose_matches_scanmatch_and_finds_the_right_node() {
     let coarse_b = node_b.between(&robot);
     let cands = [(&map_a, coarse_a), (&map_b, coarse_b)];
     for cfg in [SsmConfig::tuned(), SsmConfig::paper()] {
-        let ours = fine_pose(&cands, &current, &cfg, &mut stream(5, &[1]), true).unwrap();
+        let ours = fine_pose(
+            &cands,
+            &current,
+            &cfg,
+            &mut stream(5, &[1]),
+            FineOptions {
+                trace: true,
+                pool_samples: None,
+            },
+        )
+        .unwrap();
         let theirs = StochasticScanMatching { config: cfg }
             .align_candidates(&cands, &current, &mut stream(5, &[1]))
             .unwrap();
