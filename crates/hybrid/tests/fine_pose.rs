@@ -57,7 +57,7 @@ fn fine_pose_matches_scanmatch_and_finds_the_right_node() {
         &current,
         &SsmConfig::tuned(),
         &mut stream(5, &[1]),
-        false,
+        FineOptions::default(),
     )
     .unwrap();
     assert_eq!(best.candidate, 0, "node A is the one the robot is in");
