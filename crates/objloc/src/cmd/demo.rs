@@ -56,7 +56,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         particles: a.particles,
         ..FilterConfig::default()
     };
-    let reports = localize(&ds, cfg, UpdateModel::Position, a.seed)?;
+    let reports = localize(&ds, cfg, UpdateModel::Position, None, a.seed)?;
     let truth = ds.ground_truth.as_deref().unwrap_or_default();
     let errors = trajectory_errors(
         truth,

@@ -4,6 +4,7 @@ use objloc_core::dataset::Dataset;
 use objloc_core::object_map::ObjectMap;
 use objloc_core::tum::{StampedPose, write_tum};
 use objloc_pf::{Appearance, Association, FilterConfig, StepReport, UpdateModel, run_dataset};
+use objloc_pvhk::{ModelLibrary, Pvhk};
 use std::path::PathBuf;
 
 /// Localize globally in a dataset with the GLSOR-3D particle filter.
@@ -26,6 +27,9 @@ pub struct Args {
     /// Marginal over assignments: auto, enumerate, column-sweep, independent, literal-sum.
     #[arg(long, default_value = "auto", value_parser = parse_association)]
     pub association: Association,
+    /// Object-model library (JSON, from `objloc model build`); needed by `class` and `glsor3d`.
+    #[arg(long)]
+    pub models: Option<PathBuf>,
     /// σ_T of Eq. 4 (metres); the dataset's sensor σ when omitted.
     #[arg(long)]
     pub sigma: Option<f64>,
@@ -54,25 +58,55 @@ pub fn parse_association(s: &str) -> Result<Association, String> {
     }
 }
 
-/// Runs the filter over a dataset and returns its per-step reports.
+/// Runs the filter over a dataset and returns its per-step reports; `models` are needed by the
+/// `class` and `glsor3d` updates, whose evidence comes from the observations' descriptors.
 pub fn localize(
     ds: &Dataset,
     cfg: FilterConfig,
     update: UpdateModel,
+    models: Option<&ModelLibrary>,
     seed: u64,
 ) -> anyhow::Result<Vec<StepReport>> {
-    if update != UpdateModel::Position {
-        anyhow::bail!(
-            "update `{update:?}` needs object models and descriptors, which this dataset path does not provide yet; use --update position"
-        );
-    }
+    let tables = match (update, models) {
+        (UpdateModel::Position, _) => vec![Appearance::None; ds.len()],
+        (_, None) => anyhow::bail!(
+            "update `{update:?}` needs object models: pass --models LIBRARY.json (see `objloc model build`)"
+        ),
+        (_, Some(lib)) => appearance_tables(ds, lib, update)?,
+    };
     Ok(run_dataset(
         ds,
         cfg,
         seed,
-        |_| Appearance::None,
+        |t| tables[t].clone(),
         |_, _, _| {},
     )?)
+}
+
+/// Every frame's appearance tables, from its observations' descriptors.
+pub fn appearance_tables(
+    ds: &Dataset,
+    lib: &ModelLibrary,
+    update: UpdateModel,
+) -> anyhow::Result<Vec<Appearance>> {
+    let index = objloc_pf::landmark_index::LandmarkIndex::new(&ds.map, 1.0);
+    let class_models = objloc_glsor3d::class_models(lib, &index.classes)?;
+    let mut tables = Vec::with_capacity(ds.len());
+    for f in &ds.frames {
+        let descriptors: Vec<Option<Pvhk>> = f
+            .objects
+            .iter()
+            .map(|o| o.descriptor.clone().map(|values| Pvhk { values }))
+            .collect();
+        let refs: Vec<Option<&Pvhk>> = descriptors.iter().map(Option::as_ref).collect();
+        tables.push(objloc_glsor3d::frame_appearance(
+            lib,
+            &class_models,
+            &refs,
+            update,
+        )?);
+    }
+    Ok(tables)
 }
 
 /// The estimates as a TUM trajectory stamped like the dataset's frames.
@@ -100,7 +134,8 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
     cfg.update.sigma_position = a.sigma.unwrap_or(ds.meta.sensor.sigma_position);
     cfg.update.association = a.association;
-    let reports = localize(&ds, cfg, a.update, a.seed)?;
+    let models = a.models.as_deref().map(ModelLibrary::load).transpose()?;
+    let reports = localize(&ds, cfg, a.update, models.as_ref(), a.seed)?;
     write_tum(&a.out, &trajectory(&ds, &reports))?;
     if a.json {
         super::print_json(&reports)?;

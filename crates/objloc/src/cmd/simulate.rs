@@ -18,6 +18,10 @@ pub struct Args {
     /// Output dataset directory (created; existing files in it are replaced atomically).
     #[arg(long)]
     pub out: PathBuf,
+    /// Observe with a depth camera: render every frame, cut it into the objects' partial views
+    /// and describe each by PVHK (GLSOR-3D); without it, objects are seen as noisy points.
+    #[arg(long)]
+    pub depth_camera: bool,
     /// Print nothing on success.
     #[arg(long)]
     pub quiet: bool,
@@ -34,15 +38,24 @@ pub fn load_world(path: Option<&PathBuf>) -> anyhow::Result<World> {
 /// Runs the subcommand.
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let world = load_world(a.world.as_ref())?;
-    let ds = objloc_sim::simulate(&world, a.seed)?;
+    let ds = if a.depth_camera {
+        objloc_glsor3d::simulate_depth(&world, &objloc_glsor3d::DepthSimConfig::default(), a.seed)?
+    } else {
+        objloc_sim::simulate(&world, a.seed)?
+    };
     ds.save(&a.out)
         .with_context(|| format!("writing dataset {}", a.out.display()))?;
     if !a.quiet {
         let seen: usize = ds.frames.iter().map(|f| f.objects.len()).sum();
+        let described = ds
+            .frames
+            .iter()
+            .flat_map(|f| &f.objects)
+            .filter(|o| o.descriptor.is_some())
+            .count();
         eprintln!(
-            "wrote {} steps, {} object observations to {}",
+            "wrote {} steps, {seen} object observations ({described} with descriptors) to {}",
             ds.len(),
-            seen,
             a.out.display()
         );
     }

@@ -1,0 +1,96 @@
+//! Appearance evidence for the particle filter from PVHK descriptors: each observation's
+//! descriptor is compared with every class and stored view **once per frame**, and the filter
+//! looks the result up per particle (GLSOR-3D Sec. III-B, III-C).
+//!
+//! - update `class` (Eq. 5): `log p(d_n | D_c) = max_v log p(d_n | c, v)`, the classifier
+//!   DESIGN.md recommends (the max over views, not their sum);
+//! - update `glsor3d` (Eq. 6–7): `log p(d_n | c, v)` on 360 one-degree bins of the view angle,
+//!   interpolated between stored views (symmetry-aware) by the object model.
+//!
+//! An observation without a descriptor gets a flat row: it informs only through its position.
+
+use objloc_pf::{Appearance, UpdateModel};
+use objloc_pvhk::{ModelLibrary, Pvhk, PvhkError};
+
+/// View-angle bins of the `glsor3d` table.
+pub const VIEW_BINS: usize = 360;
+
+/// Why appearance evidence could not be computed.
+#[derive(Debug, thiserror::Error)]
+pub enum AppearanceError {
+    /// A map class has no object model.
+    #[error("map class `{0}` has no object model in the library (classes: {1})")]
+    MissingModel(String, String),
+    /// A descriptor could not be compared.
+    #[error(transparent)]
+    Pvhk(#[from] PvhkError),
+}
+
+/// For each map class (in the order of the filter's `LandmarkIndex::classes`), its model's index.
+pub fn class_models(
+    library: &ModelLibrary,
+    map_classes: &[String],
+) -> Result<Vec<usize>, AppearanceError> {
+    map_classes
+        .iter()
+        .map(|c| {
+            library
+                .models()
+                .iter()
+                .position(|m| &m.class == c)
+                .ok_or_else(|| {
+                    let have: Vec<&str> =
+                        library.models().iter().map(|m| m.class.as_str()).collect();
+                    AppearanceError::MissingModel(c.clone(), have.join(", "))
+                })
+        })
+        .collect()
+}
+
+/// The appearance tables of one frame for `update`.
+pub fn frame_appearance(
+    library: &ModelLibrary,
+    models: &[usize],
+    descriptors: &[Option<&Pvhk>],
+    update: UpdateModel,
+) -> Result<Appearance, AppearanceError> {
+    let classes = models.len();
+    match update {
+        UpdateModel::Position => Ok(Appearance::None),
+        UpdateModel::Class => {
+            let mut log_p = vec![0.0; descriptors.len() * classes];
+            for (n, d) in descriptors.iter().enumerate() {
+                if let Some(d) = d {
+                    let table = library.likelihoods(d)?;
+                    for (c, &k) in models.iter().enumerate() {
+                        log_p[n * classes + c] = table.best_log_likelihood(k);
+                    }
+                }
+            }
+            Ok(Appearance::Class { classes, log_p })
+        }
+        UpdateModel::Glsor3d => {
+            let mut log_p = vec![0.0; descriptors.len() * classes * VIEW_BINS];
+            for (n, d) in descriptors.iter().enumerate() {
+                if let Some(d) = d {
+                    let table = library.likelihoods(d)?;
+                    for (c, &k) in models.iter().enumerate() {
+                        let row = &mut log_p
+                            [(n * classes + c) * VIEW_BINS..(n * classes + c + 1) * VIEW_BINS];
+                        for (b, v) in row.iter_mut().enumerate() {
+                            *v = table.log_likelihood(
+                                k,
+                                b as f64 * std::f64::consts::TAU / VIEW_BINS as f64,
+                            );
+                        }
+                    }
+                }
+            }
+            Ok(Appearance::View {
+                classes,
+                bins: VIEW_BINS,
+                log_p,
+            })
+        }
+    }
+}

@@ -1,0 +1,13 @@
+//! GLSOR-3D end to end (Ribeiro, Brandão, Costeira, Veloso): from depth frames to a pose.
+//!
+//! - [`partial_view`]: each object's partial view in a frame and its position `T̃`.
+//! - [`simulate3d`]: datasets from a world rendered by a depth camera, with PVHK descriptors.
+//! - [`appearance`]: descriptors against the object models, once per frame, as the particle
+//!   filter's appearance tables (updates `class`, Eq. 5, and `glsor3d`, Eq. 6–7).
+
+pub mod appearance;
+pub mod partial_view;
+pub mod simulate3d;
+
+pub use appearance::{class_models, frame_appearance};
+pub use simulate3d::{DepthSimConfig, simulate_depth};
