@@ -25,6 +25,9 @@ fn main() {
     if let Some(n) = args.iter().find_map(|a| a.strip_prefix("n=")) {
         cfg.positions = n.parse().expect("n=<positions>");
     }
+    if let Some(x) = args.iter().find_map(|a| a.strip_prefix("share=")) {
+        cfg.min_inlier_share = x.parse().expect("share=<fraction>");
+    }
     let t = std::time::Instant::now();
     let (mut result, artifacts) = run_experiment_with(&cfg);
     if let Some(dir) = args.iter().find_map(|a| a.strip_prefix("figures=")) {

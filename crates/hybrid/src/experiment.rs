@@ -41,6 +41,8 @@ pub struct ExperimentConfig {
     pub removal_probability: f64,
     /// Background clutter features on the walls.
     pub clutter_features: usize,
+    /// [`LocalizeConfig::min_inlier_share`].
+    pub min_inlier_share: f64,
 }
 
 impl ExperimentConfig {
@@ -59,6 +61,7 @@ impl ExperimentConfig {
             },
             removal_probability: 0.25,
             clutter_features: 200,
+            min_inlier_share: 0.3,
         }
     }
 }
@@ -179,7 +182,10 @@ pub fn run_experiment_with(cfg: &ExperimentConfig) -> (ExperimentResult, Experim
             }
         })
         .collect();
-    let loc = LocalizeConfig::with_preset(cfg.ssm);
+    let loc = LocalizeConfig {
+        min_inlier_share: cfg.min_inlier_share,
+        ..LocalizeConfig::with_preset(cfg.ssm)
+    };
     let records = run_trials(&w, &map, &objects, &loc, &build, cfg);
     let result = summarize(cfg, records, alignment);
     (

@@ -9,14 +9,15 @@
 //! - Localization (Sec. 4): [`recognition`] + [`spectral`] (ratio test, spectral matching),
 //!   [`candidate_nodes`] (Eq. 4–5), [`kabsch3d`] + [`coarse_pose`] (Eq. 6–16 with RANSAC),
 //!   [`fine_pose`] (Eq. 17–28 over all candidates), [`localize()`](localize::localize).
-//! - Experiments (Sec. 5): [`environments`] (home, office), [`experiment`]
+//! - Experiments (Sec. 5): [`environments`] (home, office), [`experiment`] and
+//!   [`experiment_trials`]
 //!   ([`run_experiment`]), [`figures`] (Fig. 13, 16, 20 as PNG) on [`raster`].
 
 pub mod candidate_nodes;
 pub mod coarse_pose;
 pub mod environments;
 pub mod experiment;
-mod experiment_trials;
+pub mod experiment_trials;
 pub mod features;
 pub mod figures;
 pub mod fine_pose;

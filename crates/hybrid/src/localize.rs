@@ -73,6 +73,11 @@ pub struct LocalizeConfig {
     pub trace: bool,
     /// Pool size after the first SSM weighting ([`FineOptions::pool_samples`]).
     pub pool_samples: Option<usize>,
+    /// Candidates whose coarse pose has fewer inliers than this share of the best candidate's
+    /// do not enter the fine pose (ours; 0 is the paper, where every candidate enters). In
+    /// look-alike places (similar cubicles) a node reached only through shared descriptors
+    /// can have a depth map as good as the right one's; its few inliers give it away.
+    pub min_inlier_share: f64,
 }
 
 impl Default for LocalizeConfig {
@@ -93,6 +98,7 @@ impl LocalizeConfig {
             stereo: StereoConfig::default(),
             trace: false,
             pool_samples: (preset == SsmPreset::Fast).then_some(100),
+            min_inlier_share: 0.3,
         }
     }
 }
@@ -244,8 +250,14 @@ pub fn localize(
         .collect();
     let coarse_ms = ms(t1);
     let t2 = Instant::now();
+    let most = coarse
+        .iter()
+        .flatten()
+        .map(|c| c.inliers)
+        .max()
+        .unwrap_or(0) as f64;
     let entered: Vec<usize> = (0..candidates.len())
-        .filter(|&i| coarse[i].is_some())
+        .filter(|&i| coarse[i].is_some_and(|c| c.inliers as f64 >= cfg.min_inlier_share * most))
         .collect();
     if entered.is_empty() {
         return Err(LocalizeError::NoCoarsePose);
