@@ -13,7 +13,13 @@ pub const MAX_STEPS: usize = 100_000;
 pub fn follow_waypoints(path: &PathSpec) -> Vec<Se2> {
     let w = &path.waypoints;
     let max_turn = path.max_turn_deg.to_radians();
-    let heading = (w[1][1] - w[0][1]).atan2(w[1][0] - w[0][0]);
+    let face =
+        |x: f64, y: f64, travel: f64| path.look_at.map_or(travel, |t| (t[1] - y).atan2(t[0] - x));
+    let heading = face(
+        w[0][0],
+        w[0][1],
+        (w[1][1] - w[0][1]).atan2(w[1][0] - w[0][0]),
+    );
     let mut pose = Se2::new(w[0][0], w[0][1], heading);
     let mut poses = vec![pose];
     let mut next = 1;
@@ -28,14 +34,24 @@ pub fn follow_waypoints(path: &PathSpec) -> Vec<Se2> {
             steps_on_target = 0;
             continue;
         }
-        let turn = angle_diff(dy.atan2(dx), pose.theta).clamp(-max_turn, max_turn);
-        let heading = pose.theta + turn;
         let forward = path.step_length.min(dist);
-        pose = Se2::new(
-            pose.x + forward * heading.cos(),
-            pose.y + forward * heading.sin(),
-            heading,
-        );
+        pose = match path.look_at {
+            // Sideways motion straight to the waypoint, turning to keep the target in view.
+            Some(_) => {
+                let (x, y) = (pose.x + forward * dx / dist, pose.y + forward * dy / dist);
+                let turn = angle_diff(face(x, y, 0.0), pose.theta).clamp(-max_turn, max_turn);
+                Se2::new(x, y, pose.theta + turn)
+            }
+            None => {
+                let turn = angle_diff(dy.atan2(dx), pose.theta).clamp(-max_turn, max_turn);
+                let heading = pose.theta + turn;
+                Se2::new(
+                    pose.x + forward * heading.cos(),
+                    pose.y + forward * heading.sin(),
+                    heading,
+                )
+            }
+        };
         poses.push(pose);
         steps_on_target += 1;
     }
@@ -52,6 +68,7 @@ mod tests {
             waypoints: vec![[0.0, 0.0], [3.0, 0.0]],
             step_length: 0.5,
             max_turn_deg: 20.0,
+            look_at: None,
         };
         let poses = follow_waypoints(&p);
         assert_eq!(poses.len(), 7);
@@ -62,11 +79,29 @@ mod tests {
     }
 
     #[test]
+    fn look_at_keeps_the_target_ahead() {
+        let p = PathSpec {
+            waypoints: vec![[2.0, 0.0], [0.0, 2.0], [-2.0, 0.0]],
+            step_length: 0.2,
+            max_turn_deg: 30.0,
+            look_at: Some([0.0, 0.0]),
+        };
+        for pose in follow_waypoints(&p) {
+            let bearing = angle_diff((-pose.y).atan2(-pose.x), pose.theta);
+            assert!(
+                bearing.abs() < 1e-9,
+                "target at {bearing} rad from {pose:?}"
+            );
+        }
+    }
+
+    #[test]
     fn turns_are_bounded() {
         let p = PathSpec {
             waypoints: vec![[0.0, 0.0], [2.0, 0.0], [2.0, -2.0], [0.0, 0.0]],
             step_length: 0.2,
             max_turn_deg: 15.0,
+            look_at: None,
         };
         let poses = follow_waypoints(&p);
         for pair in poses.windows(2) {

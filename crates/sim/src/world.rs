@@ -47,6 +47,10 @@ pub struct PathSpec {
     /// Largest heading change per step (degrees).
     #[serde(default = "default_turn")]
     pub max_turn_deg: f64,
+    /// If set, the robot keeps facing this point `[x, y]` while it moves (a hand-held camera
+    /// pointed at the objects, as in GLSOR-3D's experiments); otherwise it faces where it goes.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub look_at: Option<[f64; 2]>,
 }
 
 fn default_step() -> f64 {
