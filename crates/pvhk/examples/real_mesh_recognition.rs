@@ -175,8 +175,23 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("KitchenTable_01", 2, 2.6),
         ("NightStand_01", 1, 2.0),
     ];
-    let cfg = PvhkConfig::default();
-    let dist = DistanceConfig::default();
+    let (mut cfg, mut dist) = (PvhkConfig::default(), DistanceConfig::default());
+    // Optional `key=value` overrides, for ablations: theta, dt, cyclic, min_of_means, voronoi, log, max_vertices, incidence.
+    for kv in std::env::args().skip(2) {
+        let (k, val) = kv.split_once('=').unwrap_or((kv.as_str(), "1"));
+        let x: f64 = val.parse().unwrap_or(1.0);
+        match k {
+            "theta" => cfg.heat.stop = objloc_pvhk::StopRule::MinOverMean { theta: x },
+            "dt" => cfg.heat.dt_area_fraction = x,
+            "cyclic" => dist.cyclic = x != 0.0,
+            "min_of_means" => dist.variant = objloc_pvhk::MhdVariant::MinOfMeans,
+            "voronoi" => cfg.heat.mass = objloc_pvhk::MassLumping::Voronoi,
+            "log" => cfg.normalisation = objloc_pvhk::Normalisation::LogMax { floor: x },
+            "max_vertices" => cfg.mesh.max_vertices = Some(x as usize),
+            "incidence" => cfg.mesh.max_incidence_deg = x,
+            other => eprintln!("ignored option {other}"),
+        }
+    }
     let mut rng = objloc_core::rng::stream(7, &[4]);
     let mut models = Vec::new();
     let mut meshes = Vec::new();

@@ -20,10 +20,12 @@ pub struct Pvhk {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Normalisation {
-    /// `d_i = u_i / max_j u_j ∈ [0, 1]` (the default; beat the others in the prototype).
+    /// `d_i = u_i / max_j u_j ∈ [0, 1]` (the default).
     Max,
     /// `d_i = 1 + ln(max(u_i / max_j u_j, floor)) / ln(1 / floor) ∈ [0, 1]`: log-temperature,
-    /// needed when t is small and the far boundary is orders of magnitude colder.
+    /// needed when t is small and the far boundary is orders of magnitude colder. With
+    /// `floor = 1e-3` it classified 1.5–2.5 points better than `Max` on the real furniture
+    /// meshes (92.5 / 98.5 / 97.5 % at camera heights 0.8 / 1.0 / 1.3 m).
     LogMax {
         /// The smallest relative temperature resolved.
         floor: f64,

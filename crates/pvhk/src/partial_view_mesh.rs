@@ -6,7 +6,12 @@
 //! angle) laterally, so a depth jump `Δz` across it tilts it by `atan(Δz / s)`: rejecting
 //! incidence above θ_max cuts jumps larger than `tan(θ_max)` footprints, a bound that scales
 //! with depth and pixel size by construction (a fixed 5 cm cut shatters chairs and tables, see
-//! DESIGN.md) and needs no intrinsics. The default θ_max = 85° keeps jumps ≤ 11 footprints.
+//! DESIGN.md) and needs no intrinsics. The default θ_max = 88° keeps jumps ≤ 29 footprints
+//! (at 2 m and 320×240, 22 cm). On the real furniture meshes (examples/real_mesh_recognition.rs,
+//! 5 classes, 200 noisy test views, camera at 0.8 / 1.0 / 1.3 m) 88° classified 91.0 / 96.0 /
+//! 95.5 % against 84.5 / 91.5 / 94.0 % at 85°, and 80° gave 85 % at 1.0 m: over-cutting splits
+//! thin parts seen at grazing angles off the largest piece, so the outline jumps between
+//! neighbouring views. (The response is not smooth in θ_max: 86°–87° were also worse.)
 
 use crate::{OrganizedCloud, PvhkError};
 use serde::{Deserialize, Serialize};
@@ -29,7 +34,7 @@ pub struct MeshConfig {
 impl Default for MeshConfig {
     fn default() -> Self {
         Self {
-            max_incidence_deg: 85.0,
+            max_incidence_deg: 88.0,
             max_edge_m: None,
             stride: 1,
             max_vertices: Some(6000),

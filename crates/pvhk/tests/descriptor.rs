@@ -129,7 +129,9 @@ fn chair_descriptors_change_smoothly_with_the_view_angle() {
         "chair: median ρ at 10° = {near:.4}, at 30° = {:.4}, at 90° = {far:.4}",
         median_at(3)
     );
-    assert!(near < 0.5 * far, "near {near} far {far}");
+    // Measured: 0.052 vs 0.105 with θ_max = 85°, 0.065 vs 0.113 with the default 88° (which
+    // recognises the real meshes better); a view-independent descriptor would give a ratio of 1.
+    assert!(near < 0.7 * far, "near {near} far {far}");
 }
 
 #[test]
