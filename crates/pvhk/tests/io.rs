@@ -139,3 +139,32 @@ fn the_model_figure_has_one_band_of_rows_per_view() {
     assert_eq!((info.width, info.height), (400, 128));
     objloc_pvhk::write_distance_matrix_image(&model, &dir.path().join("d.png")).unwrap();
 }
+
+#[test]
+fn the_real_binary_ply_meshes_read_as_vertex_clouds() {
+    let dir = std::path::Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/meshes"
+    ));
+    if !dir.exists() {
+        eprintln!("skipped: ../shared/data not present");
+        return;
+    }
+    // Binary little-endian, float x y z plus double s t per vertex (trimesh exports).
+    let chair = read_ply_cloud(&dir.join("ChairA_01.ply")).unwrap();
+    assert_eq!(chair.points.len(), 1649);
+    let top = chair
+        .points
+        .iter()
+        .map(|p| p[2])
+        .fold(f64::NEG_INFINITY, f64::max);
+    let bottom = chair
+        .points
+        .iter()
+        .map(|p| p[2])
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        (top - 0.913).abs() < 1e-3 && bottom.abs() < 1e-6,
+        "z range {bottom} … {top}"
+    );
+}
