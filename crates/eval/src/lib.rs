@@ -1,8 +1,10 @@
 //! objloc's evaluation: how far an estimate is from the truth.
 //!
 //! - [`trajectory_error`]: per-step and final errors, RMSE, steps to converge (matched by time).
+//! - [`figures`]: PNG figures: error per step (Fig. 7), particle snapshots (Fig. 6, 9).
 //! - [`summary`]: mean / median over many runs, the form of GLSOR-3D's Tables I and II.
 
+pub mod figures;
 pub mod summary;
 pub mod trajectory_error;
 

@@ -2,10 +2,12 @@
 //!
 //! - [`partial_view`]: each object's partial view in a frame and its position `T̃`.
 //! - [`simulate3d`]: datasets from a world rendered by a depth camera, with PVHK descriptors.
+//! - [`experiment`]: the paper's protocol (Tables I, II; Fig. 7).
 //! - [`appearance`]: descriptors against the object models, once per frame, as the particle
 //!   filter's appearance tables (updates `class`, Eq. 5, and `glsor3d`, Eq. 6–7).
 
 pub mod appearance;
+pub mod experiment;
 pub mod partial_view;
 pub mod simulate3d;
 

@@ -1,0 +1,270 @@
+//! GLSOR-3D's evaluation (Sec. V; Tables I and II; Fig. 7): maps with a single object, pairs of
+//! objects in several layouts and all five objects; several hand-held-camera paths per map; each
+//! run localizes globally from a uniform start with J = 2000 particles and each update model.
+//!
+//! The five objects are the paper's kinds: two different chairs, a sofa, a (square) trash can
+//! and a robot. Each path circles the objects at about 2 m with the camera pointed at them, as
+//! the paper's hand-held Kinect was. Errors are taken at the last step of each path.
+
+use crate::simulate3d::{DepthSimConfig, simulate_depth};
+use crate::appearance::{class_models, frame_appearance};
+use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
+use objloc_eval::summary::stats;
+use objloc_eval::{SuccessBounds, trajectory_errors};
+use objloc_core::tum::StampedPose;
+use objloc_pf::{Appearance, FilterConfig, UpdateModel, run_dataset};
+use objloc_pvhk::{ModelLibrary, Pvhk};
+use objloc_sim::World;
+use objloc_sim::world::{PathSpec, SensorSettings};
+use serde::Serialize;
+
+/// The paper's five object classes, as built-in furniture names.
+pub const CLASSES: [&str; 5] = ["chair_a", "chair_b", "sofa", "trash_square", "robot"];
+
+/// Which object sets a map holds (the rows of Tables I and II).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObjectSet {
+    /// One object.
+    Single,
+    /// Two objects.
+    Pairs,
+    /// All five objects.
+    All,
+}
+
+/// A map and the paths driven in it.
+#[derive(Debug, Clone)]
+pub struct Layout {
+    /// Name, e.g. `pair-1`.
+    pub name: String,
+    /// Row of the tables.
+    pub set: ObjectSet,
+    /// The objects.
+    pub objects: Vec<MapObject>,
+    /// Paths, each a hand-held camera pointed at `look_at`.
+    pub paths: Vec<PathSpec>,
+}
+
+fn object(id: u32, class: &str, x: f64, y: f64, theta: f64) -> MapObject {
+    MapObject { id, class: class.to_string(), x, y, theta, radius: Some(0.35) }
+}
+
+/// An arc of radius `r` around `c` from `a0` to `a1` (degrees), facing `c`.
+fn arc(c: [f64; 2], r: f64, a0: f64, a1: f64) -> PathSpec {
+    let n = 12;
+    let waypoints = (0..=n)
+        .map(|i| {
+            let a = (a0 + (a1 - a0) * f64::from(i) / f64::from(n)).to_radians();
+            [c[0] + r * a.cos(), c[1] + r * a.sin()]
+        })
+        .collect();
+    PathSpec { waypoints, step_length: 0.2, max_turn_deg: 30.0, look_at: Some(c) }
+}
+
+/// The maps of the protocol: five single-object maps, three pair layouts, one map with all five.
+#[must_use]
+pub fn layouts() -> Vec<Layout> {
+    let c = [3.5, 3.0];
+    let mut out: Vec<Layout> = CLASSES
+        .iter()
+        .enumerate()
+        .map(|(i, class)| Layout {
+            name: format!("single-{class}"),
+            set: ObjectSet::Single,
+            objects: vec![object(1, class, c[0], c[1], 0.4 * i as f64)],
+            paths: vec![arc(c, 2.0, -150.0, -30.0), arc(c, 2.2, 20.0, 140.0)],
+        })
+        .collect();
+    let pairs = [(("chair_a", 0.3), ("sofa", -1.2)), (("trash_square", 0.0), ("robot", 2.0)), (("chair_b", 1.0), ("chair_a", -0.5))];
+    for (i, ((a, ta), (b, tb))) in pairs.iter().enumerate() {
+        out.push(Layout {
+            name: format!("pair-{}", i + 1),
+            set: ObjectSet::Pairs,
+            objects: vec![object(1, a, 2.8, 3.0, *ta), object(2, b, 4.3, 3.4, *tb)],
+            paths: vec![arc(c, 2.4, -160.0, -20.0), arc(c, 2.4, 30.0, 150.0)],
+        });
+    }
+    out.push(Layout {
+        name: "all".into(),
+        set: ObjectSet::All,
+        objects: vec![
+            object(1, "trash_square", 1.6, 1.5, 0.2),
+            object(2, "robot", 5.6, 1.4, 2.5),
+            object(3, "chair_a", 2.2, 4.6, -0.6),
+            object(4, "chair_b", 3.6, 3.1, 1.1),
+            object(5, "sofa", 5.4, 4.7, -1.9),
+        ],
+        paths: vec![arc(c, 1.2, -170.0, 10.0), arc(c, 1.2, 10.0, 190.0), arc([3.6, 2.4], 0.8, 200.0, 340.0)],
+    });
+    out
+}
+
+/// The world of one layout and path.
+#[must_use]
+pub fn world(layout: &Layout, path: &PathSpec) -> World {
+    let map = ObjectMap { version: MAP_VERSION, bounds: Bounds { min: [0.0, 0.0], max: [7.0, 6.0] }, free_space: None, objects: layout.objects.clone() };
+    World {
+        version: objloc_sim::world::WORLD_VERSION,
+        name: layout.name.clone(),
+        map: Some(map),
+        map_file: None,
+        path: path.clone(),
+        odometry: objloc_core::odometry::OdometryNoise { alpha1: 0.01, alpha2: 0.002, alpha3: 0.004, alpha4: 0.002 },
+        sensor: SensorSettings::default(),
+        scene: None,
+        base_dir: std::path::PathBuf::from("."),
+    }
+}
+
+/// Settings of the experiment.
+#[derive(Debug, Clone, Serialize)]
+pub struct ExperimentConfig {
+    /// Seeds per path.
+    pub seeds: Vec<u64>,
+    /// Particles J.
+    pub particles: usize,
+    /// The depth camera.
+    #[serde(skip)]
+    pub sensor: DepthSimConfig,
+    /// Update models to compare.
+    pub updates: Vec<UpdateModel>,
+}
+
+impl ExperimentConfig {
+    /// The full protocol: 5 seeds per path.
+    #[must_use]
+    pub fn full() -> Self {
+        ExperimentConfig { seeds: (1..=5).collect(), particles: 2000, sensor: DepthSimConfig::default(), updates: vec![UpdateModel::Position, UpdateModel::Class, UpdateModel::Glsor3d] }
+    }
+
+    /// The quick protocol: one seed per path.
+    #[must_use]
+    pub fn quick() -> Self {
+        ExperimentConfig { seeds: vec![1], ..ExperimentConfig::full() }
+    }
+}
+
+/// One localization run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Run {
+    /// Layout name.
+    pub layout: String,
+    /// Object set.
+    pub objects: ObjectSet,
+    /// Path index in the layout.
+    pub path: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Update model.
+    pub update: UpdateModel,
+    /// Final position error (metres).
+    pub position_m: f64,
+    /// Final heading error (degrees).
+    pub heading_deg: f64,
+    /// First step from which the error stays within 0.3 m and 10°.
+    pub steps_to_converge: Option<usize>,
+    /// Position error per step (metres), for Fig. 7.
+    pub per_step_position_m: Vec<f64>,
+    /// Heading error per step (degrees), for Fig. 7.
+    pub per_step_heading_deg: Vec<f64>,
+}
+
+/// One row of Tables I / II.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    /// Object set.
+    pub objects: ObjectSet,
+    /// Update model.
+    pub update: UpdateModel,
+    /// Runs in the row.
+    pub runs: usize,
+    /// Mean final position error (metres).
+    pub mean_position_m: f64,
+    /// Median final position error (metres).
+    pub median_position_m: f64,
+    /// Mean final heading error (degrees).
+    pub mean_heading_deg: f64,
+    /// Median final heading error (degrees).
+    pub median_heading_deg: f64,
+    /// Share of runs ending within 0.3 m and 10°.
+    pub success_rate: f64,
+    /// Median steps to converge over the runs that converged.
+    pub median_steps_to_converge: Option<f64>,
+}
+
+/// Runs the protocol with the object models `library`.
+pub fn run_experiment(library: &ModelLibrary, cfg: &ExperimentConfig) -> Result<(Vec<Row>, Vec<Run>), Box<dyn std::error::Error + Send + Sync>> {
+    let mut runs = Vec::new();
+    for layout in layouts() {
+        for (p, path) in layout.paths.iter().enumerate() {
+            let w = world(&layout, path);
+            for &seed in &cfg.seeds {
+                let ds = simulate_depth(&w, &cfg.sensor, seed)?;
+                let truth: &[StampedPose] = ds.ground_truth.as_deref().unwrap_or_default();
+                let index = objloc_pf::landmark_index::LandmarkIndex::new(&ds.map, 1.0);
+                let models = class_models(library, &index.classes)?;
+                for &update in &cfg.updates {
+                    if update == UpdateModel::Position && layout.set == ObjectSet::Single {
+                        continue; // Table II: a single object's position cannot fix a pose.
+                    }
+                    let tables: Vec<Appearance> = ds
+                        .frames
+                        .iter()
+                        .map(|f| {
+                            let d: Vec<Option<Pvhk>> = f.objects.iter().map(|o| o.descriptor.clone().map(|values| Pvhk { values })).collect();
+                            frame_appearance(library, &models, &d.iter().map(Option::as_ref).collect::<Vec<_>>(), update)
+                        })
+                        .collect::<Result<_, _>>()?;
+                    let fc = FilterConfig { particles: cfg.particles, odometry: w.odometry, ..FilterConfig::default() };
+                    let reports = run_dataset(&ds, fc, seed, |t| tables[t].clone(), |_, _, _| {})?;
+                    let est: Vec<StampedPose> = reports.iter().zip(&ds.frames).map(|(r, f)| StampedPose { stamp: f.stamp, pose: r.estimate.pose }).collect();
+                    let e = trajectory_errors(truth, &est, 0.01, SuccessBounds::default())?;
+                    runs.push(Run {
+                        layout: layout.name.clone(),
+                        objects: layout.set,
+                        path: p,
+                        seed,
+                        update,
+                        position_m: e.final_position_error_m,
+                        heading_deg: e.final_heading_error_deg,
+                        steps_to_converge: e.steps_to_converge,
+                        per_step_position_m: e.per_step.iter().map(|s| s.position_m).collect(),
+                        per_step_heading_deg: e.per_step.iter().map(|s| s.heading_deg).collect(),
+                    });
+                }
+            }
+        }
+    }
+    Ok((summarize(&runs), runs))
+}
+
+/// Tables I and II from the runs: one row per object set and update model.
+#[must_use]
+pub fn summarize(runs: &[Run]) -> Vec<Row> {
+    let mut rows = Vec::new();
+    for set in [ObjectSet::Single, ObjectSet::Pairs, ObjectSet::All] {
+        for update in [UpdateModel::Position, UpdateModel::Class, UpdateModel::Glsor3d] {
+            let rs: Vec<&Run> = runs.iter().filter(|r| r.objects == set && r.update == update).collect();
+            if rs.is_empty() {
+                continue;
+            }
+            let pos = stats(&rs.iter().map(|r| r.position_m).collect::<Vec<_>>());
+            let head = stats(&rs.iter().map(|r| r.heading_deg).collect::<Vec<_>>());
+            let ok = rs.iter().filter(|r| r.position_m <= 0.3 && r.heading_deg <= 10.0).count();
+            let conv: Vec<f64> = rs.iter().filter_map(|r| r.steps_to_converge.map(|s| s as f64)).collect();
+            rows.push(Row {
+                objects: set,
+                update,
+                runs: rs.len(),
+                mean_position_m: pos.mean,
+                median_position_m: pos.median,
+                mean_heading_deg: head.mean,
+                median_heading_deg: head.median,
+                success_rate: ok as f64 / rs.len() as f64,
+                median_steps_to_converge: (!conv.is_empty()).then(|| stats(&conv).median),
+            });
+        }
+    }
+    rows
+}
