@@ -2,7 +2,8 @@
 //! five classes, a library every 5° at 320×240, 200 test views at random angles and ranges with
 //! Kinect-like depth noise, classification by the max over views (λ from held-out views) and
 //! the median view error. Depth images come from a small z-buffer rasterizer in this file.
-//! Run: `cargo run --release -p objloc-pvhk --example real_mesh_recognition -- [camera_height]`.
+//! Writes Fig. 4(b)-like figures of each model to `target/pvhk-figures/real_*.png`.
+//! Run: `cargo run --release -p objloc-pvhk --example real_mesh_recognition -- [camera_height] [key=value…]`.
 
 use objloc_core::angle::angle_diff;
 use objloc_pvhk::{
@@ -230,6 +231,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &dist,
         )?);
         meshes.push((mesh, order, r, top));
+    }
+    let figures = Path::new("target/pvhk-figures");
+    std::fs::create_dir_all(figures)?;
+    for m in &models {
+        objloc_pvhk::write_model_image(
+            m,
+            &figures.join(format!("real_{}_descriptors.png", m.class)),
+        )?;
+        objloc_pvhk::write_distance_matrix_image(
+            m,
+            &figures.join(format!("real_{}_distances.png", m.class)),
+        )?;
     }
     let library = ModelLibrary::new(models)?;
     println!(
