@@ -57,7 +57,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     time("factorize", &mut || drop(HeatOperator::new(&ops, 1e-3)));
     let mut op = HeatOperator::new(&ops, 1e-3)?;
     let mut u = vec![1.0; mesh.vertices.len()];
-    time("one solve", &mut || op.step(&mut u));
+    time("one solve", &mut || op.step(&mut u).expect("solve"));
     let r = reference_vertex(&mesh);
     let heat = diffuse(&ops, mesh.area(), r, &cfg.heat)?;
     println!("{} solves to reach θ", heat.steps);

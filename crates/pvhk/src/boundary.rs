@@ -76,6 +76,10 @@ impl HalfEdges {
 /// All boundary loops of `mesh`.
 #[must_use]
 pub fn boundary_loops(mesh: &PartialViewMesh) -> Vec<BoundaryLoop> {
+    let n = mesh.vertices.len();
+    if mesh.pixels.len() != n || mesh.triangles.iter().flatten().any(|&i| i >= n) {
+        return Vec::new();
+    }
     let he = HalfEdges::build(mesh);
     let mut used = vec![false; he.out.len()];
     let mut loops = Vec::new();
@@ -203,9 +207,17 @@ pub fn sample_along(
     count: usize,
 ) -> Vec<f64> {
     let m = loop_.vertices.len();
+    if m == 0
+        || loop_
+            .vertices
+            .iter()
+            .any(|&i| i >= mesh.vertices.len() || i >= u.len())
+    {
+        return Vec::new();
+    }
     let vert = |i: usize| loop_.vertices[i % m];
     let len = |i: usize| {
-        crate::partial_view_mesh::norm(crate::partial_view_mesh::sub(
+        crate::vec3::norm(crate::vec3::sub(
             mesh.vertices[vert(i + 1)],
             mesh.vertices[vert(i)],
         ))

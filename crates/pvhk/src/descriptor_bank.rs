@@ -45,9 +45,13 @@ impl DescriptorBank {
         self.values.len().checked_div(self.len).unwrap_or(0)
     }
 
-    /// Descriptor `k`.
+    /// Descriptor `k`, if stored.
     #[must_use]
-    pub fn row(&self, k: usize) -> &[f64] {
+    pub fn get(&self, k: usize) -> Option<&[f64]> {
+        (k < self.count()).then(|| self.row(k))
+    }
+
+    fn row(&self, k: usize) -> &[f64] {
         &self.values[k * self.len..(k + 1) * self.len]
     }
 

@@ -8,13 +8,8 @@
 //! interpolated linearly to the crossing, so that the stopping time, and hence the descriptor,
 //! varies continuously with the view instead of jumping by whole steps.
 
+pub use crate::heat_operator::HeatOperator;
 use crate::{LaplaceBeltrami, PvhkError};
-use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
-use faer::sparse::linalg::cholesky::{
-    LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
-};
-use faer::sparse::{SparseColMat, SymbolicSparseColMat};
-use faer::{Conj, MatMut, Par, Side};
 use serde::{Deserialize, Serialize};
 
 /// When heat propagation stops.
@@ -76,135 +71,6 @@ pub struct HeatSolution {
     pub reached: bool,
 }
 
-/// `A = M + Δt·L` factorised once (sparse Cholesky, AMD ordering, single-threaded); the symbolic
-/// analysis is kept so that another Δt on the same mesh refactorises numerically only.
-pub struct HeatOperator<'a> {
-    ops: &'a LaplaceBeltrami,
-    upper: SparseColMat<usize, f64>,
-    symbolic: SymbolicCholesky<usize>,
-    factor: Vec<f64>,
-    buffer: MemBuffer,
-    dt: f64,
-}
-
-impl<'a> HeatOperator<'a> {
-    /// Analyses and factorises `M + dt·L`.
-    pub fn new(ops: &'a LaplaceBeltrami, dt: f64) -> Result<Self, PvhkError> {
-        let upper = upper_heat_matrix(ops, dt)?;
-        let symbolic = factorize_symbolic_cholesky(
-            upper.symbolic(),
-            Side::Upper,
-            SymmetricOrdering::Amd,
-            Default::default(),
-        )
-        .map_err(|e| PvhkError::Factorization(format!("{e:?}")))?;
-        let req = StackReq::any_of(&[
-            symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
-            symbolic.solve_in_place_scratch::<f64>(1, Par::Seq),
-        ]);
-        let buffer =
-            MemBuffer::try_new(req).map_err(|e| PvhkError::Factorization(format!("{e:?}")))?;
-        let factor = vec![0.0; symbolic.len_val()];
-        let mut op = Self {
-            ops,
-            upper,
-            symbolic,
-            factor,
-            buffer,
-            dt,
-        };
-        op.factorize()?;
-        Ok(op)
-    }
-
-    /// Refactorises for a new `dt`, reusing the symbolic analysis.
-    pub fn set_dt(&mut self, dt: f64) -> Result<(), PvhkError> {
-        self.upper = upper_heat_matrix(self.ops, dt)?;
-        self.dt = dt;
-        self.factorize()
-    }
-
-    /// The current time step.
-    #[must_use]
-    pub fn dt(&self) -> f64 {
-        self.dt
-    }
-
-    fn factorize(&mut self) -> Result<(), PvhkError> {
-        self.symbolic
-            .factorize_numeric_llt(
-                &mut self.factor,
-                self.upper.as_ref(),
-                Side::Upper,
-                Default::default(),
-                Par::Seq,
-                MemStack::new(&mut self.buffer),
-                Default::default(),
-            )
-            .map(|_| ())
-            .map_err(|e| {
-                PvhkError::Factorization(format!("M + Δt·L is not positive definite: {e:?}"))
-            })
-    }
-
-    /// Solves `A x = rhs` in place.
-    pub fn solve_in_place(&mut self, rhs: &mut [f64]) {
-        let n = rhs.len();
-        LltRef::new(&self.symbolic, &self.factor).solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
-            Par::Seq,
-            MemStack::new(&mut self.buffer),
-        );
-    }
-
-    /// One implicit Euler step: `u ← A⁻¹ M u`.
-    pub fn step(&mut self, u: &mut [f64]) {
-        for (x, m) in u.iter_mut().zip(&self.ops.mass) {
-            *x *= m;
-        }
-        self.solve_in_place(u);
-    }
-
-    /// `u` after one step from the unit source at `source` (`M u_0 = e_s`).
-    pub fn first_step(&mut self, source: usize) -> Vec<f64> {
-        let mut u = vec![0.0; self.ops.mass.len()];
-        u[source] = 1.0;
-        self.solve_in_place(&mut u);
-        u
-    }
-}
-
-/// The upper triangle of `M + dt·L` in compressed columns (rows stay sorted).
-fn upper_heat_matrix(
-    ops: &LaplaceBeltrami,
-    dt: f64,
-) -> Result<SparseColMat<usize, f64>, PvhkError> {
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(PvhkError::InvalidConfig(format!(
-            "time step {dt} must be positive"
-        )));
-    }
-    let l = ops.stiffness.as_ref();
-    let n = l.ncols();
-    let (mut col_ptr, mut row_idx, mut values) =
-        (Vec::with_capacity(n + 1), Vec::new(), Vec::new());
-    col_ptr.push(0);
-    for j in 0..n {
-        for (&i, &val) in l.row_idx_of_col_raw(j).iter().zip(l.val_of_col(j)) {
-            if i <= j {
-                row_idx.push(i);
-                values.push(if i == j { ops.mass[i] } else { 0.0 } + dt * val);
-            }
-        }
-        col_ptr.push(row_idx.len());
-    }
-    Ok(SparseColMat::new(
-        SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx),
-        values,
-    ))
-}
-
 /// Diffuses a unit source at `source` until the stopping rule of `cfg`.
 pub fn diffuse(
     ops: &LaplaceBeltrami,
@@ -222,8 +88,10 @@ pub fn diffuse(
         StopRule::FixedTime { t } => {
             let steps = cfg.fixed_steps.max(1);
             let mut op = HeatOperator::new(ops, t / steps as f64)?;
-            let mut u = op.first_step(source);
-            (1..steps).for_each(|_| op.step(&mut u));
+            let mut u = op.first_step(source)?;
+            for _ in 1..steps {
+                op.step(&mut u)?;
+            }
             Ok(finish(u, t, steps, true))
         }
         StopRule::MinOverMean { theta } => {
@@ -255,7 +123,7 @@ fn diffuse_to_threshold(
     let mut solves = 0;
     let mut refinements = 0;
     loop {
-        let mut prev = op.first_step(source);
+        let mut prev = op.first_step(source)?;
         solves += 1;
         let mut r_prev = min_over_mean(&prev);
         // If one step already overshoots θ, shrink Δt (numeric refactorisation only) so that
@@ -268,7 +136,7 @@ fn diffuse_to_threshold(
         let mut k = 1;
         while r_prev < theta && k < max_steps {
             let mut next = prev.clone();
-            op.step(&mut next);
+            op.step(&mut next)?;
             solves += 1;
             k += 1;
             let r = min_over_mean(&next);

@@ -5,7 +5,8 @@
 //! edge `ij` with opposite angles α, β, and `L_ii = −Σ_j L_ij` (so `L = −cotmatrix` of libigl),
 //! hence `−M⁻¹L` approximates the Laplace–Beltrami operator Δ and heat obeys `M u̇ = −L u`.
 
-use crate::partial_view_mesh::{cross, dot, norm, sub, triangle_area};
+use crate::partial_view_mesh::triangle_area;
+use crate::vec3::{cross, dot, norm, sub};
 use crate::{PartialViewMesh, PvhkError};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use serde::{Deserialize, Serialize};

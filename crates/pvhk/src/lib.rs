@@ -7,7 +7,8 @@
 //! (implicit Euler from the reference vertex, stopping rule `min u ≥ θ·mean u`) → [`boundary`]
 //! (outer loop, anchor below the reference, L samples) → [`descriptor`] (`Pvhk`).
 //! Comparison and classification: [`distance`] (ρ, Modified Hausdorff), [`descriptor_bank`]
-//! (one query against many), [`object_model`] (views of one object, λ), [`soft_classifier`]
+//! (one query against many), [`object_model`] (views of one object, λ), [`model_builder`]
+//! (models from views), [`soft_classifier`]
 //! (the library, Eq. 7, class posteriors). [`figure`] draws a model like Fig. 4(b);
 //! [`synthetic`] ray-casts analytic objects for tests, benches and examples; [`cloud_io`] reads
 //! PLY / PCD partial views.
@@ -21,11 +22,14 @@ pub mod distance;
 pub mod error;
 pub mod figure;
 pub mod heat;
+pub mod heat_operator;
 pub mod laplacian;
+pub mod model_builder;
 pub mod object_model;
 pub mod partial_view_mesh;
 pub mod soft_classifier;
 pub mod synthetic;
+mod vec3;
 
 pub use boundary::{BoundaryLoop, LoopPoint};
 pub use cloud::{OrganizedCloud, UnorganizedCloud};
@@ -36,6 +40,7 @@ pub use error::PvhkError;
 pub use figure::{write_distance_matrix_image, write_model_image};
 pub use heat::{HeatConfig, HeatSolution, StopRule};
 pub use laplacian::{LaplaceBeltrami, MassLumping};
-pub use object_model::{LambdaRule, ModelView, ObjectModel, build_model, build_model_calibrated};
+pub use model_builder::{build_model, build_model_calibrated};
+pub use object_model::{LambdaRule, ModelView, ObjectModel};
 pub use partial_view_mesh::{MeshConfig, PartialViewMesh};
 pub use soft_classifier::{LikelihoodTable, ModelLibrary};

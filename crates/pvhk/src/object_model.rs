@@ -2,7 +2,7 @@
 //! indexed by view angle in the object's own frame, and the λ of Eq. 7.
 
 use crate::distance::{DistanceConfig, rho};
-use crate::{OrganizedCloud, Pvhk, PvhkConfig, PvhkError, compute_descriptor};
+use crate::{Pvhk, PvhkConfig, PvhkError};
 use objloc_core::FormatError;
 use objloc_core::angle::wrap_2pi;
 use serde::{Deserialize, Serialize};
@@ -59,60 +59,6 @@ pub struct ObjectModel {
 
 /// λ is never below this, so that Eq. 7 stays finite for models whose views are identical.
 pub const LAMBDA_FLOOR: f64 = 1e-9;
-
-/// Computes the descriptor of every view and builds a model with λ by [`LambdaRule::NeighbourViews`].
-/// Strict: the first view whose descriptor fails is returned as [`PvhkError::View`].
-pub fn build_model(
-    class: &str,
-    symmetry_order: u32,
-    views: &[(f64, OrganizedCloud)],
-    pvhk: &PvhkConfig,
-    distance: &DistanceConfig,
-) -> Result<ObjectModel, PvhkError> {
-    let described = views
-        .iter()
-        .enumerate()
-        .map(|(index, (angle, cloud))| {
-            compute_descriptor(cloud, pvhk)
-                .map(|d| (*angle, d))
-                .map_err(|e| PvhkError::View {
-                    index,
-                    angle: *angle,
-                    source: Box::new(e),
-                })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    ObjectModel::from_descriptors(class, symmetry_order, described, pvhk.clone(), *distance)
-}
-
-/// [`build_model`], then λ by [`LambdaRule::HeldOut`] on `held_out` views (other angles,
-/// ranges or heights than the stored ones) — the reading that also works for symmetric objects,
-/// whose neighbouring views are identical and give λ ≈ 0.
-pub fn build_model_calibrated(
-    class: &str,
-    symmetry_order: u32,
-    views: &[(f64, OrganizedCloud)],
-    held_out: &[(f64, OrganizedCloud)],
-    pvhk: &PvhkConfig,
-    distance: &DistanceConfig,
-) -> Result<ObjectModel, PvhkError> {
-    let mut model = build_model(class, symmetry_order, views, pvhk, distance)?;
-    let held = held_out
-        .iter()
-        .enumerate()
-        .map(|(index, (angle, cloud))| {
-            compute_descriptor(cloud, pvhk)
-                .map(|d| (*angle, d))
-                .map_err(|e| PvhkError::View {
-                    index: views.len() + index,
-                    angle: *angle,
-                    source: Box::new(e),
-                })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    model.calibrate_lambda(&held)?;
-    Ok(model)
-}
 
 impl ObjectModel {
     /// A model from computed descriptors; angles are wrapped into the symmetry period and sorted.

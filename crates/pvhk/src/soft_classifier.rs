@@ -178,17 +178,22 @@ impl LikelihoodTable {
         self.classes.iter().position(|c| c.class == class)
     }
 
-    /// ρ interpolated at view angle `v` for model `k`.
+    /// ρ interpolated at view angle `v` for model `k` (∞ if there is no model `k`).
     #[must_use]
     pub fn rho_at(&self, k: usize, v: f64) -> f64 {
-        let c = &self.classes[k];
+        let Some(c) = self.classes.get(k) else {
+            return f64::INFINITY;
+        };
         interpolate_view(&c.view_angles, &c.rho, c.symmetry_order, v)
     }
 
-    /// `ln p(d | c_k, v) = −ln λ − ρ/λ` (Eq. 7), ρ interpolated between stored views.
+    /// `ln p(d | c_k, v) = −ln λ − ρ/λ` (Eq. 7), ρ interpolated between stored views
+    /// (−∞ if there is no model `k`).
     #[must_use]
     pub fn log_likelihood(&self, k: usize, v: f64) -> f64 {
-        let c = &self.classes[k];
+        let Some(c) = self.classes.get(k) else {
+            return f64::NEG_INFINITY;
+        };
         -c.lambda.ln() - self.rho_at(k, v) / c.lambda
     }
 
@@ -198,10 +203,12 @@ impl LikelihoodTable {
         self.log_likelihood(k, v).exp()
     }
 
-    /// `max_v ln p(d | c_k, v)` over stored views.
+    /// `max_v ln p(d | c_k, v)` over stored views (−∞ if there is no model `k`).
     #[must_use]
     pub fn best_log_likelihood(&self, k: usize) -> f64 {
-        let c = &self.classes[k];
+        let Some(c) = self.classes.get(k) else {
+            return f64::NEG_INFINITY;
+        };
         let best = c.rho.iter().copied().fold(f64::INFINITY, f64::min);
         -c.lambda.ln() - best / c.lambda
     }
@@ -237,7 +244,9 @@ impl LikelihoodTable {
     /// The `n` stored views of model `k` with the highest likelihood, as `(angle, p(d | c, v))`.
     #[must_use]
     pub fn most_likely_views(&self, k: usize, n: usize) -> Vec<(f64, f64)> {
-        let c = &self.classes[k];
+        let Some(c) = self.classes.get(k) else {
+            return Vec::new();
+        };
         let mut idx: Vec<usize> = (0..c.rho.len()).collect();
         idx.sort_by(|&a, &b| c.rho[a].total_cmp(&c.rho[b]));
         idx.iter()

@@ -6,7 +6,7 @@
 //! the sensor in the object's frame, as in Eq. 6 of GLSOR-3D.
 
 use crate::OrganizedCloud;
-use crate::partial_view_mesh::{cross, norm, sub};
+use crate::vec3::{cross, norm, sub};
 
 /// A solid the ray caster intersects.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -153,6 +153,9 @@ fn invalid_heat_parameters_are_errors() {
     };
     assert!(diffuse(&ops, m.area(), 0, &bad).is_err());
     assert!(diffuse(&ops, m.area(), 10_000, &HeatConfig::default()).is_err());
+    let mut op = objloc_pvhk::heat::HeatOperator::new(&ops, 1e-4).unwrap();
+    assert!(op.first_step(10_000).is_err());
+    assert!(op.step(&mut [1.0, 2.0]).is_err());
     let neg = HeatConfig {
         stop: StopRule::FixedTime { t: -1.0 },
         ..HeatConfig::default()

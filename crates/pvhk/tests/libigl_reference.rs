@@ -24,8 +24,10 @@ fn write_case(dir: &Path, name: &str, m: &PartialViewMesh) {
     let source = reference_vertex(m);
     let (dt, steps) = (0.002 * m.area(), 5);
     let mut op = HeatOperator::new(&bary, dt).unwrap();
-    let mut u = op.first_step(source);
-    (1..steps).for_each(|_| op.step(&mut u));
+    let mut u = op.first_step(source).unwrap();
+    for _ in 1..steps {
+        op.step(&mut u).unwrap();
+    }
     let json = serde_json::json!({
         "stiffness": stiffness,
         "mass_barycentric": bary.mass,

@@ -150,6 +150,9 @@ fn the_table_implements_eq7_and_the_classifier_picks_the_right_object() {
     assert!(
         (table.log_likelihood(0, c.view_angles[3]) - (-c.lambda.ln() - r / c.lambda)).abs() < 1e-12
     );
+    // No such class: zero likelihood, no panic.
+    assert_eq!(table.log_likelihood(99, 0.3), f64::NEG_INFINITY);
+    assert!(table.most_likely_views(99, 3).is_empty());
     // Between stored views ρ is interpolated linearly.
     let mid = 0.5 * (c.view_angles[3] + c.view_angles[4]);
     assert!((table.rho_at(0, mid) - 0.5 * (c.rho[3] + c.rho[4])).abs() < 1e-12);
