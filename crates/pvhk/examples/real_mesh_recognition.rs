@@ -190,6 +190,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             "log" => cfg.normalisation = objloc_pvhk::Normalisation::LogMax { floor: x },
             "max_vertices" => cfg.mesh.max_vertices = Some(x as usize),
             "incidence" => cfg.mesh.max_incidence_deg = x,
+            "neighbour" => {}
             other => eprintln!("ignored option {other}"),
         }
     }
@@ -244,9 +245,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             &figures.join(format!("real_{}_distances.png", m.class)),
         )?;
     }
-    let library = ModelLibrary::new(models)?;
+    let neighbour: Vec<_> = models
+        .iter()
+        .map(|m| {
+            let mut m = m.clone();
+            m.lambda = m.neighbour_lambda().expect("λ");
+            m
+        })
+        .collect();
+    let library = ModelLibrary::new(if std::env::args().any(|a| a == "neighbour") {
+        neighbour
+    } else {
+        models
+    })?;
     println!(
-        "λ (held out): {:?}",
+        "λ: {:?}",
         library
             .models()
             .iter()

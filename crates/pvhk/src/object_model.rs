@@ -60,6 +60,13 @@ pub struct ObjectModel {
 /// λ is never below this, so that Eq. 7 stays finite for models whose views are identical.
 pub const LAMBDA_FLOOR: f64 = 1e-9;
 
+/// Floor of the neighbouring-views λ. Neighbouring views of a rotationally symmetric object are
+/// identical (ρ ≈ 0), and a fine library step shrinks all neighbour distances, while a query
+/// from another range or height is never closer than sensor noise allows: held-out λ on the real
+/// furniture meshes and the synthetic set were 0.016–0.10. Without the floor a trash can's
+/// λ ≈ 4·10⁻⁶ made its likelihood vanish for every view not rendered at the library's range.
+pub const NEIGHBOUR_LAMBDA_FLOOR: f64 = 0.01;
+
 impl ObjectModel {
     /// A model from computed descriptors; angles are wrapped into the symmetry period and sorted.
     pub fn from_descriptors(
@@ -99,7 +106,8 @@ impl ObjectModel {
         period(self.symmetry_order)
     }
 
-    /// Mean ρ between cyclically neighbouring stored views ([`LambdaRule::NeighbourViews`]).
+    /// Mean ρ between cyclically neighbouring stored views ([`LambdaRule::NeighbourViews`]),
+    /// at least [`NEIGHBOUR_LAMBDA_FLOOR`].
     pub fn neighbour_lambda(&self) -> Result<f64, PvhkError> {
         let n = self.views.len();
         if n < 2 {
@@ -116,7 +124,7 @@ impl ObjectModel {
                 )
             })
             .sum();
-        Ok((sum / pairs as f64).max(LAMBDA_FLOOR))
+        Ok((sum / pairs as f64).max(NEIGHBOUR_LAMBDA_FLOOR))
     }
 
     /// Sets λ to the maximum-likelihood value on held-out `(true angle, descriptor)` pairs

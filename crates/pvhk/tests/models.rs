@@ -46,6 +46,7 @@ fn neighbour_lambda_is_the_mean_distance_between_consecutive_views() {
         })
         .sum::<f64>()
         / n as f64;
+    assert!(manual > objloc_pvhk::object_model::NEIGHBOUR_LAMBDA_FLOOR);
     assert!((m.lambda - manual).abs() < 1e-15);
     assert_eq!(m.lambda_rule, LambdaRule::NeighbourViews);
     // Views are wrapped into the symmetry period and sorted.
