@@ -6,12 +6,12 @@
 //! and a robot. Each path circles the objects at about 2 m with the camera pointed at them, as
 //! the paper's hand-held Kinect was. Errors are taken at the last step of each path.
 
-use crate::simulate3d::{DepthSimConfig, simulate_depth};
 use crate::appearance::{class_models, frame_appearance};
+use crate::simulate3d::{DepthSimConfig, simulate_depth};
 use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
+use objloc_core::tum::StampedPose;
 use objloc_eval::summary::stats;
 use objloc_eval::{SuccessBounds, trajectory_errors};
-use objloc_core::tum::StampedPose;
 use objloc_pf::{Appearance, FilterConfig, UpdateModel, run_dataset};
 use objloc_pvhk::{ModelLibrary, Pvhk};
 use objloc_sim::World;
@@ -47,7 +47,14 @@ pub struct Layout {
 }
 
 fn object(id: u32, class: &str, x: f64, y: f64, theta: f64) -> MapObject {
-    MapObject { id, class: class.to_string(), x, y, theta, radius: Some(0.35) }
+    MapObject {
+        id,
+        class: class.to_string(),
+        x,
+        y,
+        theta,
+        radius: Some(0.35),
+    }
 }
 
 /// An arc of radius `r` around `c` from `a0` to `a1` (degrees), facing `c`.
@@ -59,7 +66,12 @@ fn arc(c: [f64; 2], r: f64, a0: f64, a1: f64) -> PathSpec {
             [c[0] + r * a.cos(), c[1] + r * a.sin()]
         })
         .collect();
-    PathSpec { waypoints, step_length: 0.2, max_turn_deg: 30.0, look_at: Some(c) }
+    PathSpec {
+        waypoints,
+        step_length: 0.2,
+        max_turn_deg: 30.0,
+        look_at: Some(c),
+    }
 }
 
 /// The maps of the protocol: five single-object maps, three pair layouts, one map with all five.
@@ -76,7 +88,11 @@ pub fn layouts() -> Vec<Layout> {
             paths: vec![arc(c, 2.0, -150.0, -30.0), arc(c, 2.2, 20.0, 140.0)],
         })
         .collect();
-    let pairs = [(("chair_a", 0.3), ("sofa", -1.2)), (("trash_square", 0.0), ("robot", 2.0)), (("chair_b", 1.0), ("chair_a", -0.5))];
+    let pairs = [
+        (("chair_a", 0.3), ("sofa", -1.2)),
+        (("trash_square", 0.0), ("robot", 2.0)),
+        (("chair_b", 1.0), ("chair_a", -0.5)),
+    ];
     for (i, ((a, ta), (b, tb))) in pairs.iter().enumerate() {
         out.push(Layout {
             name: format!("pair-{}", i + 1),
@@ -95,7 +111,11 @@ pub fn layouts() -> Vec<Layout> {
             object(4, "chair_b", 3.6, 3.1, 1.1),
             object(5, "sofa", 5.4, 4.7, -1.9),
         ],
-        paths: vec![arc(c, 1.2, -170.0, 10.0), arc(c, 1.2, 10.0, 190.0), arc([3.6, 2.4], 0.8, 200.0, 340.0)],
+        paths: vec![
+            arc(c, 1.2, -170.0, 10.0),
+            arc(c, 1.2, 10.0, 190.0),
+            arc([3.6, 2.4], 0.8, 200.0, 340.0),
+        ],
     });
     out
 }
@@ -103,14 +123,27 @@ pub fn layouts() -> Vec<Layout> {
 /// The world of one layout and path.
 #[must_use]
 pub fn world(layout: &Layout, path: &PathSpec) -> World {
-    let map = ObjectMap { version: MAP_VERSION, bounds: Bounds { min: [0.0, 0.0], max: [7.0, 6.0] }, free_space: None, objects: layout.objects.clone() };
+    let map = ObjectMap {
+        version: MAP_VERSION,
+        bounds: Bounds {
+            min: [0.0, 0.0],
+            max: [7.0, 6.0],
+        },
+        free_space: None,
+        objects: layout.objects.clone(),
+    };
     World {
         version: objloc_sim::world::WORLD_VERSION,
         name: layout.name.clone(),
         map: Some(map),
         map_file: None,
         path: path.clone(),
-        odometry: objloc_core::odometry::OdometryNoise { alpha1: 0.01, alpha2: 0.002, alpha3: 0.004, alpha4: 0.002 },
+        odometry: objloc_core::odometry::OdometryNoise {
+            alpha1: 0.01,
+            alpha2: 0.002,
+            alpha3: 0.004,
+            alpha4: 0.002,
+        },
         sensor: SensorSettings::default(),
         scene: None,
         base_dir: std::path::PathBuf::from("."),
@@ -133,15 +166,37 @@ pub struct ExperimentConfig {
 
 impl ExperimentConfig {
     /// The full protocol: 5 seeds per path.
+    ///
+    /// The camera is hand-held at 1.2 m and tilted 0.35 rad down towards the objects, as the
+    /// paper's Kinect was: at a robot's 0.8 m, level, furniture is cut by the image border or
+    /// seen edge-on, and in-situ class accuracy drops from 78 % to 62 % (median view error
+    /// from 9° to 37°; `cargo run --release -p objloc --example glsor3d_diagnose`).
     #[must_use]
     pub fn full() -> Self {
-        ExperimentConfig { seeds: (1..=5).collect(), particles: 2000, sensor: DepthSimConfig::default(), updates: vec![UpdateModel::Position, UpdateModel::Class, UpdateModel::Glsor3d] }
+        let sensor = DepthSimConfig {
+            camera_height: 1.2,
+            camera_tilt: 0.35,
+            ..DepthSimConfig::default()
+        };
+        ExperimentConfig {
+            seeds: (1..=5).collect(),
+            particles: 2000,
+            sensor,
+            updates: vec![
+                UpdateModel::Position,
+                UpdateModel::Class,
+                UpdateModel::Glsor3d,
+            ],
+        }
     }
 
     /// The quick protocol: one seed per path.
     #[must_use]
     pub fn quick() -> Self {
-        ExperimentConfig { seeds: vec![1], ..ExperimentConfig::full() }
+        ExperimentConfig {
+            seeds: vec![1],
+            ..ExperimentConfig::full()
+        }
     }
 }
 
@@ -193,9 +248,51 @@ pub struct Row {
     pub median_steps_to_converge: Option<f64>,
 }
 
+/// The particles of one run at one step, for Fig. 6 and Fig. 9.
+#[derive(Debug, Clone, Serialize)]
+pub struct Snapshot {
+    /// Layout name.
+    pub layout: String,
+    /// Update model.
+    pub update: UpdateModel,
+    /// Step.
+    pub step: usize,
+    /// Particle positions.
+    #[serde(skip)]
+    pub particles: Vec<[f64; 2]>,
+    /// The true pose.
+    pub truth: objloc_core::Se2,
+    /// The estimate.
+    pub estimate: objloc_core::Se2,
+    /// The map.
+    #[serde(skip)]
+    pub map: ObjectMap,
+}
+
+/// Everything an experiment produced.
+#[derive(Debug, Clone, Serialize)]
+pub struct ExperimentOutput {
+    /// Tables I and II.
+    pub rows: Vec<Row>,
+    /// Every run.
+    pub runs: Vec<Run>,
+    /// Particle snapshots of the first path of the all-objects map, first seed, at
+    /// [`SNAPSHOT_STEPS`].
+    pub snapshots: Vec<Snapshot>,
+}
+
+/// Steps at which snapshots are taken (Fig. 9 compares the particles after 5 iterations).
+pub const SNAPSHOT_STEPS: [usize; 3] = [1, 5, 15];
+
+type ExperimentError = Box<dyn std::error::Error + Send + Sync>;
+
 /// Runs the protocol with the object models `library`.
-pub fn run_experiment(library: &ModelLibrary, cfg: &ExperimentConfig) -> Result<(Vec<Row>, Vec<Run>), Box<dyn std::error::Error + Send + Sync>> {
+pub fn run_experiment(
+    library: &ModelLibrary,
+    cfg: &ExperimentConfig,
+) -> Result<ExperimentOutput, ExperimentError> {
     let mut runs = Vec::new();
+    let mut snapshots = Vec::new();
     for layout in layouts() {
         for (p, path) in layout.paths.iter().enumerate() {
             let w = world(&layout, path);
@@ -212,13 +309,53 @@ pub fn run_experiment(library: &ModelLibrary, cfg: &ExperimentConfig) -> Result<
                         .frames
                         .iter()
                         .map(|f| {
-                            let d: Vec<Option<Pvhk>> = f.objects.iter().map(|o| o.descriptor.clone().map(|values| Pvhk { values })).collect();
-                            frame_appearance(library, &models, &d.iter().map(Option::as_ref).collect::<Vec<_>>(), update)
+                            let d: Vec<Option<Pvhk>> = f
+                                .objects
+                                .iter()
+                                .map(|o| o.descriptor.clone().map(|values| Pvhk { values }))
+                                .collect();
+                            frame_appearance(
+                                library,
+                                &models,
+                                &d.iter().map(Option::as_ref).collect::<Vec<_>>(),
+                                update,
+                            )
                         })
                         .collect::<Result<_, _>>()?;
-                    let fc = FilterConfig { particles: cfg.particles, odometry: w.odometry, ..FilterConfig::default() };
-                    let reports = run_dataset(&ds, fc, seed, |t| tables[t].clone(), |_, _, _| {})?;
-                    let est: Vec<StampedPose> = reports.iter().zip(&ds.frames).map(|(r, f)| StampedPose { stamp: f.stamp, pose: r.estimate.pose }).collect();
+                    let fc = FilterConfig {
+                        particles: cfg.particles,
+                        odometry: w.odometry,
+                        ..FilterConfig::default()
+                    };
+                    let capture = layout.set == ObjectSet::All && p == 0 && seed == cfg.seeds[0];
+                    let reports = run_dataset(
+                        &ds,
+                        fc,
+                        seed,
+                        |t| tables[t].clone(),
+                        |t, pf, r| {
+                            if capture && SNAPSHOT_STEPS.contains(&t) {
+                                let q = pf.particles();
+                                snapshots.push(Snapshot {
+                                    layout: layout.name.clone(),
+                                    update,
+                                    step: t,
+                                    particles: (0..q.len()).map(|j| [q.x[j], q.y[j]]).collect(),
+                                    truth: truth[t].pose,
+                                    estimate: r.estimate.pose,
+                                    map: ds.map.clone(),
+                                });
+                            }
+                        },
+                    )?;
+                    let est: Vec<StampedPose> = reports
+                        .iter()
+                        .zip(&ds.frames)
+                        .map(|(r, f)| StampedPose {
+                            stamp: f.stamp,
+                            pose: r.estimate.pose,
+                        })
+                        .collect();
                     let e = trajectory_errors(truth, &est, 0.01, SuccessBounds::default())?;
                     runs.push(Run {
                         layout: layout.name.clone(),
@@ -236,7 +373,11 @@ pub fn run_experiment(library: &ModelLibrary, cfg: &ExperimentConfig) -> Result<
             }
         }
     }
-    Ok((summarize(&runs), runs))
+    Ok(ExperimentOutput {
+        rows: summarize(&runs),
+        runs,
+        snapshots,
+    })
 }
 
 /// Tables I and II from the runs: one row per object set and update model.
@@ -244,15 +385,28 @@ pub fn run_experiment(library: &ModelLibrary, cfg: &ExperimentConfig) -> Result<
 pub fn summarize(runs: &[Run]) -> Vec<Row> {
     let mut rows = Vec::new();
     for set in [ObjectSet::Single, ObjectSet::Pairs, ObjectSet::All] {
-        for update in [UpdateModel::Position, UpdateModel::Class, UpdateModel::Glsor3d] {
-            let rs: Vec<&Run> = runs.iter().filter(|r| r.objects == set && r.update == update).collect();
+        for update in [
+            UpdateModel::Position,
+            UpdateModel::Class,
+            UpdateModel::Glsor3d,
+        ] {
+            let rs: Vec<&Run> = runs
+                .iter()
+                .filter(|r| r.objects == set && r.update == update)
+                .collect();
             if rs.is_empty() {
                 continue;
             }
             let pos = stats(&rs.iter().map(|r| r.position_m).collect::<Vec<_>>());
             let head = stats(&rs.iter().map(|r| r.heading_deg).collect::<Vec<_>>());
-            let ok = rs.iter().filter(|r| r.position_m <= 0.3 && r.heading_deg <= 10.0).count();
-            let conv: Vec<f64> = rs.iter().filter_map(|r| r.steps_to_converge.map(|s| s as f64)).collect();
+            let ok = rs
+                .iter()
+                .filter(|r| r.position_m <= 0.3 && r.heading_deg <= 10.0)
+                .count();
+            let conv: Vec<f64> = rs
+                .iter()
+                .filter_map(|r| r.steps_to_converge.map(|s| s as f64))
+                .collect();
             rows.push(Row {
                 objects: set,
                 update,

@@ -26,6 +26,8 @@ pub struct DepthSimConfig {
     pub resolution_scale: f64,
     /// Camera height (metres).
     pub camera_height: f64,
+    /// Camera tilt (radians, positive looks down), as a hand-held camera pointed at objects.
+    pub camera_tilt: f64,
     /// Views with fewer valid pixels are not reported.
     pub min_pixels: usize,
     /// Views touching the image border are reported without a descriptor (they may be cut).
@@ -41,6 +43,7 @@ impl Default for DepthSimConfig {
         DepthSimConfig {
             resolution_scale: 0.5,
             camera_height: 0.8,
+            camera_tilt: 0.0,
             min_pixels: 150,
             describe_border_views: false,
             noise: NoiseModel::default(),
@@ -53,7 +56,9 @@ impl DepthSimConfig {
     /// The depth camera these settings describe.
     #[must_use]
     pub fn camera(&self) -> DepthCamera {
-        let mut cam = DepthCamera::default().with_height(self.camera_height);
+        let mut cam = DepthCamera::default()
+            .with_height(self.camera_height)
+            .with_tilt(self.camera_tilt);
         cam.intrinsics = cam.intrinsics.scaled(self.resolution_scale);
         cam
     }

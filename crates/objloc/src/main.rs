@@ -24,6 +24,7 @@ enum Command {
     Eval(cmd::eval::Args),
     ScanmatchBench(cmd::scanmatch_bench::Args),
     Render(cmd::render::Args),
+    Experiment(cmd::experiment::Args),
 }
 
 fn main() -> ExitCode {
@@ -35,6 +36,7 @@ fn main() -> ExitCode {
         Command::Eval(a) => cmd::eval::run(&a),
         Command::ScanmatchBench(a) => cmd::scanmatch_bench::run(&a),
         Command::Render(a) => cmd::render::run(&a),
+        Command::Experiment(a) => cmd::experiment::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -2,6 +2,7 @@
 
 pub mod demo;
 pub mod eval;
+pub mod experiment;
 pub mod localize;
 pub mod render;
 pub mod scanmatch_bench;

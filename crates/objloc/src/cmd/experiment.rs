@@ -1,0 +1,160 @@
+//! `objloc experiment`: the papers' experiments, end to end, with tables, JSON and figures.
+
+use objloc_eval::figures::{Series, error_per_step, particle_snapshot};
+use objloc_glsor3d::experiment::{CLASSES, ExperimentConfig, ExperimentOutput, run_experiment};
+use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
+use std::path::{Path, PathBuf};
+
+/// Run one of the papers' experiments.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    pub which: Which,
+}
+
+/// The experiments.
+#[derive(clap::Subcommand)]
+pub enum Which {
+    /// GLSOR-3D's Tables I and II and Fig. 7: single objects, pairs and all five objects, each
+    /// localized from a uniform start with the position, class and glsor3d updates.
+    ///
+    /// Example: `objloc experiment glsor3d --quick --json --out results/glsor3d`
+    Glsor3d(Glsor3dArgs),
+}
+
+/// Options of `experiment glsor3d`.
+#[derive(clap::Args)]
+pub struct Glsor3dArgs {
+    /// One seed per path instead of five (under two minutes).
+    #[arg(long)]
+    pub quick: bool,
+    /// Particles J.
+    #[arg(long, default_value_t = 2000)]
+    pub particles: usize,
+    /// Print the table rows as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Directory for the figures and the full JSON (every run).
+    #[arg(long, default_value = "results/glsor3d")]
+    pub out: PathBuf,
+}
+
+/// Runs the subcommand.
+pub fn run(a: &Args) -> anyhow::Result<()> {
+    match &a.which {
+        Which::Glsor3d(g) => glsor3d(g),
+    }
+}
+
+fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
+    let mut cfg = if a.quick {
+        ExperimentConfig::quick()
+    } else {
+        ExperimentConfig::full()
+    };
+    cfg.particles = a.particles;
+    let sources = CLASSES
+        .iter()
+        .map(|c| ObjectSource::builtin(c))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut build = ModelBuildConfig::default();
+    build.sensor.resolution_scale = cfg.sensor.resolution_scale;
+    build.height_m = cfg.sensor.camera_height;
+    build.pvhk = cfg.sensor.pvhk.clone();
+    let library = build_library(&sources, &build)?.library;
+    let out = run_experiment(&library, &cfg).map_err(|e| anyhow::anyhow!("{e}"))?;
+    std::fs::create_dir_all(&a.out)?;
+    write_figures(&out, &a.out)?;
+    objloc_core::error::write_atomic(
+        &a.out.join("runs.json"),
+        serde_json::to_string_pretty(&out)?.as_bytes(),
+    )?;
+    if a.json {
+        return super::print_json(&out.rows);
+    }
+    println!(
+        "GLSOR-3D experiment ({} particles, {} seed(s) per path); figures in {}",
+        cfg.particles,
+        cfg.seeds.len(),
+        a.out.display()
+    );
+    println!(
+        "{:<7} {:<9} {:>5} {:>9} {:>9} {:>9} {:>9} {:>8} {:>7}",
+        "objects", "update", "runs", "mean m", "median m", "mean °", "median °", "success", "steps"
+    );
+    for r in &out.rows {
+        let steps = r
+            .median_steps_to_converge
+            .map_or("-".to_string(), |s| format!("{s:.0}"));
+        println!(
+            "{:<7} {:<9} {:>5} {:>9.3} {:>9.3} {:>9.2} {:>9.2} {:>7.0}% {:>7}",
+            format!("{:?}", r.objects).to_lowercase(),
+            format!("{:?}", r.update).to_lowercase(),
+            r.runs,
+            r.mean_position_m,
+            r.median_position_m,
+            r.mean_heading_deg,
+            r.median_heading_deg,
+            100.0 * r.success_rate,
+            steps
+        );
+    }
+    Ok(())
+}
+
+/// Fig. 7 (mean error per step of each update over all runs) and the particle snapshots.
+fn write_figures(out: &ExperimentOutput, dir: &Path) -> anyhow::Result<()> {
+    let mut position = Vec::new();
+    let mut heading = Vec::new();
+    for update in ["position", "class", "glsor3d"] {
+        let runs: Vec<_> = out
+            .runs
+            .iter()
+            .filter(|r| format!("{:?}", r.update).to_lowercase() == update)
+            .collect();
+        if runs.is_empty() {
+            continue;
+        }
+        let steps = runs
+            .iter()
+            .map(|r| r.per_step_position_m.len())
+            .max()
+            .unwrap_or(0);
+        let mean = |f: &dyn Fn(&objloc_glsor3d::experiment::Run) -> &Vec<f64>| -> Vec<f64> {
+            (0..steps)
+                .map(|t| {
+                    let v: Vec<f64> = runs.iter().filter_map(|r| f(r).get(t).copied()).collect();
+                    v.iter().sum::<f64>() / v.len().max(1) as f64
+                })
+                .collect()
+        };
+        position.push(Series {
+            name: update.into(),
+            values: mean(&|r| &r.per_step_position_m),
+        });
+        heading.push(Series {
+            name: update.into(),
+            values: mean(&|r| &r.per_step_heading_deg),
+        });
+    }
+    error_per_step(
+        &dir.join("fig7_error_per_step.png"),
+        "mean error per step over all runs (GLSOR-3D Fig. 7)",
+        &position,
+        &heading,
+    )?;
+    for s in &out.snapshots {
+        let name =
+            format!("particles_{}_{:?}_step{}.png", s.layout, s.update, s.step).to_lowercase();
+        let title = format!("{} map, {:?} update, step {}", s.layout, s.update, s.step);
+        particle_snapshot(
+            &dir.join(name),
+            &title,
+            &s.map,
+            &s.particles,
+            Some(s.truth),
+            Some(s.estimate),
+        )?;
+    }
+    Ok(())
+}
