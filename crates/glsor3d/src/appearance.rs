@@ -94,3 +94,53 @@ pub fn frame_appearance(
         }
     }
 }
+
+/// Mixes each observation's appearance likelihoods with their mean:
+/// `p' = (1 − ε)·p + ε·mean(p)`, so that one misrecognised view (DESIGN.md: ~20 % in situ)
+/// cannot wipe out the particles at the true pose. `ε = 0` leaves Eq. 7 as it is.
+pub fn robustify(app: &mut Appearance, epsilon: f64) {
+    if epsilon <= 0.0 {
+        return;
+    }
+    let (row_len, log_p) = match app {
+        Appearance::None => return,
+        Appearance::Class { classes, log_p } => (*classes, log_p),
+        Appearance::View {
+            classes,
+            bins,
+            log_p,
+        } => (*classes * *bins, log_p),
+    };
+    for row in log_p.chunks_mut(row_len.max(1)) {
+        let m = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if !m.is_finite() {
+            continue;
+        }
+        let mean = row.iter().map(|l| (l - m).exp()).sum::<f64>() / row.len() as f64;
+        for l in row.iter_mut() {
+            *l = m + ((1.0 - epsilon) * (*l - m).exp() + epsilon * mean).ln();
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn robustify_bounds_the_likelihood_ratio() {
+        let mut app = Appearance::Class {
+            classes: 2,
+            log_p: vec![0.0, -20.0, -3.0, -3.0],
+        };
+        robustify(&mut app, 0.2);
+        let Appearance::Class { log_p, .. } = app else {
+            unreachable!()
+        };
+        // Row 0: p = (1, e^-20), mean ≈ 0.5: the ratio falls from e^20 to about 1 / 0.1 = 10.
+        let ratio = (log_p[0] - log_p[1]).exp();
+        assert!((ratio - 0.9 / 0.1 - 1.0).abs() < 0.05, "{ratio}");
+        // A flat row stays flat.
+        assert!((log_p[2] - log_p[3]).abs() < 1e-12 && (log_p[2] + 3.0).abs() < 1e-12);
+    }
+}

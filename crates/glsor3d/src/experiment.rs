@@ -162,6 +162,9 @@ pub struct ExperimentConfig {
     pub sensor: DepthSimConfig,
     /// Update models to compare.
     pub updates: Vec<UpdateModel>,
+    /// ε of [`crate::appearance::robustify`]: how much each appearance likelihood is mixed with
+    /// its mean (0 = Eq. 7 as printed).
+    pub appearance_outlier: f64,
 }
 
 impl ExperimentConfig {
@@ -187,6 +190,7 @@ impl ExperimentConfig {
                 UpdateModel::Class,
                 UpdateModel::Glsor3d,
             ],
+            appearance_outlier: 0.0,
         }
     }
 
@@ -314,12 +318,10 @@ pub fn run_experiment(
                                 .iter()
                                 .map(|o| o.descriptor.clone().map(|values| Pvhk { values }))
                                 .collect();
-                            frame_appearance(
-                                library,
-                                &models,
-                                &d.iter().map(Option::as_ref).collect::<Vec<_>>(),
-                                update,
-                            )
+                            let refs: Vec<Option<&Pvhk>> = d.iter().map(Option::as_ref).collect();
+                            let mut app = frame_appearance(library, &models, &refs, update)?;
+                            crate::appearance::robustify(&mut app, cfg.appearance_outlier);
+                            Ok::<_, crate::appearance::AppearanceError>(app)
                         })
                         .collect::<Result<_, _>>()?;
                     let fc = FilterConfig {

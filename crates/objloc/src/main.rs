@@ -25,6 +25,7 @@ enum Command {
     ScanmatchBench(cmd::scanmatch_bench::Args),
     Render(cmd::render::Args),
     Experiment(cmd::experiment::Args),
+    Hybrid(cmd::hybrid::Args),
 }
 
 fn main() -> ExitCode {
@@ -37,6 +38,7 @@ fn main() -> ExitCode {
         Command::ScanmatchBench(a) => cmd::scanmatch_bench::run(&a),
         Command::Render(a) => cmd::render::run(&a),
         Command::Experiment(a) => cmd::experiment::run(&a),
+        Command::Hybrid(a) => cmd::hybrid::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -20,6 +20,38 @@ pub enum Which {
     ///
     /// Example: `objloc experiment glsor3d --quick --json --out results/glsor3d`
     Glsor3d(Glsor3dArgs),
+    /// The hybrid-map paper's Sec. 5: global localization at random test positions of the
+    /// home-like or office-like environment, static or dynamic (people, removed objects).
+    ///
+    /// Example: `objloc experiment hybrid --env home --quick --json`
+    Hybrid(HybridArgs),
+}
+
+/// Options of `experiment hybrid`.
+#[derive(clap::Args)]
+pub struct HybridArgs {
+    /// home (10 × 5 m, 5 nodes, 14 objects, 150 positions) or office (17 × 7 m, 22 nodes,
+    /// 45 objects, 220 positions).
+    #[arg(long, default_value = "home")]
+    pub env: String,
+    /// People walking and a quarter of the objects removed at test time.
+    #[arg(long)]
+    pub dynamic: bool,
+    /// 30 test positions instead of the paper's count.
+    #[arg(long)]
+    pub quick: bool,
+    /// The fine pose's SSM: tuned (default), paper or fast.
+    #[arg(long, default_value = "tuned", value_parser = super::hybrid::parse_preset)]
+    pub ssm: objloc_hybrid::SsmPreset,
+    /// Seed of everything.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Directory for the figures (Fig. 13, 16, 20).
+    #[arg(long, default_value = "results/hybrid")]
+    pub out: PathBuf,
 }
 
 /// Options of `experiment glsor3d`.
@@ -31,6 +63,9 @@ pub struct Glsor3dArgs {
     /// Particles J.
     #[arg(long, default_value_t = 2000)]
     pub particles: usize,
+    /// ε: mix each appearance likelihood with its mean, (1 − ε)·p + ε·mean (0 = Eq. 7 as is).
+    #[arg(long, default_value_t = 0.0)]
+    pub appearance_outlier: f64,
     /// Print the table rows as JSON.
     #[arg(long)]
     pub json: bool,
@@ -43,6 +78,7 @@ pub struct Glsor3dArgs {
 pub fn run(a: &Args) -> anyhow::Result<()> {
     match &a.which {
         Which::Glsor3d(g) => glsor3d(g),
+        Which::Hybrid(h) => hybrid(h),
     }
 }
 
@@ -53,6 +89,7 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
         ExperimentConfig::full()
     };
     cfg.particles = a.particles;
+    cfg.appearance_outlier = a.appearance_outlier;
     let sources = CLASSES
         .iter()
         .map(|c| ObjectSource::builtin(c))
@@ -99,6 +136,51 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
             steps
         );
     }
+    Ok(())
+}
+
+fn hybrid(a: &HybridArgs) -> anyhow::Result<()> {
+    let env = match a.env.as_str() {
+        "home" => objloc_hybrid::Environment::Home,
+        "office" => objloc_hybrid::Environment::Office,
+        other => anyhow::bail!("--env is `{other}`, expected home or office"),
+    };
+    let mut cfg = objloc_hybrid::ExperimentConfig::new(env, a.dynamic, a.quick, a.seed);
+    cfg.ssm = a.ssm;
+    let (result, artifacts) = objloc_hybrid::run_experiment_with(&cfg);
+    let dir = a.out.join(format!(
+        "{}-{}",
+        a.env,
+        if a.dynamic { "dynamic" } else { "static" }
+    ));
+    let figures = objloc_hybrid::write_figures(&result, &artifacts, &dir)?;
+    if a.json {
+        return super::print_json(&result);
+    }
+    println!(
+        "hybrid maps, {} environment ({}), {} test positions, SSM {:?}",
+        a.env,
+        if a.dynamic { "dynamic" } else { "static" },
+        result.trials,
+        a.ssm
+    );
+    println!(
+        "mean   |Δx| {:6.1} mm  |Δy| {:6.1} mm  |Δθ| {:5.2}°",
+        result.mean_abs_x_mm, result.mean_abs_y_mm, result.mean_abs_theta_deg
+    );
+    println!(
+        "median |Δx| {:6.1} mm  |Δy| {:6.1} mm  |Δθ| {:5.2}°",
+        result.median_abs_x_mm, result.median_abs_y_mm, result.median_abs_theta_deg
+    );
+    println!(
+        "success {:.1} %; figures: {}",
+        100.0 * result.success_rate,
+        figures
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     Ok(())
 }
 

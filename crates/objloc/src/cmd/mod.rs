@@ -3,6 +3,7 @@
 pub mod demo;
 pub mod eval;
 pub mod experiment;
+pub mod hybrid;
 pub mod localize;
 pub mod render;
 pub mod scanmatch_bench;
