@@ -1,0 +1,59 @@
+//! Object recognition for GLSOR-3D (Sec. IV–V): object models `D_c` built from meshes or from
+//! captured depth folders, the soft classifier `p(d | c, v)` of Eq. 7 as a file-level API, and
+//! the recognition evaluation (class accuracy, view-angle error).
+//!
+//! - [`view_sampling`]: a virtual Kinect circling one object (view angle v of Eq. 6), the
+//!   object's pixels as a PVHK partial view; [`described_views`] renders and describes many in
+//!   parallel, deterministically.
+//! - [`object_source`]: a class, its mesh and symmetry order (built-ins or mesh files).
+//! - [`model_from_mesh`], [`model_from_depth_folder`]: models from either; [`library`]: several
+//!   models as one JSON file plus Fig. 4(b)-like PNGs; [`range_bands`]: one library per camera
+//!   range, the query's measured depth picks the band.
+//! - [`view_input`]: a partial view from a depth PNG (+ labels or mask) or a PLY / PCD cloud.
+//! - [`recognize`]: class posterior, best class, most likely views; [`view_angle`]: the view
+//!   angle refined between stored views, and angular errors.
+//! - [`recognition_eval`], [`recognition_stats`]: accuracy, view errors (raw, modulo symmetry,
+//!   modulo 180°), confusion matrix; [`lambda_readings`]: the three readings of λ compared.
+//!
+//! Entry points for the CLI: [`build_library`] + [`save_library`] (`objloc model build`),
+//! [`load_library`] + [`recognize()`] (`objloc recognize`), [`evaluate`] (`objloc recognize-eval`).
+
+pub mod described_views;
+pub mod error;
+pub mod lambda_readings;
+pub mod library;
+pub mod model_from_depth_folder;
+pub mod model_from_mesh;
+pub mod object_source;
+pub mod range_bands;
+pub mod recognition_eval;
+pub mod recognition_stats;
+pub mod recognize;
+pub mod view_angle;
+pub mod view_input;
+pub mod view_sampling;
+
+pub use error::RecognitionError;
+pub use lambda_readings::{LambdaComparison, LambdaReading, compare_lambda_readings};
+pub use library::{
+    BuiltLibrary, LIBRARY_FILE, SavedLibrary, build_library, library_of, load_library, save_library,
+};
+pub use model_from_depth_folder::{
+    FolderModelConfig, ViewEntry, ViewListing, build_model_from_folder,
+};
+pub use model_from_mesh::{
+    BuiltModel, ModelBuildConfig, ModelBuildReport, build_model_from_mesh,
+    build_model_from_mesh_with_report,
+};
+pub use object_source::{ObjectSource, PROTOTYPE_MESHES, SHARED_MESH_SYMMETRY};
+pub use range_bands::{BandSelection, BandedLibrary, RangeBand};
+pub use recognition_eval::{
+    ConfusionMatrix, EvalConfig, EvalReport, TestSet, evaluate, sample_test_views, score,
+};
+pub use recognition_stats::ClassStats;
+pub use recognize::{
+    ClassProbability, ClassViews, RecognitionResult, ViewLikelihood, recognize,
+    recognize_descriptor,
+};
+pub use view_input::{PixelSelection, ViewSource};
+pub use view_sampling::{PartialView, SensorConfig, ViewPose, ViewSampler};

@@ -1,0 +1,266 @@
+//! How well the soft classifier of GLSOR-3D (Sec. IV-B) recognises class and view angle on
+//! views it has not stored: random view angles (so, almost surely, between the stored ones),
+//! other ranges, heights and noise seeds than the library's.
+//!
+//! Classification takes the class of highest `max_v p(d | c, v)` (DESIGN.md). The view error of
+//! a test view is that of its **true** class's model (the particle filter asks `p(d | c_k, v)`
+//! for the known class of each map object): on the full circle, modulo the object's symmetry
+//! period, and modulo 180°.
+
+use crate::described_views::{ViewRequest, class_key, describe_views, stream_label};
+use crate::range_bands::BandedLibrary;
+use crate::recognition_stats::{ClassStats, ViewScore, summarise};
+use crate::view_sampling::{SensorConfig, ViewPose};
+use crate::{ObjectSource, RecognitionError};
+use objloc_core::rng::{label, stream};
+use objloc_pvhk::{Pvhk, PvhkConfig};
+use rand::RngExt;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::TAU;
+use std::time::Instant;
+
+/// The test protocol.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct EvalConfig {
+    /// Test views per class.
+    pub views_per_class: usize,
+    /// Camera range interval (metres), drawn uniformly per view.
+    pub range_m: [f64; 2],
+    /// Camera height interval (metres), drawn uniformly per view.
+    pub height_m: [f64; 2],
+    /// The sensor (its resolution should match the library's).
+    pub sensor: SensorConfig,
+    /// Seed of the test poses and noise (use another than the library's).
+    pub seed: u64,
+    /// Refine the view angle between stored views (else the best stored view's angle).
+    pub refine_view_angle: bool,
+}
+
+impl Default for EvalConfig {
+    fn default() -> Self {
+        Self {
+            views_per_class: 200,
+            range_m: [1.5, 3.0],
+            height_m: [0.8, 0.8],
+            sensor: SensorConfig::default(),
+            seed: 1,
+            refine_view_angle: true,
+        }
+    }
+}
+
+/// One described test view.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TestView {
+    /// Index of its class in [`TestSet::classes`].
+    pub class_index: usize,
+    /// Where it was taken from (true view angle, range, height).
+    pub pose: ViewPose,
+    /// Median depth of its pixels (metres).
+    pub view_depth_m: f64,
+    /// Its descriptor.
+    pub descriptor: Pvhk,
+}
+
+/// Described test views of several objects.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TestSet {
+    /// The test classes.
+    pub classes: Vec<String>,
+    /// Views PVHK rejected, per class.
+    pub rejected: Vec<usize>,
+    /// The first rejection messages (at most 5 per class).
+    pub rejection_examples: Vec<String>,
+    /// The described views.
+    pub views: Vec<TestView>,
+    /// Wall-clock milliseconds per view to render and describe (all threads).
+    pub ms_per_view: f64,
+}
+
+/// The evaluation's answer (JSON for `objloc recognize-eval --json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EvalReport {
+    /// The protocol.
+    pub config: EvalConfig,
+    /// Over every test view.
+    pub overall: ClassStats,
+    /// Per test class.
+    pub per_class: Vec<ClassStats>,
+    /// Rows: true (test) classes; columns: predicted (library) classes.
+    pub confusion: ConfusionMatrix,
+    /// λ of Eq. 7 per library class (band after band), and how it was obtained.
+    pub lambdas: Vec<(String, f64, objloc_pvhk::LambdaRule)>,
+    /// Examples of rejected test views.
+    pub rejection_examples: Vec<String>,
+    /// Wall-clock milliseconds per test view to render and describe.
+    pub ms_per_view: f64,
+}
+
+/// Counts of (true class, predicted class).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConfusionMatrix {
+    /// Row labels.
+    pub true_classes: Vec<String>,
+    /// Column labels.
+    pub predicted_classes: Vec<String>,
+    /// `counts[i][j]`: views of true class i classified as j.
+    pub counts: Vec<Vec<usize>>,
+}
+
+/// Renders and describes the test views of `sources` and scores them against `library`.
+pub fn evaluate(
+    library: &BandedLibrary,
+    sources: &[ObjectSource],
+    cfg: &EvalConfig,
+) -> Result<EvalReport, RecognitionError> {
+    let pvhk = crate::recognize::library_pvhk(library)?;
+    let tests = sample_test_views(sources, cfg, pvhk)?;
+    score(library, &tests, cfg)
+}
+
+/// Renders and describes `cfg.views_per_class` views of each source at random poses.
+pub fn sample_test_views(
+    sources: &[ObjectSource],
+    cfg: &EvalConfig,
+    pvhk: &PvhkConfig,
+) -> Result<TestSet, RecognitionError> {
+    validate(cfg)?;
+    let start = Instant::now();
+    let mut set = TestSet {
+        classes: sources.iter().map(|s| s.class.clone()).collect(),
+        rejected: vec![0; sources.len()],
+        rejection_examples: Vec::new(),
+        views: Vec::new(),
+        ms_per_view: 0.0,
+    };
+    for (c, s) in sources.iter().enumerate() {
+        let requests = test_requests(s, cfg);
+        for r in describe_views(s, &requests, &cfg.sensor, pvhk)? {
+            match r {
+                Ok(v) => set.views.push(TestView {
+                    class_index: c,
+                    pose: v.pose,
+                    view_depth_m: v.view_depth_m,
+                    descriptor: v.descriptor,
+                }),
+                Err(e) => {
+                    set.rejected[c] += 1;
+                    if set.rejected[c] <= 5 {
+                        set.rejection_examples.push(e.to_string());
+                    }
+                }
+            }
+        }
+    }
+    let total = (sources.len() * cfg.views_per_class).max(1);
+    set.ms_per_view = start.elapsed().as_secs_f64() * 1e3 / total as f64;
+    Ok(set)
+}
+
+/// Scores a test set against `library`: class accuracy, view errors, confusion, likelihood ratios.
+pub fn score(
+    library: &BandedLibrary,
+    tests: &TestSet,
+    cfg: &EvalConfig,
+) -> Result<EvalReport, RecognitionError> {
+    let lib_index: Vec<usize> = tests
+        .classes
+        .iter()
+        .map(|c| {
+            library
+                .models()
+                .iter()
+                .position(|m| &m.class == c)
+                .ok_or_else(|| RecognitionError::UnknownClass(c.clone()))
+        })
+        .collect::<Result<_, _>>()?;
+    let k = library.models().len();
+    let mut counts = vec![vec![0usize; k]; tests.classes.len()];
+    let mut scores: Vec<Vec<ViewScore>> = vec![Vec::new(); tests.classes.len()];
+    for t in &tests.views {
+        let table = library.likelihoods(&t.descriptor, Some(t.view_depth_m))?;
+        let s = ViewScore::of(
+            &table,
+            lib_index[t.class_index],
+            t.pose.view_angle,
+            cfg.refine_view_angle,
+        );
+        counts[t.class_index][s.predicted] += 1;
+        scores[t.class_index].push(s);
+    }
+    let per_class: Vec<ClassStats> = tests
+        .classes
+        .iter()
+        .enumerate()
+        .map(|(c, name)| {
+            let order = library.models()[lib_index[c]].symmetry_order;
+            summarise(name, Some(order), &scores[c], tests.rejected[c])
+        })
+        .collect();
+    let all: Vec<ViewScore> = scores.concat();
+    let overall = summarise("overall", None, &all, tests.rejected.iter().sum());
+    Ok(EvalReport {
+        config: cfg.clone(),
+        overall,
+        per_class,
+        confusion: ConfusionMatrix {
+            true_classes: tests.classes.clone(),
+            predicted_classes: library.models().iter().map(|m| m.class.clone()).collect(),
+            counts,
+        },
+        lambdas: library
+            .bands()
+            .iter()
+            .flat_map(|b| b.library.models())
+            .map(|m| (m.class.clone(), m.lambda, m.lambda_rule))
+            .collect(),
+        rejection_examples: tests.rejection_examples.clone(),
+        ms_per_view: tests.ms_per_view,
+    })
+}
+
+/// The random test poses of one object: angle uniform on the circle, range and height uniform
+/// in their intervals, one stream per view.
+#[must_use]
+pub fn test_requests(object: &ObjectSource, cfg: &EvalConfig) -> Vec<ViewRequest> {
+    let key = class_key(&object.class);
+    let uniform = |rng: &mut objloc_core::rng::Rng, [lo, hi]: [f64; 2]| {
+        if hi > lo {
+            rng.random_range(lo..hi)
+        } else {
+            lo
+        }
+    };
+    (0..cfg.views_per_class)
+        .map(|i| {
+            let mut rng = stream(
+                cfg.seed,
+                &[label::EXPERIMENT, stream_label::TEST, key, i as u64],
+            );
+            let view_angle = rng.random_range(0.0..TAU);
+            let range_m = uniform(&mut rng, cfg.range_m);
+            let height_m = uniform(&mut rng, cfg.height_m);
+            ViewRequest {
+                pose: ViewPose {
+                    view_angle,
+                    range_m,
+                    height_m,
+                },
+                seed: rng.random(),
+            }
+        })
+        .collect()
+}
+
+fn validate(cfg: &EvalConfig) -> Result<(), RecognitionError> {
+    let ok =
+        |[lo, hi]: [f64; 2], min: f64| lo.is_finite() && hi.is_finite() && lo >= min && hi >= lo;
+    if !ok(cfg.range_m, 0.1) || !ok(cfg.height_m, 0.0) || cfg.views_per_class == 0 {
+        return Err(RecognitionError::InvalidConfig(format!(
+            "range_m = {:?} (≥ 0.1 m), height_m = {:?} (≥ 0), views_per_class = {} (≥ 1)",
+            cfg.range_m, cfg.height_m, cfg.views_per_class
+        )));
+    }
+    Ok(())
+}

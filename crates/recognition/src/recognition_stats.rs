@@ -1,0 +1,146 @@
+//! Scores of single test views against a likelihood table, and their per-class summaries.
+
+use crate::view_angle::{estimate_view_angle, symmetry_period, view_error_deg, view_error_mod_deg};
+use objloc_pvhk::LikelihoodTable;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// How one test view fared.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewScore {
+    /// Library index of the predicted class (max over views of Eq. 7).
+    pub predicted: usize,
+    /// Whether it is the true class.
+    pub correct: bool,
+    /// View error of the true class's model on the full circle (degrees); `None` for order 0.
+    pub view_error_deg: Option<f64>,
+    /// The same modulo the symmetry period.
+    pub view_error_mod_symmetry_deg: Option<f64>,
+    /// The same modulo 180°.
+    pub view_error_mod_180_deg: Option<f64>,
+    /// `ln p(d | c_true, v_true) − max_{c ≠ c_true, v} ln p(d | c, v)`: how much more the truth
+    /// explains the view than the best wrong class (DESIGN.md's "true/wrong likelihood ratio").
+    pub log_ratio_true_wrong: Option<f64>,
+    /// `ln p(c_true | d)` under uniform priors (a calibration score: 0 is perfect).
+    pub log_posterior_true: f64,
+}
+
+impl ViewScore {
+    /// Scores `table` (one test descriptor against the library) for the truth `(true_k, angle)`.
+    #[must_use]
+    pub fn of(table: &LikelihoodTable, true_k: usize, angle: f64, refine: bool) -> Self {
+        let post = table.class_posterior(None);
+        let predicted = (0..post.len())
+            .max_by(|&a, &b| post[a].total_cmp(&post[b]))
+            .unwrap_or(0);
+        let row = &table.classes[true_k];
+        let order = row.symmetry_order;
+        let estimate = if refine {
+            estimate_view_angle(&row.view_angles, &row.rho, order)
+        } else {
+            (order != 0)
+                .then(|| table.most_likely_views(true_k, 1).first().map(|v| v.0))
+                .flatten()
+        };
+        let wrong = (0..table.classes.len())
+            .filter(|&k| k != true_k)
+            .map(|k| table.best_log_likelihood(k))
+            .fold(f64::NEG_INFINITY, f64::max);
+        Self {
+            predicted,
+            correct: predicted == true_k,
+            view_error_deg: estimate.map(|e| view_error_deg(e, angle)),
+            view_error_mod_symmetry_deg: estimate
+                .map(|e| view_error_mod_deg(e, angle, symmetry_period(order))),
+            view_error_mod_180_deg: estimate.map(|e| view_error_mod_deg(e, angle, PI)),
+            log_ratio_true_wrong: wrong
+                .is_finite()
+                .then(|| table.log_likelihood(true_k, angle) - wrong),
+            log_posterior_true: post[true_k].max(f64::MIN_POSITIVE).ln(),
+        }
+    }
+}
+
+/// Summary of the test views of one class (or of all).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClassStats {
+    /// The class (`overall` for all).
+    pub class: String,
+    /// Its symmetry order (`None` overall).
+    pub symmetry_order: Option<u32>,
+    /// Described test views.
+    pub views: usize,
+    /// Test views PVHK rejected (not in any other figure).
+    pub rejected: usize,
+    /// Share of described views classified as their true class.
+    pub class_accuracy: f64,
+    /// Median view error on the full circle (degrees; `None` without a defined view angle).
+    pub median_view_error_deg: Option<f64>,
+    /// Median view error modulo the symmetry period.
+    pub median_view_error_mod_symmetry_deg: Option<f64>,
+    /// Median view error modulo 180° (front/back flips forgiven).
+    pub median_view_error_mod_180_deg: Option<f64>,
+    /// 90th percentile of the view error modulo the symmetry period.
+    pub p90_view_error_mod_symmetry_deg: Option<f64>,
+    /// Median of `ln(p(d | truth) / p(d | best wrong class))`.
+    pub median_log_likelihood_ratio: Option<f64>,
+    /// Its exponential, the median true/wrong likelihood ratio.
+    pub median_likelihood_ratio: Option<f64>,
+    /// Mean `ln p(c_true | d)`.
+    pub mean_log_posterior_true: Option<f64>,
+}
+
+/// Summarises `scores`.
+#[must_use]
+pub fn summarise(
+    class: &str,
+    order: Option<u32>,
+    scores: &[ViewScore],
+    rejected: usize,
+) -> ClassStats {
+    let pick =
+        |f: fn(&ViewScore) -> Option<f64>| -> Vec<f64> { scores.iter().filter_map(f).collect() };
+    let n = scores.len();
+    let log_ratio = median(pick(|s| s.log_ratio_true_wrong));
+    ClassStats {
+        class: class.to_string(),
+        symmetry_order: order,
+        views: n,
+        rejected,
+        class_accuracy: if n > 0 {
+            scores.iter().filter(|s| s.correct).count() as f64 / n as f64
+        } else {
+            0.0
+        },
+        median_view_error_deg: median(pick(|s| s.view_error_deg)),
+        median_view_error_mod_symmetry_deg: median(pick(|s| s.view_error_mod_symmetry_deg)),
+        median_view_error_mod_180_deg: median(pick(|s| s.view_error_mod_180_deg)),
+        p90_view_error_mod_symmetry_deg: quantile(pick(|s| s.view_error_mod_symmetry_deg), 0.9),
+        median_log_likelihood_ratio: log_ratio,
+        median_likelihood_ratio: log_ratio.map(f64::exp),
+        mean_log_posterior_true: (n > 0)
+            .then(|| scores.iter().map(|s| s.log_posterior_true).sum::<f64>() / n as f64),
+    }
+}
+
+/// The median (mean of the two middle values for an even count); `None` when empty.
+#[must_use]
+pub fn median(v: Vec<f64>) -> Option<f64> {
+    let mut v = v;
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(v[n / 2]),
+        _ => Some(0.5 * (v[n / 2 - 1] + v[n / 2])),
+    }
+}
+
+/// The `q`-quantile by the nearest rank; `None` when empty.
+#[must_use]
+pub fn quantile(v: Vec<f64>, q: f64) -> Option<f64> {
+    let mut v = v;
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    (n > 0).then(|| v[((q * n as f64).ceil() as usize).clamp(1, n) - 1])
+}
