@@ -11,15 +11,15 @@
 //!   --ranges LO,HI              test ranges (default 1.5,3)
 //!   --views N                   test views per class (default 200)
 //!   --out DIR                   also write DIR/<set>/library.json and the model PNGs
-//!   --bands R1,R2,…             one library band per camera range (default: one at 2 m)
-//!   --selection nearest|all     band selection (default nearest depth)
-//!   --pool                      one λ per band (the mean of the classes' held-out λ)
+//!   --bands R1,R2,…             one library band per camera range (default 1.6,2.1,2.7)
+//!   --selection nearest|all     band selection (default all)
+//!   --no-pool                   λ per class (default: one λ per band, the classes' mean)
 //!   --no-refine                 view angle = best stored view (no parabola refinement)
 //!   --no-lambda                 skip the λ comparison
 
 use objloc_recognition::{
-    EvalConfig, ModelBuildConfig, ObjectSource, PROTOTYPE_MESHES, SensorConfig, build_library,
-    compare_lambda_readings, sample_test_views, save_library, score,
+    BandSelection, EvalConfig, ModelBuildConfig, ObjectSource, PROTOTYPE_MESHES, SensorConfig,
+    build_library, compare_lambda_readings, sample_test_views, save_library, score,
 };
 use std::path::PathBuf;
 use std::time::Instant;
@@ -34,8 +34,8 @@ struct Args {
     views: usize,
     out: Option<PathBuf>,
     lambda: bool,
-    bands: Vec<f64>,
-    all_bands: bool,
+    bands: Option<Vec<f64>>,
+    selection: Option<BandSelection>,
     pool: bool,
     refine: bool,
 }
@@ -51,9 +51,9 @@ fn parse() -> Args {
         views: 200,
         out: None,
         lambda: true,
-        bands: Vec::new(),
-        all_bands: false,
-        pool: false,
+        bands: None,
+        selection: None,
+        pool: true,
         refine: true,
     };
     let argv: Vec<String> = std::env::args().skip(1).collect();
@@ -75,16 +75,18 @@ fn parse() -> Args {
             "--views" => a.views = val.parse().expect("--views"),
             "--out" => a.out = Some(PathBuf::from(val)),
             "--bands" => {
-                a.bands = val
-                    .split(',')
-                    .map(|x| x.parse().expect("--bands"))
-                    .collect()
+                a.bands = Some(
+                    val.split(',')
+                        .map(|x| x.parse().expect("--bands"))
+                        .collect(),
+                )
             }
-            "--selection" => a.all_bands = val == "all",
-            flag @ ("--no-lambda" | "--pool" | "--no-refine") => {
+            "--selection" if val == "all" => a.selection = Some(BandSelection::AllBands),
+            "--selection" => a.selection = Some(BandSelection::NearestDepth),
+            flag @ ("--no-lambda" | "--no-pool" | "--no-refine") => {
                 match flag {
                     "--no-lambda" => a.lambda = false,
-                    "--pool" => a.pool = true,
+                    "--no-pool" => a.pool = false,
                     _ => a.refine = false,
                 }
                 i += 1;
@@ -110,10 +112,14 @@ fn main() {
     let build = ModelBuildConfig {
         step_deg: args.step,
         height_m: args.height,
-        band_ranges_m: args.bands.clone(),
         pool_lambda: args.pool,
         sensor,
         ..ModelBuildConfig::default()
+    };
+    let build = ModelBuildConfig {
+        band_ranges_m: args.bands.clone().unwrap_or(build.band_ranges_m.clone()),
+        band_selection: args.selection.unwrap_or(build.band_selection),
+        ..build
     };
     let eval = EvalConfig {
         views_per_class: args.views,
@@ -134,10 +140,7 @@ fn main() {
             _ => ObjectSource::from_mesh_dir(&mesh_dir, PROTOTYPE_MESHES).expect("meshes"),
         };
         let t = Instant::now();
-        let mut built = build_library(&sources, &build).expect("library");
-        if args.all_bands {
-            built.library.selection = objloc_recognition::BandSelection::AllBands;
-        }
+        let built = build_library(&sources, &build).expect("library");
         let build_s = t.elapsed().as_secs_f64();
         if let Some(dir) = &args.out {
             save_library(&built.library, &dir.join(set)).expect("save");

@@ -6,7 +6,8 @@
 //!   object's pixels as a PVHK partial view; [`described_views`] renders and describes many in
 //!   parallel, deterministically.
 //! - [`object_source`]: a class, its mesh and symmetry order (built-ins or mesh files).
-//! - [`model_from_mesh`], [`model_from_depth_folder`]: models from either; [`library`]: several
+//! - [`model_from_mesh`], [`model_from_depth_folder`] (listed by [`view_listing`]): models
+//!   from either; [`library`]: several
 //!   models as one JSON file plus Fig. 4(b)-like PNGs; [`range_bands`]: one library per camera
 //!   range, the query's measured depth picks the band.
 //! - [`view_input`]: a partial view from a depth PNG (+ labels or mask) or a PLY / PCD cloud.
@@ -20,6 +21,7 @@
 
 pub mod described_views;
 pub mod error;
+pub mod gray_png;
 pub mod lambda_readings;
 pub mod library;
 pub mod model_from_depth_folder;
@@ -31,6 +33,7 @@ pub mod recognition_stats;
 pub mod recognize;
 pub mod view_angle;
 pub mod view_input;
+pub mod view_listing;
 pub mod view_sampling;
 
 pub use error::RecognitionError;
@@ -38,9 +41,7 @@ pub use lambda_readings::{LambdaComparison, LambdaReading, compare_lambda_readin
 pub use library::{
     BuiltLibrary, LIBRARY_FILE, SavedLibrary, build_library, library_of, load_library, save_library,
 };
-pub use model_from_depth_folder::{
-    FolderModelConfig, ViewEntry, ViewListing, build_model_from_folder,
-};
+pub use model_from_depth_folder::{FolderModelConfig, build_model_from_folder};
 pub use model_from_mesh::{
     BuiltModel, ModelBuildConfig, ModelBuildReport, build_model_from_mesh,
     build_model_from_mesh_with_report,
@@ -56,4 +57,5 @@ pub use recognize::{
     recognize_descriptor,
 };
 pub use view_input::{PixelSelection, ViewSource};
+pub use view_listing::{ViewEntry, ViewListing};
 pub use view_sampling::{PartialView, SensorConfig, ViewPose, ViewSampler};

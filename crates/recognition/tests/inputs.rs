@@ -206,3 +206,29 @@ fn unknown_builtins_and_unreadable_meshes_are_typed() {
     std::fs::write(&p, "ply\nformat ascii 1.0\nelement vertex 99\n").unwrap();
     names(&ObjectSource::from_mesh_file(&p, None).unwrap_err(), &p);
 }
+
+#[test]
+fn an_8_bit_mask_selects_the_object() {
+    let dir = tempfile::tempdir().unwrap();
+    let depth = depth_png(dir.path(), "d.png");
+    let mask = dir.path().join("m8.png");
+    let mut pixels = vec![0u8; 160 * 120];
+    for v in 50..60 {
+        for u in 70..90 {
+            pixels[v * 160 + u] = 255;
+        }
+    }
+    let mut bytes = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut bytes, 160, 120);
+        enc.set_color(png::ColorType::Grayscale);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.write_header().unwrap().write_image_data(&pixels).unwrap();
+    }
+    std::fs::write(&mask, bytes).unwrap();
+    let src = ViewSource::DepthPng { depth, intrinsics: None, selection: PixelSelection::Mask { file: mask } };
+    let cloud = src.load().unwrap();
+    assert_eq!(cloud.valid_count(), 200);
+    // The depth square is 60..100 × 40..80; the mask keeps 70..90 × 50..60 of it.
+    assert!(cloud.at(70, 50).is_some() && cloud.at(69, 50).is_none() && cloud.at(70, 60).is_none());
+}
