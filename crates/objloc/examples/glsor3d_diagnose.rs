@@ -34,7 +34,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     build.sensor.resolution_scale = cfg.sensor.resolution_scale;
     build.height_m = cfg.sensor.camera_height;
     build.pvhk = cfg.sensor.pvhk.clone();
-    let library = build_library(&sources, &build)?.library;
+    let library = build_library(&sources, &build)?.library.bands()[0]
+        .library
+        .clone();
     for m in library.models() {
         println!(
             "model {:<13} views {:>3} λ {:.4} symmetry {}",

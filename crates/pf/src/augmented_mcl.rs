@@ -20,6 +20,8 @@ pub struct RecoveryConfig {
     pub max_injection: f64,
     /// Share of injected particles drawn from the current observations (the rest uniformly).
     pub from_observations: f64,
+    /// Share of the particles re-drawn from the first frame that has observations.
+    pub initial_seeding: f64,
 }
 
 impl Default for RecoveryConfig {
@@ -29,6 +31,7 @@ impl Default for RecoveryConfig {
             alpha_fast: 0.2,
             max_injection: 0.25,
             from_observations: 0.9,
+            initial_seeding: 0.5,
         }
     }
 }

@@ -80,6 +80,7 @@ pub struct ParticleFilter {
     index: LandmarkIndex,
     free: FreeSpace,
     averages: LikelihoodAverages,
+    seeded_initially: bool,
     last_odometry: Option<Se2>,
 }
 
@@ -97,6 +98,7 @@ impl ParticleFilter {
             index,
             free,
             averages: LikelihoodAverages::default(),
+            seeded_initially: false,
             last_odometry: None,
         })
     }
@@ -161,7 +163,7 @@ impl ParticleFilter {
             self.seed,
             t,
         );
-        let injected = self.recover(positions, &update);
+        let injected = self.recover(positions, appearance, &update);
         let report = StepReport {
             step: self.step,
             estimate,
@@ -179,7 +181,12 @@ impl ParticleFilter {
 impl ParticleFilter {
     /// Augmented MCL: replaces a share of the particles, chosen at random, by poses seeded from
     /// the current observations (or uniform ones); a degenerate update always triggers it.
-    fn recover(&mut self, positions: &[[f64; 2]], update: &UpdateOutcome) -> usize {
+    fn recover(
+        &mut self,
+        positions: &[[f64; 2]],
+        appearance: &Appearance,
+        update: &UpdateOutcome,
+    ) -> usize {
         let Some(rc) = self.cfg.recovery else {
             return 0;
         };
@@ -188,6 +195,13 @@ impl ParticleFilter {
             .update(&rc, update.log_evidence, positions.len());
         if update.degenerate {
             share = rc.max_injection;
+        }
+        // Sensor resetting at the first frame with observations: J uniform particles rarely put
+        // one within τ and a few degrees of the truth (3.7e-4 of them in a 7 × 6 m room), so
+        // part of the set is drawn from what the robot sees.
+        if !self.seeded_initially && !positions.is_empty() {
+            self.seeded_initially = true;
+            share = share.max(rc.initial_seeding);
         }
         let n = (share * self.particles.len() as f64).round() as usize;
         if n == 0 {
@@ -199,6 +213,7 @@ impl ParticleFilter {
             &self.free,
             &self.index,
             positions,
+            appearance,
             self.cfg.update.sigma_position,
             seeded,
             &mut rng,

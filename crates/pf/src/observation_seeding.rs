@@ -6,9 +6,16 @@
 //! of distinct map objects of compatible separation, which fixes the pose exactly (a two-point
 //! alignment); with one, the robot lies on the circle of radius `‖T̃‖` around a map object, with
 //! its heading fixed by the bearing. Each seed is jittered by σ_T and must lie in free space.
+//!
+//! The appearance evidence of the frame steers the single-observation proposal: the object is
+//! drawn in proportion to how well its class explains the descriptor (update `class`), and with
+//! the `glsor3d` tables the view angle too, which puts the robot at a point of the circle
+//! rather than anywhere on it (the inverse of Eq. 6: the robot is at direction `θ_k + v` from
+//! object `k`).
 
 use crate::free_space::FreeSpace;
 use crate::landmark_index::LandmarkIndex;
+use crate::landmark_likelihood::Appearance;
 use objloc_core::Se2;
 use objloc_core::odometry::standard_normal;
 use rand::{Rng, RngExt};
@@ -19,6 +26,7 @@ pub fn seed_from_observations<R: Rng + ?Sized>(
     free: &FreeSpace,
     index: &LandmarkIndex,
     positions: &[[f64; 2]],
+    appearance: &Appearance,
     sigma: f64,
     count: usize,
     rng: &mut R,
@@ -28,6 +36,9 @@ pub fn seed_from_observations<R: Rng + ?Sized>(
     if positions.is_empty() || k == 0 {
         return out;
     }
+    let proposals: Vec<SingleProposal> = (0..positions.len())
+        .map(|n| SingleProposal::new(index, appearance, n))
+        .collect();
     for _ in 0..50 * count {
         if out.len() == count {
             break;
@@ -35,7 +46,7 @@ pub fn seed_from_observations<R: Rng + ?Sized>(
         let pose = if positions.len() >= 2 && k >= 2 && rng.random::<f64>() < 0.8 {
             seed_pair(index, positions, sigma, rng)
         } else {
-            Some(seed_single(index, positions, rng))
+            Some(seed_single(index, positions, &proposals, rng))
         };
         let Some(p) = pose else { continue };
         let p = Se2::new(
@@ -52,11 +63,76 @@ pub fn seed_from_observations<R: Rng + ?Sized>(
     out
 }
 
-/// One observation matched to one object: a pose on the circle around it.
-fn seed_single<R: Rng + ?Sized>(index: &LandmarkIndex, positions: &[[f64; 2]], rng: &mut R) -> Se2 {
-    let t = positions[rng.random_range(0..positions.len())];
-    let o = index.landmarks[rng.random_range(0..index.landmarks.len())];
-    let phi = rng.random::<f64>() * std::f64::consts::TAU;
+/// For one observation, the cumulative appearance weight over (object, view bin).
+struct SingleProposal {
+    bins: usize,
+    cdf: Vec<f64>,
+}
+
+impl SingleProposal {
+    fn new(index: &LandmarkIndex, appearance: &Appearance, n: usize) -> Self {
+        let (bins, weight): (usize, Box<dyn Fn(usize, usize) -> f64>) = match appearance {
+            Appearance::None => (1, Box::new(|_, _| 0.0)),
+            Appearance::Class { classes, log_p } => {
+                (1, Box::new(move |c, _| log_p[n * classes + c]))
+            }
+            Appearance::View {
+                classes,
+                bins,
+                log_p,
+            } => (
+                *bins,
+                Box::new(move |c, b| log_p[(n * classes + c) * bins + b]),
+            ),
+        };
+        let logs: Vec<f64> = index
+            .landmarks
+            .iter()
+            .flat_map(|o| (0..bins).map(|b| weight(o.class, b)).collect::<Vec<_>>())
+            .collect();
+        let m = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let mut total = 0.0;
+        let cdf = logs
+            .iter()
+            .map(|l| {
+                total += if m.is_finite() { (l - m).exp() } else { 1.0 };
+                total
+            })
+            .collect();
+        SingleProposal { bins, cdf }
+    }
+
+    /// An object and a view angle (`None` when the appearance says nothing about it).
+    fn draw<R: Rng + ?Sized>(&self, rng: &mut R) -> (usize, Option<f64>) {
+        let total = self.cdf.last().copied().unwrap_or(0.0);
+        let i = self
+            .cdf
+            .partition_point(|&c| c < rng.random::<f64>() * total)
+            .min(self.cdf.len() - 1);
+        let view = (self.bins > 1).then(|| (i % self.bins) as f64 + rng.random::<f64>() - 0.5);
+        (
+            i / self.bins,
+            view.map(|b| b * std::f64::consts::TAU / self.bins as f64),
+        )
+    }
+}
+
+/// One observation matched to one object: a pose on the circle around it, at the drawn view
+/// angle when the appearance gives one.
+fn seed_single<R: Rng + ?Sized>(
+    index: &LandmarkIndex,
+    positions: &[[f64; 2]],
+    proposals: &[SingleProposal],
+    rng: &mut R,
+) -> Se2 {
+    let n = rng.random_range(0..positions.len());
+    let t = positions[n];
+    let (k, view) = proposals[n].draw(rng);
+    let o = index.landmarks[k];
+    let phi = view.map_or_else(
+        || rng.random::<f64>() * std::f64::consts::TAU,
+        |v| o.theta + v,
+    );
     let r = t[0].hypot(t[1]);
     let (x, y) = (o.x + r * phi.cos(), o.y + r * phi.sin());
     // The object is at bearing atan2(t) in the robot frame and at direction φ + π in the world.
@@ -124,6 +200,7 @@ mod tests {
             &FreeSpace::new(&map),
             &index,
             &positions,
+            &Appearance::None,
             0.05,
             500,
             &mut stream(1, &[]),

@@ -98,7 +98,10 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
     build.sensor.resolution_scale = cfg.sensor.resolution_scale;
     build.height_m = cfg.sensor.camera_height;
     build.pvhk = cfg.sensor.pvhk.clone();
-    let library = build_library(&sources, &build)?.library;
+    // One range band (the builder's default): the particle filter compares every descriptor
+    // with one model per class.
+    let built = build_library(&sources, &build)?.library;
+    let library = built.bands()[0].library.clone();
     let out = run_experiment(&library, &cfg).map_err(|e| anyhow::anyhow!("{e}"))?;
     std::fs::create_dir_all(&a.out)?;
     write_figures(&out, &a.out)?;
@@ -197,10 +200,11 @@ fn write_figures(out: &ExperimentOutput, dir: &Path) -> anyhow::Result<()> {
         if runs.is_empty() {
             continue;
         }
+        // Paths differ in length: average only over the steps every run has.
         let steps = runs
             .iter()
             .map(|r| r.per_step_position_m.len())
-            .max()
+            .min()
             .unwrap_or(0);
         let mean = |f: &dyn Fn(&objloc_glsor3d::experiment::Run) -> &Vec<f64>| -> Vec<f64> {
             (0..steps)
