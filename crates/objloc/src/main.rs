@@ -26,6 +26,11 @@ enum Command {
     Render(cmd::render::Args),
     Experiment(cmd::experiment::Args),
     Hybrid(cmd::hybrid::Args),
+    Model(cmd::model::ModelArgs),
+    /// Recognize one partial view: class posterior and most likely view angles.
+    Recognize(cmd::model::RecognizeArgs),
+    /// Evaluate recognition on held-out rendered views: class accuracy, view-angle errors.
+    RecognizeEval(cmd::model::EvalArgs),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +44,9 @@ fn main() -> ExitCode {
         Command::Render(a) => cmd::render::run(&a),
         Command::Experiment(a) => cmd::experiment::run(&a),
         Command::Hybrid(a) => cmd::hybrid::run(&a),
+        Command::Model(a) => cmd::model::run_model(&a),
+        Command::Recognize(a) => cmd::model::run_recognize(&a),
+        Command::RecognizeEval(a) => cmd::model::run_eval(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,6 +5,7 @@ pub mod eval;
 pub mod experiment;
 pub mod hybrid;
 pub mod localize;
+pub mod model;
 pub mod render;
 pub mod scanmatch_bench;
 pub mod simulate;

@@ -1,0 +1,219 @@
+//! `objloc model build`, `objloc recognize`, `objloc recognize-eval`: object models of PVHK
+//! descriptors indexed by view angle, and soft recognition of class and view angle (GLSOR-3D
+//! Sec. IV-B, Eq. 7).
+
+use objloc_recognition::{
+    EvalConfig, ModelBuildConfig, ObjectSource, PixelSelection, ViewSource, build_library,
+    evaluate, load_library, recognize, save_library,
+};
+use std::path::PathBuf;
+
+/// Object models.
+#[derive(clap::Args)]
+pub struct ModelArgs {
+    #[command(subcommand)]
+    pub action: ModelAction,
+}
+
+/// What to do with models.
+#[derive(clap::Subcommand)]
+pub enum ModelAction {
+    /// Build one model per class by rendering each object every `--step` degrees around it
+    /// (with sensor noise), and write `library.json` plus one descriptor image per model
+    /// (rows = views ordered by view angle, like GLSOR-3D's Fig. 4(b)).
+    ///
+    /// Example: `objloc model build --builtin chair_a,sofa,trash_square --out models/`
+    /// Example: `objloc model build --mesh-dir ../shared/data/meshes --meshes ChairA_01,Sofa_01 --out models/`
+    Build(BuildArgs),
+}
+
+/// Options of `model build`.
+#[derive(clap::Args)]
+pub struct BuildArgs {
+    /// Built-in furniture names, comma-separated (default: every built-in).
+    #[arg(long, conflicts_with = "mesh_dir")]
+    pub builtin: Option<String>,
+    /// A directory of meshes (`<name>.{ply,obj,off,stl}`, metres, z up).
+    #[arg(long, requires = "meshes")]
+    pub mesh_dir: Option<PathBuf>,
+    /// The mesh names (= classes) to model from `--mesh-dir`, comma-separated.
+    #[arg(long)]
+    pub meshes: Option<String>,
+    /// Degrees between stored views.
+    #[arg(long, default_value_t = 5.0)]
+    pub step: f64,
+    /// Camera range (metres).
+    #[arg(long, default_value_t = 2.0)]
+    pub range: f64,
+    /// Camera height (metres).
+    #[arg(long, default_value_t = 0.8)]
+    pub height: f64,
+    /// Seed of the sensor noise.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output directory.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// Options of `recognize`.
+///
+/// Example: `objloc recognize --models models/ --view chair.png --json`
+#[derive(clap::Args)]
+pub struct RecognizeArgs {
+    /// A models directory or library file (from `objloc model build`).
+    #[arg(long)]
+    pub models: PathBuf,
+    /// The partial view: a 16-bit depth PNG (TUM), or a PLY / PCD point cloud.
+    #[arg(long)]
+    pub view: PathBuf,
+    /// With a depth PNG: an instance-label PNG selecting the object's pixels (with --label).
+    #[arg(long, requires = "label")]
+    pub labels: Option<PathBuf>,
+    /// The object's instance id in --labels.
+    #[arg(long)]
+    pub label: Option<u16>,
+    /// With a depth PNG: a mask PNG (non-zero = the object's pixels).
+    #[arg(long, conflicts_with = "labels")]
+    pub mask: Option<PathBuf>,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Options of `recognize-eval`.
+///
+/// Example: `objloc recognize-eval --models models/ --json`
+#[derive(clap::Args)]
+pub struct EvalArgs {
+    /// A models directory (from `objloc model build`); built from every built-in when omitted.
+    #[arg(long)]
+    pub models: Option<PathBuf>,
+    /// Meshes directory of the models' classes (for models built from meshes).
+    #[arg(long)]
+    pub mesh_dir: Option<PathBuf>,
+    /// Held-out test views per class (random angles between the stored ones, other ranges).
+    #[arg(long, default_value_t = 200)]
+    pub views: usize,
+    /// Seed of the test views (keep it different from the models' seed).
+    #[arg(long, default_value_t = 7)]
+    pub seed: u64,
+    /// Print the report as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+fn names(list: &str) -> Vec<&str> {
+    list.split(',')
+        .map(str::trim)
+        .filter(|s| !s.is_empty())
+        .collect()
+}
+
+fn sources(
+    builtin: Option<&str>,
+    mesh_dir: Option<&PathBuf>,
+    meshes: Option<&str>,
+) -> anyhow::Result<Vec<ObjectSource>> {
+    Ok(match (mesh_dir, meshes, builtin) {
+        (Some(dir), Some(m), _) => ObjectSource::from_mesh_dir(dir, &names(m))?,
+        (_, _, Some(b)) => names(b)
+            .into_iter()
+            .map(ObjectSource::builtin)
+            .collect::<Result<_, _>>()?,
+        _ => ObjectSource::all_builtins()?,
+    })
+}
+
+/// Runs `model build`.
+pub fn run_model(a: &ModelArgs) -> anyhow::Result<()> {
+    let ModelAction::Build(b) = &a.action;
+    if !(b.step > 0.0 && b.step <= 90.0 && b.range > 0.0 && b.height > 0.0) {
+        anyhow::bail!("--step must be in (0, 90] degrees, --range and --height positive");
+    }
+    let srcs = sources(
+        b.builtin.as_deref(),
+        b.mesh_dir.as_ref(),
+        b.meshes.as_deref(),
+    )?;
+    let cfg = ModelBuildConfig {
+        step_deg: b.step,
+        range_m: b.range,
+        height_m: b.height,
+        seed: b.seed,
+        ..ModelBuildConfig::default()
+    };
+    let built = build_library(&srcs, &cfg)?;
+    let saved = save_library(&built.library, &b.out)?;
+    eprintln!(
+        "wrote {} models to {} ({} figures)",
+        srcs.len(),
+        saved.library.display(),
+        saved.figures.len()
+    );
+    Ok(())
+}
+
+/// Runs `recognize`.
+pub fn run_recognize(a: &RecognizeArgs) -> anyhow::Result<()> {
+    let library = load_library(&a.models)?;
+    let mut view = ViewSource::from_path(&a.view)?;
+    if let ViewSource::DepthPng { selection, .. } = &mut view {
+        *selection = match (&a.labels, a.label, &a.mask) {
+            (Some(file), Some(id), _) => PixelSelection::Label {
+                file: file.clone(),
+                id,
+            },
+            (_, _, Some(file)) => PixelSelection::Mask { file: file.clone() },
+            _ => PixelSelection::All,
+        };
+    }
+    let r = recognize(&library, &view)?;
+    if a.json {
+        return super::print_json(&r);
+    }
+    println!("{r:#?}");
+    Ok(())
+}
+
+/// Runs `recognize-eval`.
+pub fn run_eval(a: &EvalArgs) -> anyhow::Result<()> {
+    let (library, srcs) = match &a.models {
+        Some(dir) => {
+            let lib = load_library(dir)?;
+            let classes: Vec<String> = lib.models().iter().map(|m| m.class.clone()).collect();
+            let list = classes.join(",");
+            (
+                lib,
+                sources(
+                    Some(&list)
+                        .filter(|_| a.mesh_dir.is_none())
+                        .map(String::as_str),
+                    a.mesh_dir.as_ref(),
+                    Some(&list),
+                )?,
+            )
+        }
+        None => {
+            let srcs = ObjectSource::all_builtins()?;
+            (
+                build_library(&srcs, &ModelBuildConfig::default())?.library,
+                srcs,
+            )
+        }
+    };
+    let cfg = EvalConfig {
+        views_per_class: a.views,
+        seed: a.seed,
+        ..EvalConfig::default()
+    };
+    let report = evaluate(&library, &srcs, &cfg)?;
+    if a.json {
+        return super::print_json(&report);
+    }
+    println!("{}", serde_json::to_string_pretty(&report.overall)?);
+    for c in &report.per_class {
+        println!("{}", serde_json::to_string(c)?);
+    }
+    Ok(())
+}
