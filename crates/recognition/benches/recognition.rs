@@ -1,5 +1,6 @@
 //! Speed of the recognition pipeline per view: render one partial view of a built-in chair and
-//! describe it (640×480 and 320×240), and recognise one descriptor against a 7-class library.
+//! describe it (640×480 and 320×240, with and without PVHK's decimation to ≤ 6000 vertices),
+//! and recognise one descriptor against the default 7-class library (3 range bands, 5°).
 //! Run: `cargo bench -p objloc-recognition --bench recognition`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -34,6 +35,17 @@ fn per_view(c: &mut Criterion) {
         let view = sampler.render(pose, 7).unwrap();
         g.bench_function(format!("describe_{name}"), |b| {
             b.iter(|| compute_descriptor(black_box(&view.cloud), &pvhk).unwrap())
+        });
+        // Without PVHK's default decimation to ≤ 6000 vertices: the cost DESIGN.md compares.
+        let full = PvhkConfig {
+            mesh: objloc_pvhk::MeshConfig {
+                max_vertices: None,
+                ..pvhk.mesh.clone()
+            },
+            ..pvhk.clone()
+        };
+        g.bench_function(format!("describe_{name}_undecimated"), |b| {
+            b.iter(|| compute_descriptor(black_box(&view.cloud), &full).unwrap())
         });
     }
     g.finish();

@@ -195,11 +195,14 @@ pub fn score(
         .enumerate()
         .map(|(c, name)| {
             let order = library.models()[lib_index[c]].symmetry_order;
-            summarise(name, Some(order), &scores[c], tests.rejected[c])
+            let mut stats = summarise(name, Some(order), &scores[c], tests.rejected[c]);
+            stats.mean_range_m = mean_range(tests.views.iter().filter(|t| t.class_index == c));
+            stats
         })
         .collect();
     let all: Vec<ViewScore> = scores.concat();
-    let overall = summarise("overall", None, &all, tests.rejected.iter().sum());
+    let mut overall = summarise("overall", None, &all, tests.rejected.iter().sum());
+    overall.mean_range_m = mean_range(tests.views.iter());
     Ok(EvalReport {
         config: cfg.clone(),
         overall,
@@ -251,6 +254,11 @@ pub fn test_requests(object: &ObjectSource, cfg: &EvalConfig) -> Vec<ViewRequest
             }
         })
         .collect()
+}
+
+fn mean_range<'a>(views: impl Iterator<Item = &'a TestView>) -> Option<f64> {
+    let (n, sum) = views.fold((0usize, 0.0), |(n, s), t| (n + 1, s + t.pose.range_m));
+    (n > 0).then(|| sum / n as f64)
 }
 
 fn validate(cfg: &EvalConfig) -> Result<(), RecognitionError> {

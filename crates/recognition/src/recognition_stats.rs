@@ -18,6 +18,9 @@ pub struct ViewScore {
     pub view_error_mod_symmetry_deg: Option<f64>,
     /// The same modulo 180°.
     pub view_error_mod_180_deg: Option<f64>,
+    /// Error to the mirror angle −v (modulo symmetry): small when the estimate is the view of the
+    /// object's mirror image about its x axis (left/right confusions of mirror-symmetric furniture).
+    pub view_error_mirror_deg: Option<f64>,
     /// `ln p(d | c_true, v_true) − max_{c ≠ c_true, v} ln p(d | c, v)`: how much more the truth
     /// explains the view than the best wrong class (DESIGN.md's "true/wrong likelihood ratio").
     pub log_ratio_true_wrong: Option<f64>,
@@ -53,6 +56,8 @@ impl ViewScore {
             view_error_mod_symmetry_deg: estimate
                 .map(|e| view_error_mod_deg(e, angle, symmetry_period(order))),
             view_error_mod_180_deg: estimate.map(|e| view_error_mod_deg(e, angle, PI)),
+            view_error_mirror_deg: estimate
+                .map(|e| view_error_mod_deg(e, -angle, symmetry_period(order))),
             log_ratio_true_wrong: wrong
                 .is_finite()
                 .then(|| table.log_likelihood(true_k, angle) - wrong),
@@ -72,6 +77,9 @@ pub struct ClassStats {
     pub views: usize,
     /// Test views PVHK rejected (not in any other figure).
     pub rejected: usize,
+    /// Mean camera range of the described views (metres; ranges grow when an object would not
+    /// fit the image, see [`crate::SensorConfig::fit_in_view`]).
+    pub mean_range_m: Option<f64>,
     /// Share of described views classified as their true class.
     pub class_accuracy: f64,
     /// Median view error on the full circle (degrees; `None` without a defined view angle).
@@ -82,6 +90,11 @@ pub struct ClassStats {
     pub median_view_error_mod_180_deg: Option<f64>,
     /// 90th percentile of the view error modulo the symmetry period.
     pub p90_view_error_mod_symmetry_deg: Option<f64>,
+    /// Share of views whose error modulo symmetry exceeds [`GROSS_ERROR_DEG`].
+    pub share_gross_view_errors: Option<f64>,
+    /// Share of views with a gross error that lands within [`MIRROR_TOLERANCE_DEG`] of the mirror
+    /// angle −v (the descriptor of a mirror-symmetric object's mirror view).
+    pub share_mirror_flips: Option<f64>,
     /// Median of `ln(p(d | truth) / p(d | best wrong class))`.
     pub median_log_likelihood_ratio: Option<f64>,
     /// Its exponential, the median true/wrong likelihood ratio.
@@ -89,6 +102,12 @@ pub struct ClassStats {
     /// Mean `ln p(c_true | d)`.
     pub mean_log_posterior_true: Option<f64>,
 }
+
+/// A view error above this (degrees, modulo symmetry) is gross.
+pub const GROSS_ERROR_DEG: f64 = 20.0;
+
+/// A gross error within this of the mirror angle is a mirror flip.
+pub const MIRROR_TOLERANCE_DEG: f64 = 10.0;
 
 /// Summarises `scores`.
 #[must_use]
@@ -107,6 +126,7 @@ pub fn summarise(
         symmetry_order: order,
         views: n,
         rejected,
+        mean_range_m: None,
         class_accuracy: if n > 0 {
             scores.iter().filter(|s| s.correct).count() as f64 / n as f64
         } else {
@@ -116,11 +136,26 @@ pub fn summarise(
         median_view_error_mod_symmetry_deg: median(pick(|s| s.view_error_mod_symmetry_deg)),
         median_view_error_mod_180_deg: median(pick(|s| s.view_error_mod_180_deg)),
         p90_view_error_mod_symmetry_deg: quantile(pick(|s| s.view_error_mod_symmetry_deg), 0.9),
+        share_gross_view_errors: share(scores, |s| {
+            Some(s.view_error_mod_symmetry_deg? > GROSS_ERROR_DEG)
+        }),
+        share_mirror_flips: share(scores, |s| {
+            Some(
+                s.view_error_mod_symmetry_deg? > GROSS_ERROR_DEG
+                    && s.view_error_mirror_deg? < MIRROR_TOLERANCE_DEG,
+            )
+        }),
         median_log_likelihood_ratio: log_ratio,
         median_likelihood_ratio: log_ratio.map(f64::exp),
         mean_log_posterior_true: (n > 0)
             .then(|| scores.iter().map(|s| s.log_posterior_true).sum::<f64>() / n as f64),
     }
+}
+
+/// The share of scores for which `f` is `Some(true)` among those where it is `Some`.
+fn share(scores: &[ViewScore], f: impl Fn(&ViewScore) -> Option<bool>) -> Option<f64> {
+    let v: Vec<bool> = scores.iter().filter_map(f).collect();
+    (!v.is_empty()).then(|| v.iter().filter(|&&b| b).count() as f64 / v.len() as f64)
 }
 
 /// The median (mean of the two middle values for an even count); `None` when empty.
@@ -143,4 +178,42 @@ pub fn quantile(v: Vec<f64>, q: f64) -> Option<f64> {
     v.sort_by(f64::total_cmp);
     let n = v.len();
     (n > 0).then(|| v[((q * n as f64).ceil() as usize).clamp(1, n) - 1])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn score(correct: bool, err: f64, mirror: f64) -> ViewScore {
+        ViewScore {
+            predicted: usize::from(!correct),
+            correct,
+            view_error_deg: Some(err),
+            view_error_mod_symmetry_deg: Some(err),
+            view_error_mod_180_deg: Some(err.min(180.0 - err)),
+            view_error_mirror_deg: Some(mirror),
+            log_ratio_true_wrong: Some(err.to_radians()),
+            log_posterior_true: -0.5,
+        }
+    }
+
+    #[test]
+    fn summaries_count_medians_gross_errors_and_mirror_flips() {
+        let s = [
+            score(true, 2.0, 50.0),
+            score(true, 4.0, 60.0),
+            score(false, 100.0, 3.0),
+            score(true, 170.0, 40.0),
+        ];
+        let c = summarise("x", Some(1), &s, 1);
+        assert_eq!((c.views, c.rejected), (4, 1));
+        assert_eq!(c.class_accuracy, 0.75);
+        assert_eq!(c.median_view_error_deg, Some(52.0));
+        assert_eq!(c.median_view_error_mod_180_deg, Some(7.0));
+        assert_eq!(c.p90_view_error_mod_symmetry_deg, Some(170.0));
+        assert_eq!(c.share_gross_view_errors, Some(0.5));
+        assert_eq!(c.share_mirror_flips, Some(0.25));
+        assert_eq!(c.mean_log_posterior_true, Some(-0.5));
+        assert_eq!(median(vec![]), None);
+    }
 }

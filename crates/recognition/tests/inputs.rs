@@ -223,10 +223,17 @@ fn an_8_bit_mask_selects_the_object() {
         let mut enc = png::Encoder::new(&mut bytes, 160, 120);
         enc.set_color(png::ColorType::Grayscale);
         enc.set_depth(png::BitDepth::Eight);
-        enc.write_header().unwrap().write_image_data(&pixels).unwrap();
+        enc.write_header()
+            .unwrap()
+            .write_image_data(&pixels)
+            .unwrap();
     }
     std::fs::write(&mask, bytes).unwrap();
-    let src = ViewSource::DepthPng { depth, intrinsics: None, selection: PixelSelection::Mask { file: mask } };
+    let src = ViewSource::DepthPng {
+        depth,
+        intrinsics: None,
+        selection: PixelSelection::Mask { file: mask },
+    };
     let cloud = src.load().unwrap();
     assert_eq!(cloud.valid_count(), 200);
     // The depth square is 60..100 × 40..80; the mask keeps 70..90 × 50..60 of it.

@@ -183,7 +183,10 @@ fn views_are_the_same_for_any_number_of_threads() {
     let sofa = ObjectSource::builtin("sofa").unwrap();
     let cfg = coarse_build();
     let run = |threads: usize| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
         pool.install(|| build_model_from_mesh(&sofa, &cfg).unwrap())
     };
     assert_eq!(run(1), run(3));
@@ -192,10 +195,20 @@ fn views_are_the_same_for_any_number_of_threads() {
 #[test]
 fn a_large_object_is_viewed_from_further_back_to_fit_the_image() {
     // The 1.9 m sofa does not fit a 62° field of view from 1.5 m; the 0.3 m bin does.
-    let cfg = ModelBuildConfig { range_m: 1.5, ..coarse_build() };
-    let sofa = build_model_from_mesh_with_report(&ObjectSource::builtin("sofa").unwrap(), &cfg).unwrap();
-    let bin = build_model_from_mesh_with_report(&ObjectSource::builtin("trash_round").unwrap(), &cfg).unwrap();
-    assert!(sofa.report.mean_range_m > 1.6, "{}", sofa.report.mean_range_m);
+    let cfg = ModelBuildConfig {
+        range_m: 1.5,
+        ..coarse_build()
+    };
+    let sofa =
+        build_model_from_mesh_with_report(&ObjectSource::builtin("sofa").unwrap(), &cfg).unwrap();
+    let bin =
+        build_model_from_mesh_with_report(&ObjectSource::builtin("trash_round").unwrap(), &cfg)
+            .unwrap();
+    assert!(
+        sofa.report.mean_range_m > 1.6,
+        "{}",
+        sofa.report.mean_range_m
+    );
     assert_eq!(bin.report.mean_range_m, 1.5);
     assert!(sofa.report.failures.is_empty() && sofa.report.stored_views == 12);
 }
