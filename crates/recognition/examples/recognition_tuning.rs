@@ -1,6 +1,6 @@
 //! Sweeps the choices this crate makes on top of PVHK (image scale, PVHK stopping threshold,
 //! normalisation, mesh decimation, ρ's value scale and variant, library step) on one test
-//! protocol, and prints class accuracy with held-out λ and with one common λ (nearest
+//! protocol with a single-band library at 2 m, and prints class accuracy with held-out λ and with one common λ (nearest
 //! neighbour), and the median view error modulo symmetry.
 //! Run: `cargo run --release -p objloc-recognition --example recognition_tuning -- [builtin|meshes] [views]`
 
@@ -111,6 +111,8 @@ fn main() {
             sensor,
             pvhk: pvhk.clone(),
             lambda_rule: LambdaRule::NeighbourViews,
+            band_ranges_m: Vec::new(),
+            pool_lambda: false,
             ..ModelBuildConfig::default()
         };
         let eval = EvalConfig {

@@ -6,18 +6,22 @@
 //!   object's pixels as a PVHK partial view; [`described_views`] renders and describes many in
 //!   parallel, deterministically.
 //! - [`object_source`]: a class, its mesh and symmetry order (built-ins or mesh files).
-//! - [`model_from_mesh`], [`model_from_depth_folder`] (listed by [`view_listing`]): models
-//!   from either; [`library`]: several
-//!   models as one JSON file plus Fig. 4(b)-like PNGs; [`range_bands`]: one library per camera
-//!   range, the query's measured depth picks the band.
-//! - [`view_input`]: a partial view from a depth PNG (+ labels or mask) or a PLY / PCD cloud.
+//! - [`model_from_mesh`], [`model_from_depth_folder`] (listed by [`view_listing`]): models from
+//!   either; [`library`]: several models as one JSON file plus Fig. 4(b)-like PNGs;
+//!   [`range_bands`]: one library per camera range (PVHK depends on the pixel footprint).
+//! - [`view_input`]: a partial view from a depth PNG (+ labels or a mask, [`gray_png`]) or a
+//!   PLY / PCD cloud, brought to the library's resolution.
 //! - [`recognize`]: class posterior, best class, most likely views; [`view_angle`]: the view
 //!   angle refined between stored views, and angular errors.
-//! - [`recognition_eval`], [`recognition_stats`]: accuracy, view errors (raw, modulo symmetry,
-//!   modulo 180°), confusion matrix; [`lambda_readings`]: the three readings of λ compared.
+//! - [`recognition_eval`], [`recognition_stats`]: accuracy, view errors (full circle, modulo
+//!   symmetry, modulo 180°), mirror flips, confusion matrix; [`lambda_readings`]: the readings
+//!   of λ compared.
 //!
 //! Entry points for the CLI: [`build_library`] + [`save_library`] (`objloc model build`),
-//! [`load_library`] + [`recognize()`] (`objloc recognize`), [`evaluate`] (`objloc recognize-eval`).
+//! [`load_library`] + [`recognize()`] (`objloc recognize`), [`evaluate`] (`objloc
+//! recognize-eval`). The defaults ([`ModelBuildConfig`]: 320×240, 5°, bands at 1.6 / 2.1 /
+//! 2.7 m, held-out λ pooled per band) are the best of the variants measured by
+//! `examples/recognition_eval.rs` and `examples/recognition_tuning.rs`.
 
 pub mod described_views;
 pub mod error;
