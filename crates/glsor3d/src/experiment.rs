@@ -14,6 +14,7 @@ use objloc_eval::summary::stats;
 use objloc_eval::{SuccessBounds, trajectory_errors};
 use objloc_pf::{Appearance, FilterConfig, UpdateModel, run_dataset};
 use objloc_pvhk::{ModelLibrary, Pvhk};
+use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
 use objloc_sim::World;
 use objloc_sim::world::{PathSpec, SensorSettings};
 use serde::Serialize;
@@ -271,6 +272,25 @@ pub struct Snapshot {
     /// The map.
     #[serde(skip)]
     pub map: ObjectMap,
+}
+
+/// The object models of the protocol's five classes, built as the experiment's camera sees
+/// them (resolution, height, PVHK parameters), in one range band: the filter compares every
+/// descriptor with one model per class.
+pub fn build_models(
+    cfg: &ExperimentConfig,
+) -> Result<ModelLibrary, objloc_recognition::RecognitionError> {
+    let sources = CLASSES
+        .iter()
+        .map(|c| ObjectSource::builtin(c))
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut build = ModelBuildConfig::default();
+    build.sensor.resolution_scale = cfg.sensor.resolution_scale;
+    build.height_m = cfg.sensor.camera_height;
+    build.pvhk = cfg.sensor.pvhk.clone();
+    Ok(build_library(&sources, &build)?.library.bands()[0]
+        .library
+        .clone())
 }
 
 /// Everything an experiment produced.

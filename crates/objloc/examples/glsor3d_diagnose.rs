@@ -4,10 +4,9 @@
 //!
 //! `cargo run --release -p objloc --example glsor3d_diagnose`
 
-use objloc_glsor3d::experiment::{CLASSES, ExperimentConfig, layouts, world};
+use objloc_glsor3d::experiment::{ExperimentConfig, build_models, layouts, world};
 use objloc_glsor3d::simulate_depth;
 use objloc_pvhk::Pvhk;
-use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut cfg = ExperimentConfig::quick();
@@ -26,17 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             floor: floor.parse()?,
         };
     }
-    let sources = CLASSES
-        .iter()
-        .map(|c| ObjectSource::builtin(c))
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut build = ModelBuildConfig::default();
-    build.sensor.resolution_scale = cfg.sensor.resolution_scale;
-    build.height_m = cfg.sensor.camera_height;
-    build.pvhk = cfg.sensor.pvhk.clone();
-    let library = build_library(&sources, &build)?.library.bands()[0]
-        .library
-        .clone();
+    let library = build_models(&cfg)?;
     for m in library.models() {
         println!(
             "model {:<13} views {:>3} λ {:.4} symmetry {}",

@@ -1,8 +1,9 @@
 //! `objloc experiment`: the papers' experiments, end to end, with tables, JSON and figures.
 
 use objloc_eval::figures::{Series, error_per_step, particle_snapshot};
-use objloc_glsor3d::experiment::{CLASSES, ExperimentConfig, ExperimentOutput, run_experiment};
-use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
+use objloc_glsor3d::experiment::{
+    ExperimentConfig, ExperimentOutput, build_models, run_experiment,
+};
 use std::path::{Path, PathBuf};
 
 /// Run one of the papers' experiments.
@@ -90,18 +91,7 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
     };
     cfg.particles = a.particles;
     cfg.appearance_outlier = a.appearance_outlier;
-    let sources = CLASSES
-        .iter()
-        .map(|c| ObjectSource::builtin(c))
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut build = ModelBuildConfig::default();
-    build.sensor.resolution_scale = cfg.sensor.resolution_scale;
-    build.height_m = cfg.sensor.camera_height;
-    build.pvhk = cfg.sensor.pvhk.clone();
-    // One range band (the builder's default): the particle filter compares every descriptor
-    // with one model per class.
-    let built = build_library(&sources, &build)?.library;
-    let library = built.bands()[0].library.clone();
+    let library = build_models(&cfg)?;
     let out = run_experiment(&library, &cfg).map_err(|e| anyhow::anyhow!("{e}"))?;
     std::fs::create_dir_all(&a.out)?;
     write_figures(&out, &a.out)?;
