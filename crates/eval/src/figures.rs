@@ -66,72 +66,77 @@ pub fn error_per_step(
 ) -> Result<(), FigureError> {
     register();
     let err = fail(path);
-    let root = BitMapBackend::new(path, (900, 700)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-    let (top, bottom) = root.split_vertically(350);
-    for (area, series, label) in [
-        (top, position, "position error (m)"),
-        (bottom, heading, "heading error (°)"),
-    ] {
-        let steps = series
-            .iter()
-            .map(|s| s.values.len())
-            .max()
-            .unwrap_or(1)
-            .max(2);
-        let ymax = series
-            .iter()
-            .flat_map(|s| s.values.iter().copied())
-            .filter(|v| v.is_finite())
-            .fold(0.0f64, f64::max)
-            .max(1e-3)
-            * 1.05;
-        let mut chart = ChartBuilder::on(&area)
-            .caption(
-                if label.starts_with("position") {
-                    title
-                } else {
-                    ""
-                },
-                ("sans-serif", 20),
-            )
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(55)
-            .build_cartesian_2d(0f64..(steps - 1) as f64, 0f64..ymax)
-            .map_err(|e| err(e.to_string()))?;
-        chart
-            .configure_mesh()
-            .x_desc("step")
-            .y_desc(label)
-            .label_style(("sans-serif", 13))
-            .draw()
-            .map_err(|e| err(e.to_string()))?;
-        for (i, s) in series.iter().enumerate() {
-            let color = PALETTE[i % PALETTE.len()];
-            let points = s
-                .values
+    let (w, h) = (900u32, 700u32);
+    let mut buf = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        let (top, bottom) = root.split_vertically(350);
+        for (area, series, label) in [
+            (top, position, "position error (m)"),
+            (bottom, heading, "heading error (°)"),
+        ] {
+            let steps = series
                 .iter()
-                .enumerate()
-                .filter(|(_, v)| v.is_finite())
-                .map(|(t, v)| (t as f64, *v));
+                .map(|s| s.values.len())
+                .max()
+                .unwrap_or(1)
+                .max(2);
+            let ymax = series
+                .iter()
+                .flat_map(|s| s.values.iter().copied())
+                .filter(|v| v.is_finite())
+                .fold(0.0f64, f64::max)
+                .max(1e-3)
+                * 1.05;
+            let mut chart = ChartBuilder::on(&area)
+                .caption(
+                    if label.starts_with("position") {
+                        title
+                    } else {
+                        ""
+                    },
+                    ("sans-serif", 20),
+                )
+                .margin(10)
+                .x_label_area_size(35)
+                .y_label_area_size(55)
+                .build_cartesian_2d(0f64..(steps - 1) as f64, 0f64..ymax)
+                .map_err(|e| err(e.to_string()))?;
             chart
-                .draw_series(LineSeries::new(points, color.stroke_width(2)))
-                .map_err(|e| err(e.to_string()))?
-                .label(s.name.clone())
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
-                });
+                .configure_mesh()
+                .x_desc("step")
+                .y_desc(label)
+                .label_style(("sans-serif", 13))
+                .draw()
+                .map_err(|e| err(e.to_string()))?;
+            for (i, s) in series.iter().enumerate() {
+                let color = PALETTE[i % PALETTE.len()];
+                let points = s
+                    .values
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, v)| v.is_finite())
+                    .map(|(t, v)| (t as f64, *v));
+                chart
+                    .draw_series(LineSeries::new(points, color.stroke_width(2)))
+                    .map_err(|e| err(e.to_string()))?
+                    .label(s.name.clone())
+                    .legend(move |(x, y)| {
+                        PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
+                    });
+            }
+            chart
+                .configure_series_labels()
+                .background_style(WHITE.mix(0.8))
+                .border_style(BLACK)
+                .label_font(("sans-serif", 13))
+                .draw()
+                .map_err(|e| err(e.to_string()))?;
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(|e| err(e.to_string()))?;
+        root.present().map_err(|e| err(e.to_string()))?;
     }
-    root.present().map_err(|e| err(e.to_string()))
+    write_rgb_png(path, w, h, &buf)
 }
 
 /// The map's objects (squares, labelled by class), particles (dots), the true pose (green
@@ -150,59 +155,79 @@ pub fn particle_snapshot(
     let (w, h) = (b.max[0] - b.min[0], b.max[1] - b.min[1]);
     let px = 700u32;
     let py = ((f64::from(px) * h / w) as u32).clamp(200, 1400) + 40;
-    let root = BitMapBackend::new(path, (px, py)).into_drawing_area();
-    root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 18))
-        .margin(10)
-        .x_label_area_size(30)
-        .y_label_area_size(40)
-        .build_cartesian_2d(b.min[0]..b.max[0], b.min[1]..b.max[1])
-        .map_err(|e| err(e.to_string()))?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .label_style(("sans-serif", 12))
-        .draw()
-        .map_err(|e| err(e.to_string()))?;
-    let dots = particles
-        .iter()
-        .map(|p| Circle::new((p[0], p[1]), 1, RGBColor(60, 60, 200).mix(0.35).filled()));
-    chart.draw_series(dots).map_err(|e| err(e.to_string()))?;
-    for o in &map.objects {
-        let r = o.radius.unwrap_or(0.15).max(0.1);
-        chart
-            .draw_series(std::iter::once(Rectangle::new(
-                [(o.x - r, o.y - r), (o.x + r, o.y + r)],
-                BLACK.stroke_width(2),
-            )))
+    let mut buf = vec![0u8; (px * py * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (px, py)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(40)
+            .build_cartesian_2d(b.min[0]..b.max[0], b.min[1]..b.max[1])
             .map_err(|e| err(e.to_string()))?;
         chart
-            .draw_series(std::iter::once(Text::new(
-                o.class.clone(),
-                (o.x - r, o.y + r + 0.05),
-                ("sans-serif", 12),
-            )))
+            .configure_mesh()
+            .disable_mesh()
+            .label_style(("sans-serif", 12))
+            .draw()
             .map_err(|e| err(e.to_string()))?;
-    }
-    for (pose, color) in [
-        (truth, RGBColor(20, 150, 20)),
-        (estimate, RGBColor(210, 30, 30)),
-    ] {
-        if let Some(p) = pose {
-            let tip = (p.x + 0.4 * p.theta.cos(), p.y + 0.4 * p.theta.sin());
+        let dots = particles
+            .iter()
+            .map(|p| Circle::new((p[0], p[1]), 1, RGBColor(60, 60, 200).mix(0.35).filled()));
+        chart.draw_series(dots).map_err(|e| err(e.to_string()))?;
+        for o in &map.objects {
+            let r = o.radius.unwrap_or(0.15).max(0.1);
             chart
-                .draw_series(std::iter::once(PathElement::new(
-                    vec![(p.x, p.y), tip],
-                    color.stroke_width(3),
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(o.x - r, o.y - r), (o.x + r, o.y + r)],
+                    BLACK.stroke_width(2),
                 )))
                 .map_err(|e| err(e.to_string()))?;
             chart
-                .draw_series(std::iter::once(Circle::new((p.x, p.y), 5, color.filled())))
+                .draw_series(std::iter::once(Text::new(
+                    o.class.clone(),
+                    (o.x - r, o.y + r + 0.05),
+                    ("sans-serif", 12),
+                )))
                 .map_err(|e| err(e.to_string()))?;
         }
+        for (pose, color) in [
+            (truth, RGBColor(20, 150, 20)),
+            (estimate, RGBColor(210, 30, 30)),
+        ] {
+            if let Some(p) = pose {
+                let tip = (p.x + 0.4 * p.theta.cos(), p.y + 0.4 * p.theta.sin());
+                chart
+                    .draw_series(std::iter::once(PathElement::new(
+                        vec![(p.x, p.y), tip],
+                        color.stroke_width(3),
+                    )))
+                    .map_err(|e| err(e.to_string()))?;
+                chart
+                    .draw_series(std::iter::once(Circle::new((p.x, p.y), 5, color.filled())))
+                    .map_err(|e| err(e.to_string()))?;
+            }
+        }
+        root.present().map_err(|e| err(e.to_string()))?;
     }
-    root.present().map_err(|e| err(e.to_string()))
+    write_rgb_png(path, px, py, &buf)
+}
+
+/// Encodes an RGB8 buffer with the `png` crate (plotters' own encoder would pull in `image`).
+fn write_rgb_png(path: &Path, w: u32, h: u32, rgb: &[u8]) -> Result<(), FigureError> {
+    let err = fail(path);
+    let mut bytes = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut bytes, w, h);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        let mut writer = enc.write_header().map_err(|e| err(e.to_string()))?;
+        writer
+            .write_image_data(rgb)
+            .map_err(|e| err(e.to_string()))?;
+    }
+    objloc_core::error::write_atomic(path, &bytes).map_err(|e| err(e.to_string()))
 }
 
 #[cfg(test)]
