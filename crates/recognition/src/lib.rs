@@ -11,7 +11,7 @@
 //!   [`range_bands`]: one library per camera range (PVHK depends on the pixel footprint).
 //! - [`view_input`]: a partial view from a depth PNG (+ labels or a mask, [`gray_png`]) or a
 //!   PLY / PCD cloud, brought to the library's resolution.
-//! - [`recognize`]: class posterior, best class, most likely views; [`view_angle`]: the view
+//! - [`mod@recognize`]: class posterior, best class, most likely views; [`view_angle`]: the view
 //!   angle refined between stored views, and angular errors.
 //! - [`recognition_eval`], [`recognition_stats`]: accuracy, view errors (full circle, modulo
 //!   symmetry, modulo 180°), mirror flips, confusion matrix; [`lambda_readings`]: the readings

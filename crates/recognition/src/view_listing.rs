@@ -51,10 +51,10 @@ pub struct ViewEntry {
 pub struct ViewListing {
     /// Must be [`VIEWS_VERSION`].
     pub version: u32,
-    /// The class (default: [`FolderModelConfig::class`], else the folder name).
+    /// The class (default: [`crate::FolderModelConfig::class`], else the folder name).
     #[serde(default)]
     pub class: Option<String>,
-    /// Symmetry order (default: [`FolderModelConfig::symmetry_order`]).
+    /// Symmetry order (default: [`crate::FolderModelConfig::symmetry_order`]).
     #[serde(default)]
     pub symmetry_order: Option<u32>,
     /// Intrinsics of the depth PNGs (default: the Kinect's, scaled to the image width).
@@ -62,7 +62,7 @@ pub struct ViewListing {
     pub intrinsics: Option<CameraIntrinsics>,
     /// The stored views.
     pub views: Vec<ViewEntry>,
-    /// Views that calibrate λ ([`LambdaRule::HeldOut`]).
+    /// Views that calibrate λ ([`objloc_pvhk::LambdaRule::HeldOut`]).
     #[serde(default)]
     pub held_out: Vec<ViewEntry>,
 }
