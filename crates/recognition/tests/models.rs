@@ -212,3 +212,38 @@ fn a_large_object_is_viewed_from_further_back_to_fit_the_image() {
     assert_eq!(bin.report.mean_range_m, 1.5);
     assert!(sofa.report.failures.is_empty() && sofa.report.stored_views == 12);
 }
+
+#[test]
+fn the_shared_furniture_meshes_load_with_their_symmetry_orders() {
+    let dir = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../../shared/data/meshes"
+    ));
+    if !dir.is_dir() {
+        eprintln!("skipped: ../shared/data not present");
+        return;
+    }
+    let sources = ObjectSource::from_mesh_dir(dir, objloc_recognition::PROTOTYPE_MESHES).unwrap();
+    let orders: Vec<(&str, u32)> = sources
+        .iter()
+        .map(|s| (s.class.as_str(), s.symmetry_order))
+        .collect();
+    assert_eq!(
+        orders,
+        [
+            ("ChairA_01", 1),
+            ("Sofa_01", 1),
+            ("Trash_01", 0),
+            ("KitchenTable_01", 2),
+            ("NightStand_01", 1)
+        ]
+    );
+    // The chair's size as the data README states it (0.44 × 0.47 × 0.91 m).
+    let size = sources[0].mesh.bounding_box().size();
+    assert!((size[2] - 0.91).abs() < 0.01, "{size:?}");
+    let missing = ObjectSource::from_mesh_dir(dir, &["NoSuchMesh_01"]).unwrap_err();
+    assert!(
+        missing.to_string().contains("NoSuchMesh_01.ply"),
+        "{missing}"
+    );
+}
