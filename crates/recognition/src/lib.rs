@@ -50,7 +50,7 @@ pub use model_from_mesh::{
     BuiltModel, ModelBuildConfig, ModelBuildReport, build_model_from_mesh,
     build_model_from_mesh_with_report,
 };
-pub use object_source::{ObjectSource, PROTOTYPE_MESHES, SHARED_MESH_SYMMETRY};
+pub use object_source::{ObjectSource, PROTOTYPE_MESHES, SHARED_MESH_SYMMETRY, sources_for};
 pub use range_bands::{BandSelection, BandedLibrary, RangeBand};
 pub use recognition_eval::{
     ConfusionMatrix, EvalConfig, EvalReport, TestSet, evaluate, sample_test_views, score,

@@ -101,6 +101,36 @@ impl ObjectSource {
     }
 }
 
+/// The objects to render test views of for each class of `library` (library order): the mesh
+/// `<class>.{ply,obj,off,stl}` in `mesh_dir` if there is one, else the built-in of that name;
+/// the symmetry order is the model's. A class with neither is [`RecognitionError::UnknownClass`].
+pub fn sources_for(
+    library: &crate::BandedLibrary,
+    mesh_dir: Option<&Path>,
+) -> Result<Vec<ObjectSource>, RecognitionError> {
+    library
+        .models()
+        .iter()
+        .map(|m| {
+            let file = mesh_dir.and_then(|d| {
+                ["ply", "obj", "off", "stl"]
+                    .iter()
+                    .map(|e| d.join(format!("{}.{e}", m.class)))
+                    .find(|p| p.is_file())
+            });
+            let source = match file {
+                Some(path) => ObjectSource::from_mesh_file(&path, Some(m.symmetry_order))?,
+                None => ObjectSource::builtin(&m.class)
+                    .map_err(|_| RecognitionError::UnknownClass(m.class.clone()))?,
+            };
+            Ok(ObjectSource {
+                symmetry_order: m.symmetry_order,
+                ..source
+            })
+        })
+        .collect()
+}
+
 /// The [`SHARED_MESH_SYMMETRY`] order of a mesh name.
 #[must_use]
 pub fn known_symmetry(name: &str) -> Option<u32> {

@@ -115,6 +115,14 @@ pub fn evaluate(
     cfg: &EvalConfig,
 ) -> Result<EvalReport, RecognitionError> {
     let pvhk = crate::recognize::library_pvhk(library)?;
+    let fx = cfg.sensor.intrinsics().fx;
+    if let Some(f) = library.focal_px
+        && (f / fx - 1.0).abs() > 0.01
+    {
+        return Err(RecognitionError::InvalidConfig(format!(
+            "test views at focal length {fx} px, library views at {f} px: use the library's resolution"
+        )));
+    }
     let tests = sample_test_views(sources, cfg, pvhk)?;
     score(library, &tests, cfg)
 }

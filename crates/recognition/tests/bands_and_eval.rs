@@ -161,4 +161,22 @@ fn the_evaluation_report_adds_up() {
     let json = serde_json::to_value(&report).unwrap();
     assert!(json["overall"]["median_view_error_mod_180_deg"].is_number());
     assert!(evaluate(&lib, &[ObjectSource::builtin("robot").unwrap()], &cfg).is_err());
+    // Test views at another resolution than the library's are refused.
+    let fine = EvalConfig {
+        sensor: SensorConfig::default(),
+        ..cfg.clone()
+    };
+    assert!(matches!(
+        evaluate(&lib, &sources, &fine),
+        Err(objloc_recognition::RecognitionError::InvalidConfig(_))
+    ));
+    // The sources of a library's classes, for `recognize-eval --models DIR`.
+    let found = objloc_recognition::sources_for(&lib, None).unwrap();
+    assert_eq!(
+        found
+            .iter()
+            .map(|s| (s.class.as_str(), s.symmetry_order))
+            .collect::<Vec<_>>(),
+        [("chair_a", 1), ("trash_square", 4)]
+    );
 }
