@@ -137,9 +137,9 @@ mod tests {
         let Appearance::Class { log_p, .. } = app else {
             unreachable!()
         };
-        // Row 0: p = (1, e^-20), mean ≈ 0.5: the ratio falls from e^20 to about 1 / 0.1 = 10.
+        // Row 0: p = (1, e^-20), mean ≈ 0.5: p' = (0.8 + 0.1, 0.1), the ratio falls from e^20 to 9.
         let ratio = (log_p[0] - log_p[1]).exp();
-        assert!((ratio - 0.9 / 0.1 - 1.0).abs() < 0.05, "{ratio}");
+        assert!((ratio - 9.0).abs() < 1e-6, "{ratio}");
         // A flat row stays flat.
         assert!((log_p[2] - log_p[3]).abs() < 1e-12 && (log_p[2] + 3.0).abs() < 1e-12);
     }
