@@ -102,11 +102,27 @@ fn write_png16(path: &Path, width: u32, height: u32, values: &[u16]) -> Result<(
 }
 
 fn read_png16(path: &Path) -> Result<(u32, u32, Vec<u16>), FormatError> {
+    decode_gray(path, true)
+}
+
+/// Reads an 8- or 16-bit grayscale PNG (lower bit depths are expanded to 8) as `u16` values:
+/// masks and label images, which segmenters write at either depth.
+pub fn read_gray_png(path: &Path) -> Result<(u32, u32, Vec<u16>), FormatError> {
+    decode_gray(path, false)
+}
+
+/// The one grayscale PNG decoder: the pixel count is checked against [`MAX_PIXELS`] before
+/// anything is allocated; `sixteen_only` refuses every image but 16-bit grayscale.
+fn decode_gray(path: &Path, sixteen_only: bool) -> Result<(u32, u32, Vec<u16>), FormatError> {
     let file = std::fs::File::open(path).map_err(|e| FormatError::io(path, e))?;
     let bad =
         |what: &str, e: png::DecodingError| FormatError::file(path, format!("PNG {what}: {e}"));
     let mut decoder = png::Decoder::new(BufReader::new(file));
-    decoder.set_transformations(png::Transformations::IDENTITY);
+    decoder.set_transformations(if sixteen_only {
+        png::Transformations::IDENTITY
+    } else {
+        png::Transformations::EXPAND
+    });
     let info = decoder.read_header_info().map_err(|e| bad("header", e))?;
     let (width, height) = (info.width, info.height);
     if u64::from(width) * u64::from(height) > MAX_PIXELS {
@@ -116,7 +132,10 @@ fn read_png16(path: &Path) -> Result<(u32, u32, Vec<u16>), FormatError> {
             format!("{width}×{height} pixels is more than the {MAX_PIXELS} this reader accepts"),
         ));
     }
-    if info.bit_depth != png::BitDepth::Sixteen || info.color_type != png::ColorType::Grayscale {
+    if sixteen_only
+        && (info.bit_depth != png::BitDepth::Sixteen
+            || info.color_type != png::ColorType::Grayscale)
+    {
         return Err(FormatError::field(
             path,
             "IHDR",
@@ -126,18 +145,31 @@ fn read_png16(path: &Path) -> Result<(u32, u32, Vec<u16>), FormatError> {
             ),
         ));
     }
+    if info.color_type != png::ColorType::Grayscale {
+        return Err(FormatError::field(
+            path,
+            "IHDR",
+            format!(
+                "{:?} image, expected a grayscale mask or label image",
+                info.color_type
+            ),
+        ));
+    }
     let mut reader = decoder.read_info().map_err(|e| bad("header", e))?;
-    let mut buf = vec![0u8; 2 * width as usize * height as usize];
+    let sixteen = reader.output_color_type().1 == png::BitDepth::Sixteen;
+    let n = width as usize * height as usize;
+    let mut buf = vec![0u8; if sixteen { 2 * n } else { n }];
     reader
         .next_frame(&mut buf)
         .map_err(|e| bad("data (truncated or corrupt?)", e))?;
-    Ok((
-        width,
-        height,
+    let values = if sixteen {
         buf.chunks_exact(2)
             .map(|b| u16::from_be_bytes([b[0], b[1]]))
-            .collect(),
-    ))
+            .collect()
+    } else {
+        buf.iter().map(|&b| u16::from(b)).collect()
+    };
+    Ok((width, height, values))
 }
 
 #[cfg(test)]

@@ -9,7 +9,7 @@
 //! - [`model_from_mesh`], [`model_from_depth_folder`] (listed by [`view_listing`]): models from
 //!   either; [`library`]: several models as one JSON file plus Fig. 4(b)-like PNGs;
 //!   [`range_bands`]: one library per camera range (PVHK depends on the pixel footprint).
-//! - [`view_input`]: a partial view from a depth PNG (+ labels or a mask, [`gray_png`]) or a
+//! - [`view_input`]: a partial view from a depth PNG (+ labels or a mask, read by `objloc_mesh::png16::read_gray_png`) or a
 //!   PLY / PCD cloud, brought to the library's resolution.
 //! - [`mod@recognize`]: class posterior, best class, most likely views; [`view_angle`]: the view
 //!   angle refined between stored views, and angular errors.
@@ -25,7 +25,6 @@
 
 pub mod described_views;
 pub mod error;
-pub mod gray_png;
 pub mod lambda_readings;
 pub mod library;
 pub mod model_from_depth_folder;

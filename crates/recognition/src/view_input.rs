@@ -3,10 +3,10 @@
 //! in the sensor frame (x right, y down, z forward). Every error names the file.
 
 use crate::RecognitionError;
-use crate::gray_png::read_gray_png;
 use objloc_core::FormatError;
 use objloc_mesh::CameraIntrinsics;
 use objloc_mesh::png16::read_depth_png;
+use objloc_mesh::png16::read_gray_png;
 use objloc_pvhk::cloud_io::{read_pcd_cloud, read_ply_cloud};
 use objloc_pvhk::{OrganizedCloud, Pvhk, PvhkConfig, compute_descriptor};
 use serde::{Deserialize, Serialize};
