@@ -95,6 +95,32 @@ pub fn frame_appearance(
     }
 }
 
+/// The appearance tables of every frame of `ds`, from its observations' descriptors, each mixed
+/// with its mean by [`robustify`] (`epsilon = 0` keeps Eq. 7 as it is).
+pub fn dataset_appearance(
+    ds: &objloc_core::dataset::Dataset,
+    library: &ModelLibrary,
+    update: UpdateModel,
+    epsilon: f64,
+) -> Result<Vec<Appearance>, AppearanceError> {
+    let index = objloc_pf::landmark_index::LandmarkIndex::new(&ds.map, 1.0);
+    let models = class_models(library, &index.classes)?;
+    ds.frames
+        .iter()
+        .map(|f| {
+            let d: Vec<Option<Pvhk>> = f
+                .objects
+                .iter()
+                .map(|o| o.descriptor.clone().map(|values| Pvhk { values }))
+                .collect();
+            let refs: Vec<Option<&Pvhk>> = d.iter().map(Option::as_ref).collect();
+            let mut app = frame_appearance(library, &models, &refs, update)?;
+            robustify(&mut app, epsilon);
+            Ok(app)
+        })
+        .collect()
+}
+
 /// Mixes each observation's appearance likelihoods with their mean:
 /// `p' = (1 − ε)·p + ε·mean(p)`, so that one misrecognised view (DESIGN.md: ~20 % in situ)
 /// cannot wipe out the particles at the true pose. `ε = 0` leaves Eq. 7 as it is.

@@ -6,14 +6,14 @@
 //! and a robot. Each path circles the objects at about 2 m with the camera pointed at them, as
 //! the paper's hand-held Kinect was. Errors are taken at the last step of each path.
 
-use crate::appearance::{class_models, frame_appearance};
+use crate::appearance::dataset_appearance;
 use crate::simulate3d::{DepthSimConfig, simulate_depth};
 use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
 use objloc_core::tum::StampedPose;
 use objloc_eval::summary::stats;
 use objloc_eval::{SuccessBounds, trajectory_errors};
-use objloc_pf::{Appearance, FilterConfig, UpdateModel, run_dataset};
-use objloc_pvhk::{ModelLibrary, Pvhk};
+use objloc_pf::{FilterConfig, UpdateModel, run_dataset};
+use objloc_pvhk::ModelLibrary;
 use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
 use objloc_sim::World;
 use objloc_sim::world::{PathSpec, SensorSettings};
@@ -323,27 +323,11 @@ pub fn run_experiment(
             for &seed in &cfg.seeds {
                 let ds = simulate_depth(&w, &cfg.sensor, seed)?;
                 let truth: &[StampedPose] = ds.ground_truth.as_deref().unwrap_or_default();
-                let index = objloc_pf::landmark_index::LandmarkIndex::new(&ds.map, 1.0);
-                let models = class_models(library, &index.classes)?;
                 for &update in &cfg.updates {
                     if update == UpdateModel::Position && layout.set == ObjectSet::Single {
                         continue; // Table II: a single object's position cannot fix a pose.
                     }
-                    let tables: Vec<Appearance> = ds
-                        .frames
-                        .iter()
-                        .map(|f| {
-                            let d: Vec<Option<Pvhk>> = f
-                                .objects
-                                .iter()
-                                .map(|o| o.descriptor.clone().map(|values| Pvhk { values }))
-                                .collect();
-                            let refs: Vec<Option<&Pvhk>> = d.iter().map(Option::as_ref).collect();
-                            let mut app = frame_appearance(library, &models, &refs, update)?;
-                            crate::appearance::robustify(&mut app, cfg.appearance_outlier);
-                            Ok::<_, crate::appearance::AppearanceError>(app)
-                        })
-                        .collect::<Result<_, _>>()?;
+                    let tables = dataset_appearance(&ds, library, update, cfg.appearance_outlier)?;
                     let fc = FilterConfig {
                         particles: cfg.particles,
                         odometry: w.odometry,

@@ -4,7 +4,7 @@ use objloc_core::dataset::Dataset;
 use objloc_core::object_map::ObjectMap;
 use objloc_core::tum::{StampedPose, write_tum};
 use objloc_pf::{Appearance, Association, FilterConfig, StepReport, UpdateModel, run_dataset};
-use objloc_pvhk::{ModelLibrary, Pvhk};
+use objloc_pvhk::ModelLibrary;
 use std::path::PathBuf;
 
 /// Localize globally in a dataset with the GLSOR-3D particle filter.
@@ -72,7 +72,7 @@ pub fn localize(
         (_, None) => anyhow::bail!(
             "update `{update:?}` needs object models: pass --models LIBRARY.json (see `objloc model build`)"
         ),
-        (_, Some(lib)) => appearance_tables(ds, lib, update)?,
+        (_, Some(lib)) => objloc_glsor3d::appearance::dataset_appearance(ds, lib, update, 0.0)?,
     };
     Ok(run_dataset(
         ds,
@@ -81,32 +81,6 @@ pub fn localize(
         |t| tables[t].clone(),
         |_, _, _| {},
     )?)
-}
-
-/// Every frame's appearance tables, from its observations' descriptors.
-pub fn appearance_tables(
-    ds: &Dataset,
-    lib: &ModelLibrary,
-    update: UpdateModel,
-) -> anyhow::Result<Vec<Appearance>> {
-    let index = objloc_pf::landmark_index::LandmarkIndex::new(&ds.map, 1.0);
-    let class_models = objloc_glsor3d::class_models(lib, &index.classes)?;
-    let mut tables = Vec::with_capacity(ds.len());
-    for f in &ds.frames {
-        let descriptors: Vec<Option<Pvhk>> = f
-            .objects
-            .iter()
-            .map(|o| o.descriptor.clone().map(|values| Pvhk { values }))
-            .collect();
-        let refs: Vec<Option<&Pvhk>> = descriptors.iter().map(Option::as_ref).collect();
-        tables.push(objloc_glsor3d::frame_appearance(
-            lib,
-            &class_models,
-            &refs,
-            update,
-        )?);
-    }
-    Ok(tables)
 }
 
 /// The estimates as a TUM trajectory stamped like the dataset's frames.
