@@ -135,6 +135,19 @@ impl ParticleFilter {
         positions: &[[f64; 2]],
         appearance: &Appearance,
     ) -> StepReport {
+        self.step_with(odometry, positions, appearance, |_| {})
+    }
+
+    /// [`Self::step`] with a further measurement update `extra` (e.g. the horizontal scan's,
+    /// `scan_likelihood_field`) applied to the weights after the object update, before the
+    /// estimate and resampling; recovery still follows the object evidence alone.
+    pub fn step_with(
+        &mut self,
+        odometry: Se2,
+        positions: &[[f64; 2]],
+        appearance: &Appearance,
+        extra: impl FnOnce(&mut Particles),
+    ) -> StepReport {
         let t = self.step as u64;
         if let Some(prev) = self.last_odometry {
             predict(
@@ -154,6 +167,7 @@ impl ParticleFilter {
             appearance,
             &self.cfg.update,
         );
+        extra(&mut self.particles);
         let effective_sample_size = self.particles.effective_sample_size();
         let estimate = estimate_pose(&self.particles, &self.cfg.estimate, self.seed, t)
             .expect("the filter always has particles");
