@@ -17,7 +17,7 @@ use std::io::Cursor;
 use std::path::Path;
 
 mod write;
-pub use write::{PlyEncoding, ply_bytes, write_ply};
+pub use write::{PlyEncoding, ply_bytes, point_cloud_ply_bytes, write_ply, write_point_cloud_ply};
 
 /// Reads a PLY mesh.
 ///
