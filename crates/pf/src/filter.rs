@@ -5,6 +5,7 @@ use crate::anchor_estimate::{Estimate, EstimateConfig, estimate_pose};
 use crate::augmented_mcl::{LikelihoodAverages, RecoveryConfig};
 use crate::free_space::FreeSpace;
 use crate::global_initialization::{InitError, draw_free_pose, initialize_uniform};
+use crate::health::{Health, HealthConfig, HealthMonitor};
 use crate::landmark_index::LandmarkIndex;
 use crate::landmark_likelihood::Appearance;
 use crate::object_update::{ObjectUpdateConfig, UpdateOutcome, update_weights};
@@ -36,6 +37,8 @@ pub struct FilterConfig {
     pub estimate: EstimateConfig,
     /// Augmented-MCL recovery with observation-seeded particles; `None` turns it off.
     pub recovery: Option<RecoveryConfig>,
+    /// Thresholds of the failure flag.
+    pub health: HealthConfig,
 }
 
 impl Default for FilterConfig {
@@ -47,6 +50,7 @@ impl Default for FilterConfig {
             resample_threshold: 0.5,
             estimate: EstimateConfig::default(),
             recovery: Some(RecoveryConfig::default()),
+            health: HealthConfig::default(),
         }
     }
 }
@@ -68,6 +72,8 @@ pub struct StepReport {
     pub resampled: bool,
     /// Particles replaced by recovery (augmented MCL) in this step.
     pub injected: usize,
+    /// Whether the estimate can be trusted (the failure flag).
+    pub health: Health,
 }
 
 /// A running filter over one map.
@@ -80,6 +86,7 @@ pub struct ParticleFilter {
     index: LandmarkIndex,
     free: FreeSpace,
     averages: LikelihoodAverages,
+    health: HealthMonitor,
     seeded_initially: bool,
     last_odometry: Option<Se2>,
 }
@@ -98,6 +105,7 @@ impl ParticleFilter {
             index,
             free,
             averages: LikelihoodAverages::default(),
+            health: HealthMonitor::new(cfg.health),
             seeded_initially: false,
             last_odometry: None,
         })
@@ -171,6 +179,13 @@ impl ParticleFilter {
         let effective_sample_size = self.particles.effective_sample_size();
         let estimate = estimate_pose(&self.particles, &self.cfg.estimate, self.seed, t)
             .expect("the filter always has particles");
+        let health = self.health.assess(
+            &estimate,
+            &update,
+            effective_sample_size,
+            self.particles.len(),
+            positions.len(),
+        );
         let resampled = resample_if_needed(
             &mut self.particles,
             self.cfg.resample_threshold,
@@ -186,6 +201,7 @@ impl ParticleFilter {
             effective_sample_size,
             resampled,
             injected,
+            health,
         };
         self.step += 1;
         report

@@ -10,6 +10,9 @@
 //! | resampling | [`resampling`] | systematic, ESS-gated |
 //! | estimate | [`anchor_estimate`] | Sec. V-A: 1 % anchors, τ = 0.30 m |
 //! | recovery | [`augmented_mcl`], [`observation_seeding`] | augmented MCL, sensor resetting |
+//! | failure flag | [`health`] | can the estimate be trusted? |
+//! | horizontal scan | [`scan_likelihood_field`], [`scan_beam_model`] on a [`scan_distance_field`] | Probabilistic Robotics Tables 6.1, 6.3 |
+//! | multi-hypothesis output | [`hypotheses`] | clusters in (x, y, θ) |
 //! | the loop | [`filter`] | Sec. II-B |
 //!
 //! Every random draw comes from [`objloc_core::rng::stream`], one stream per fixed-size chunk of
@@ -21,6 +24,8 @@ pub mod augmented_mcl;
 pub mod filter;
 pub mod free_space;
 pub mod global_initialization;
+pub mod hypotheses;
+pub mod health;
 pub mod landmark_index;
 pub mod landmark_likelihood;
 pub mod object_update;
@@ -28,11 +33,16 @@ pub mod observation_seeding;
 pub mod particles;
 pub mod prediction;
 pub mod resampling;
+pub mod scan_beam_model;
+pub mod scan_beams;
+pub mod scan_distance_field;
+pub mod scan_likelihood_field;
 
 pub use anchor_estimate::{Estimate, EstimateConfig};
 pub use assignment_permanent::Association;
 pub use augmented_mcl::RecoveryConfig;
 pub use filter::{FilterConfig, ParticleFilter, StepReport, run_dataset};
+pub use health::{FailureCause, Health, HealthConfig};
 pub use landmark_likelihood::{Appearance, UpdateModel};
 pub use object_update::{Clutter, ObjectUpdateConfig};
 pub use particles::Particles;
