@@ -31,6 +31,7 @@ enum Command {
     Recognize(cmd::model::RecognizeArgs),
     /// Evaluate recognition on held-out rendered views: class accuracy, view-angle errors.
     RecognizeEval(cmd::model::EvalArgs),
+    Report(cmd::report::Args),
 }
 
 fn main() -> ExitCode {
@@ -47,6 +48,7 @@ fn main() -> ExitCode {
         Command::Model(a) => cmd::model::run_model(&a),
         Command::Recognize(a) => cmd::model::run_recognize(&a),
         Command::RecognizeEval(a) => cmd::model::run_eval(&a),
+        Command::Report(a) => cmd::report::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -3,10 +3,12 @@
 pub mod demo;
 pub mod eval;
 pub mod experiment;
+pub mod experiment_kidnap;
 pub mod hybrid;
 pub mod localize;
 pub mod model;
 pub mod render;
+pub mod report;
 pub mod scanmatch_bench;
 pub mod simulate;
 

@@ -1,0 +1,128 @@
+//! `objloc report` as a user opens it: the page is rendered in headless Chromium and every
+//! figure must decode. Without Chromium the test says so and passes, unless
+//! `OBJLOC_REQUIRE_CHROMIUM=1` (set by `.ci/run`, which installs Debian's `chromium`).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn objloc(args: &[&str]) {
+    let out = Command::new(env!("CARGO_BIN_EXE_objloc"))
+        .args(args)
+        .output()
+        .expect("the objloc binary runs");
+    assert!(
+        out.status.success(),
+        "objloc {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+fn chromium() -> Option<PathBuf> {
+    let found = ["chromium", "chromium-browser", "google-chrome"]
+        .iter()
+        .map(|n| PathBuf::from("/usr/bin").join(n))
+        .find(|p| p.exists());
+    if found.is_none() {
+        assert!(
+            std::env::var("OBJLOC_REQUIRE_CHROMIUM").as_deref() != Ok("1"),
+            "OBJLOC_REQUIRE_CHROMIUM=1 but no chromium in /usr/bin"
+        );
+        eprintln!("skipped: no headless Chromium (apt-get install chromium)");
+    }
+    found
+}
+
+/// The `<body>` attributes after the page's load handler ran: (figures, figures decoded).
+fn figures_loaded(browser: &Path, page: &Path) -> (usize, usize) {
+    let profile = tempfile::tempdir().unwrap();
+    let out = Command::new(browser)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--disable-quic",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--disable-component-update",
+            "--disable-sync",
+            "--virtual-time-budget=10000",
+            "--dump-dom",
+        ])
+        .arg(format!("--user-data-dir={}", profile.path().display()))
+        .arg(format!("file://{}", page.canonicalize().unwrap().display()))
+        .output()
+        .expect("chromium runs");
+    let dom = String::from_utf8_lossy(&out.stdout);
+    let body = dom
+        .find("<body")
+        .map(|i| &dom[i..i + dom[i..].find('>').unwrap()])
+        .unwrap_or_else(|| panic!("no <body> in the rendered page: {dom:.300}"));
+    let attr = |name: &str| -> usize {
+        let key = format!("{name}=\"");
+        let i = body
+            .find(&key)
+            .unwrap_or_else(|| panic!("no {name} in {body}"))
+            + key.len();
+        let v = &body[i..i + body[i..].find('"').unwrap()];
+        v.parse()
+            .unwrap_or_else(|_| panic!("{name} is `{v}`: the load handler did not run"))
+    };
+    (attr("data-figures"), attr("data-figures-loaded"))
+}
+
+#[test]
+fn run_and_experiment_reports_load_every_figure() {
+    let Some(browser) = chromium() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let p = |s: &str| dir.path().join(s).display().to_string();
+    objloc(&["simulate", "--seed", "2", "--out", &p("ds"), "--quiet"]);
+    objloc(&[
+        "localize",
+        "--dataset",
+        &p("ds"),
+        "--particles",
+        "500",
+        "--out",
+        &p("est.tum"),
+    ]);
+    objloc(&[
+        "report",
+        "--dataset",
+        &p("ds"),
+        "--est",
+        &p("est.tum"),
+        "--out",
+        &p("run"),
+    ]);
+    let (total, loaded) = figures_loaded(&browser, &dir.path().join("run/index.html"));
+    assert_eq!(total, 2, "trajectories and error per step");
+    assert_eq!(loaded, total);
+
+    // An experiment directory: its figures (here the run's) and a JSON of rows.
+    let exp = dir.path().join("exp/sub");
+    std::fs::create_dir_all(&exp).unwrap();
+    std::fs::copy(
+        dir.path().join("run/error.png"),
+        exp.join("fig7_error_per_step.png"),
+    )
+    .unwrap();
+    std::fs::write(
+        exp.join("rows.json"),
+        r#"[{"update": "glsor3d", "success_rate": 1.0}]"#,
+    )
+    .unwrap();
+    // A broken figure must be caught by the check, not counted as loaded.
+    std::fs::write(dir.path().join("exp/broken.png"), b"not a png").unwrap();
+    objloc(&[
+        "report",
+        "--experiment",
+        &p("exp"),
+        "--out",
+        &p("exp-report"),
+    ]);
+    let page = dir.path().join("exp-report/index.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("<td>glsor3d</td>"));
+    assert!(html.contains("GLSOR-3D Fig. 7"));
+    assert_eq!(figures_loaded(&browser, &page), (2, 1));
+}
