@@ -74,13 +74,16 @@ pub fn localize(
         ),
         (_, Some(lib)) => objloc_glsor3d::appearance::dataset_appearance(ds, lib, update, 0.0)?,
     };
-    Ok(run_dataset(
+    let bar = super::progress::bar(ds.len(), "localizing");
+    let reports = run_dataset(
         ds,
         cfg,
         seed,
         |t| tables[t].clone(),
-        |_, _, _| {},
-    )?)
+        |_, _, _| bar.inc(1),
+    )?;
+    bar.finish_and_clear();
+    Ok(reports)
 }
 
 /// The estimates as a TUM trajectory stamped like the dataset's frames.

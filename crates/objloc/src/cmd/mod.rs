@@ -7,6 +7,7 @@ pub mod experiment_kidnap;
 pub mod hybrid;
 pub mod localize;
 pub mod model;
+pub mod progress;
 pub mod render;
 pub mod report;
 pub mod scanmatch_bench;

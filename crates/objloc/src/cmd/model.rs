@@ -145,12 +145,12 @@ pub fn run_model(a: &ModelArgs) -> anyhow::Result<()> {
     };
     let built = build_library(&srcs, &cfg)?;
     let saved = save_library(&built.library, &b.out)?;
-    eprintln!(
+    super::progress::note(format_args!(
         "wrote {} models to {} ({} figures)",
         srcs.len(),
         saved.library.display(),
         saved.figures.len()
-    );
+    ));
     Ok(())
 }
 

@@ -42,7 +42,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         _ => anyhow::bail!("give --dataset and --est, or --experiment"),
     };
     let page = report.write(&a.out)?;
-    eprintln!("wrote {}", page.display());
+    super::progress::note(format_args!("wrote {}", page.display()));
     Ok(())
 }
 

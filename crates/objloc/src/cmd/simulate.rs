@@ -22,9 +22,6 @@ pub struct Args {
     /// and describe each by PVHK (GLSOR-3D); without it, objects are seen as noisy points.
     #[arg(long)]
     pub depth_camera: bool,
-    /// Print nothing on success.
-    #[arg(long)]
-    pub quiet: bool,
 }
 
 /// Loads `--world`, or the embedded default world.
@@ -45,7 +42,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
     ds.save(&a.out)
         .with_context(|| format!("writing dataset {}", a.out.display()))?;
-    if !a.quiet {
+    if !super::progress::quiet() {
         let seen: usize = ds.frames.iter().map(|f| f.objects.len()).sum();
         let described = ds
             .frames
