@@ -8,11 +8,10 @@ use objloc_core::Se2;
 use objloc_core::rng::stream;
 use objloc_hybrid::environments::home;
 use objloc_hybrid::features::{FeatureConfig, sample_feature_objects, wall_clutter};
-use objloc_hybrid::fine_pose::{FineOptions, fine_pose};
 use objloc_hybrid::localize::{LocalizeConfig, SsmPreset, localize};
 use objloc_hybrid::map_builder::{BuildConfig, build_hybrid_map};
 use objloc_hybrid::observe;
-use objloc_scanmatch::DepthMap360;
+use objloc_scanmatch::{DepthMap360, StochasticScanMatching};
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
@@ -45,19 +44,11 @@ fn bench(c: &mut Criterion) {
             refs.len(),
             r.iterations
         );
+        let ssm = StochasticScanMatching { config: cfg.ssm };
         c.bench_function(&format!("fine_pose_all_candidates_{preset:?}"), |b| {
             b.iter(|| {
                 let mut rng = stream(3, &[9, 2]);
-                black_box(fine_pose(
-                    &refs,
-                    &obs.depth_map,
-                    &cfg.ssm,
-                    &mut rng,
-                    FineOptions {
-                        trace: false,
-                        pool_samples: cfg.pool_samples,
-                    },
-                ))
+                black_box(ssm.align_candidates(&refs, &obs.depth_map, &mut rng))
             })
         });
         c.bench_function(&format!("localize_{preset:?}"), |b| {

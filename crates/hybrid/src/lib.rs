@@ -8,7 +8,8 @@
 //!   descriptors on object meshes), [`observation`] (visibility against rendered depth).
 //! - Localization (Sec. 4): [`recognition`] + [`spectral`] (ratio test, spectral matching),
 //!   [`candidate_nodes`] (Eq. 4–5), [`kabsch3d`] + [`coarse_pose`] (Eq. 6–16 with RANSAC),
-//!   [`fine_pose`] (Eq. 17–28 over all candidates), [`localize()`](localize::localize).
+//!   the fine pose by objloc-scanmatch's pooled SSM over all candidates (Eq. 17–28),
+//!   [`localize()`](localize::localize).
 //! - Experiments (Sec. 5): [`environments`] (home, office), [`experiment`] and
 //!   [`experiment_trials`]
 //!   ([`run_experiment`]), [`figures`] (Fig. 13, 16, 20 as PNG) on [`raster`].
@@ -20,7 +21,6 @@ pub mod experiment;
 pub mod experiment_trials;
 pub mod features;
 pub mod figures;
-pub mod fine_pose;
 pub mod kabsch3d;
 pub mod localize;
 pub mod map_builder;

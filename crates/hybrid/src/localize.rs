@@ -10,7 +10,6 @@
 
 use crate::candidate_nodes::{CandidateNode, VicinityConfig, vicinity_probability};
 use crate::coarse_pose::{CoarseConfig, CoarsePose, coarse_pose};
-use crate::fine_pose::{FineOptions, SampleSet, fine_pose};
 use crate::observation::Observation;
 use crate::recognition::{RecognitionConfig, recognize_in_node};
 use crate::stereo::StereoConfig;
@@ -18,7 +17,9 @@ use crate::topological_map::HybridMap;
 use objloc_core::Se2;
 use objloc_core::rng::{label, stream};
 use objloc_scanmatch::DepthMap360;
-use objloc_scanmatch::stochastic_scan_matching::{InitialSpread, SsmConfig};
+use objloc_scanmatch::stochastic_scan_matching::{
+    InitialSpread, SampleSet, SsmConfig, StochasticScanMatching,
+};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -33,7 +34,7 @@ pub enum SsmPreset {
     Tuned,
     /// The tuned SSM narrowed to the coarse pose's accuracy: 100 samples per node in
     /// ±0.25 m / ±15° (the coarse pose is typically within a few cm and 1–2°), and a pool of
-    /// 100 samples after the first weighting ([`FineOptions::pool_samples`]).
+    /// 100 samples after the first weighting ([`SsmConfig::pool_samples`]).
     Fast,
 }
 
@@ -50,6 +51,7 @@ impl SsmPreset {
                     xy_m: 0.25,
                     theta_deg: 15.0,
                 },
+                pool_samples: Some(100),
                 ..SsmConfig::tuned()
             },
         }
@@ -71,8 +73,6 @@ pub struct LocalizeConfig {
     pub stereo: StereoConfig,
     /// Keep the SSM sample sets (Fig. 16).
     pub trace: bool,
-    /// Pool size after the first SSM weighting ([`FineOptions::pool_samples`]).
-    pub pool_samples: Option<usize>,
     /// Candidates whose coarse pose has fewer inliers than this share of the best candidate's
     /// do not enter the fine pose (ours; 0 is the paper, where every candidate enters). In
     /// look-alike places (similar cubicles) a node reached only through shared descriptors
@@ -97,7 +97,6 @@ impl LocalizeConfig {
             ssm: preset.config(),
             stereo: StereoConfig::default(),
             trace: false,
-            pool_samples: (preset == SsmPreset::Fast).then_some(100),
             min_inlier_share: 0.3,
         }
     }
@@ -267,16 +266,16 @@ pub fn localize(
         .filter_map(|&i| Some((&map.nodes[candidates[i].node].depth_map, coarse[i]?.pose)))
         .collect();
     let mut rng = stream(seed, &[label::MATCHER, 2]);
-    let fine = fine_pose(
-        &refs,
-        &obs.depth_map,
-        &cfg.ssm,
-        &mut rng,
-        FineOptions {
-            trace: cfg.trace,
-            pool_samples: cfg.pool_samples,
-        },
-    );
+    let ssm = StochasticScanMatching { config: cfg.ssm };
+    let (fine, trace) = if cfg.trace {
+        ssm.trace_candidates(&refs, &obs.depth_map, &mut rng)
+            .map_or((None, Vec::new()), |(m, t)| (Some(m), t))
+    } else {
+        (
+            ssm.align_candidates(&refs, &obs.depth_map, &mut rng),
+            Vec::new(),
+        )
+    };
     let fine_ms = ms(t2);
     let fallback = *entered
         .iter()
@@ -290,7 +289,7 @@ pub fn localize(
         .as_ref()
         .filter(|f| f.result.confidence > cfg.ssm.accept_confidence);
     let (chosen, pose) = match accepted {
-        Some(f) => (entered[f.candidate], f.result.pose),
+        Some(f) => (entered[f.node], f.result.pose),
         None => (fallback, coarse[fallback].map_or(Se2::IDENTITY, |c| c.pose)),
     };
     let node = candidates[chosen].node;
@@ -324,6 +323,6 @@ pub fn localize(
             coarse_ms,
             fine_ms,
         },
-        trace: (fine.map(|f| f.trace).unwrap_or_default(), trace_nodes),
+        trace: (trace, trace_nodes),
     })
 }

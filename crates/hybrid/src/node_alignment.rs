@@ -4,12 +4,11 @@
 //! relative pose that odometry measured while the robot was driven from one node to the
 //! other. All depth information is used, unpruned by the node boundary (Sec. 5.1.1).
 
-use crate::fine_pose::{FineOptions, fine_pose};
 use objloc_core::Se2;
 use objloc_core::rng::Rng;
 use objloc_scanmatch::DepthMap360;
 use objloc_scanmatch::matcher::MatchResult;
-use objloc_scanmatch::stochastic_scan_matching::SsmConfig;
+use objloc_scanmatch::stochastic_scan_matching::{SsmConfig, StochasticScanMatching};
 use rand::RngExt;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
@@ -53,6 +52,5 @@ pub fn align_nodes(
     ssm: &SsmConfig,
     rng: &mut Rng,
 ) -> MatchResult {
-    fine_pose(&[(from, odometry)], to, ssm, rng, FineOptions::default())
-        .map_or(MatchResult::failed(odometry), |f| f.result)
+    StochasticScanMatching { config: *ssm }.align_depth_maps(from, to, odometry, rng)
 }

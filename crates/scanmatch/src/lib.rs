@@ -24,6 +24,7 @@ pub mod likelihood_grid;
 pub mod matcher;
 pub mod methods;
 pub mod nearest;
+pub mod polar_lookup;
 pub mod render;
 pub mod scan;
 pub mod similarity;
@@ -39,4 +40,6 @@ pub use icp_point_to_line::IcpPointToLine;
 pub use icp_point_to_point::{IcpConfig, IcpPointToPoint};
 pub use matcher::{MatchResult, ScanMatcher};
 pub use scan::{RangeScan, Scan};
-pub use stochastic_scan_matching::{SsmConfig, StochasticScanMatching};
+pub use stochastic_scan_matching::{
+    CandidateMatch, Comparison, SampleSet, SsmConfig, StochasticScanMatching,
+};

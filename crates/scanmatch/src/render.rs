@@ -23,6 +23,29 @@ static RAYS: LazyLock<[[f64; 2]; BINS]> = LazyLock::new(|| {
     rays
 });
 
+/// ⌊x⌋ for |x| < 2⁶² without a libm call (the build has no SSE4.1 `roundsd`, and `floor`,
+/// `ceil`, `round` were a fifth of the cost of rendering).
+pub(crate) fn floor_i(x: f64) -> i64 {
+    let t = x as i64;
+    if (t as f64) > x { t - 1 } else { t }
+}
+
+/// ⌈x⌉, as [`floor_i`].
+fn ceil_i(x: f64) -> i64 {
+    -floor_i(-x)
+}
+
+/// The bin of whole degree `h`, for |h| < 2⁶² (`rem_euclid` without a division).
+fn wrap(h: i64) -> usize {
+    let m = BINS as i64;
+    let h = if (0..m).contains(&h) {
+        h
+    } else {
+        h.rem_euclid(m)
+    };
+    h as usize
+}
+
 /// A point of the polyline with its polar coordinates (degrees).
 #[derive(Clone, Copy)]
 struct Vertex {
@@ -37,7 +60,7 @@ struct Vertex {
 pub fn render(points: impl Iterator<Item = [f64; 2]>, out: &mut [f64; BINS]) {
     let rays = &*RAYS;
     let put = |h: i64, r: f64, out: &mut [f64; BINS]| {
-        let slot = &mut out[h.rem_euclid(BINS as i64) as usize];
+        let slot = &mut out[wrap(h)];
         if r > 0.0 && r < *slot {
             *slot = r;
         }
@@ -46,21 +69,27 @@ pub fn render(points: impl Iterator<Item = [f64; 2]>, out: &mut [f64; BINS]) {
     for p in points {
         let v = Vertex {
             p,
-            range: p[0].hypot(p[1]),
+            range: (p[0] * p[0] + p[1] * p[1]).sqrt(),
             deg: fast_atan2(p[1], p[0]).to_degrees(),
         };
         let d = prev.map_or([0.0; 2], |a| [p[0] - a.p[0], p[1] - a.p[1]]);
-        let linked = prev.is_some_and(|a| connected(a.range, v.range, d[0].hypot(d[1])));
+        let linked =
+            prev.is_some_and(|a| connected(a.range, v.range, (d[0] * d[0] + d[1] * d[1]).sqrt()));
         match prev {
             Some(a) if linked => {
+                // Both directions are in (−180°, 180°]: one turn at most separates them.
                 let mut delta = v.deg - a.deg;
-                delta -= 360.0 * (delta / 360.0).round();
+                if delta > 180.0 {
+                    delta -= 360.0;
+                } else if delta < -180.0 {
+                    delta += 360.0;
+                }
                 // A segment spanning more than 10° passes close to the sensor: no reliable ranges.
                 if delta.abs() <= 10.0 {
                     let (lo, hi) = (a.deg.min(a.deg + delta), a.deg.max(a.deg + delta));
                     let cross = a.p[0] * d[1] - a.p[1] * d[0];
-                    for h in (lo.ceil() as i64)..=(hi.floor() as i64) {
-                        let [c, s] = rays[h.rem_euclid(BINS as i64) as usize];
+                    for h in ceil_i(lo)..=floor_i(hi) {
+                        let [c, s] = rays[wrap(h)];
                         let den = c * d[1] - s * d[0];
                         if den.abs() > 1e-12 {
                             put(h, cross / den, out);
@@ -68,12 +97,12 @@ pub fn render(points: impl Iterator<Item = [f64; 2]>, out: &mut [f64; BINS]) {
                     }
                 }
             }
-            Some(a) if !prev_linked => put(a.deg.round() as i64, a.range, out),
+            Some(a) if !prev_linked => put(floor_i(a.deg + 0.5), a.range, out),
             _ => {}
         }
         (prev, prev_linked) = (Some(v), linked);
     }
     if let Some(a) = prev.filter(|_| !prev_linked) {
-        put(a.deg.round() as i64, a.range, out);
+        put(floor_i(a.deg + 0.5), a.range, out);
     }
 }

@@ -8,6 +8,8 @@
 //! for a mean), in millimetres as in the paper.
 
 use crate::depth_map::{BINS, DepthMap360, render};
+use crate::polar_lookup::LookupComparator;
+use crate::ssm_config::Comparison;
 use objloc_core::Se2;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -117,6 +119,44 @@ impl DepthComparator {
         Similarity {
             mean_abs_diff_mm: mean,
             valid_bins: count,
+        }
+    }
+}
+
+/// One candidate node's comparison, as [`Comparison`] chooses.
+#[derive(Debug, Clone)]
+pub enum Comparator {
+    /// Re-rendered bins ([`DepthComparator`]).
+    Rendered(Box<DepthComparator>),
+    /// Fine polar table ([`LookupComparator`]).
+    Lookup(LookupComparator),
+}
+
+impl Comparator {
+    /// Prepares `reference` against `current`, |Δz| capped at `cap_m` (infinite: no cap).
+    #[must_use]
+    pub fn new(
+        kind: Comparison,
+        reference: &DepthMap360,
+        current: &DepthMap360,
+        cap_m: f64,
+    ) -> Self {
+        match kind {
+            Comparison::Rendered => Comparator::Rendered(Box::new(
+                DepthComparator::new(reference, current).with_cap(cap_m),
+            )),
+            Comparison::Lookup => {
+                Comparator::Lookup(LookupComparator::new(reference, current).with_cap(cap_m))
+            }
+        }
+    }
+
+    /// d_t (Eq. 22 as a mean) of the current map at `pose` in the reference frame.
+    #[must_use]
+    pub fn similarity(&self, pose: &Se2) -> Similarity {
+        match self {
+            Comparator::Rendered(c) => c.similarity(pose),
+            Comparator::Lookup(c) => c.similarity(pose),
         }
     }
 }

@@ -17,6 +17,20 @@ pub enum InitialSpread {
     },
 }
 
+/// How d_t of Eq. 22 is evaluated for a hypothesis (see [`crate::similarity`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Comparison {
+    /// The moved current map is rendered again into whole-degree bins (a z-buffer, nearest
+    /// return per bin) and compared bin by bin: Eq. 21–22 as printed.
+    #[default]
+    Rendered,
+    /// Each moved current point is compared with the reference's range in its own direction,
+    /// read from a 0.1° table of the reference map ([`crate::polar_lookup`]): no re-rendering,
+    /// O(points) table reads per hypothesis. Current points hidden behind others after the
+    /// move are compared too (the cap bounds their share).
+    Lookup,
+}
+
 /// Extra iterations after Eq. 26 holds, with B scaled by `factor`ᵏ.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Anneal {
@@ -59,6 +73,12 @@ pub struct SsmConfig {
     pub anneal: Option<Anneal>,
     /// ICP polish of the estimate (not in the paper).
     pub polish: Option<IcpConfig>,
+    /// How each hypothesis is scored (Eq. 22 rendered as printed, or the lookup table).
+    pub comparison: Comparison,
+    /// Resample the pool down to this many samples after the first weighting (ours: the paper
+    /// keeps n_s per candidate node throughout; once the pool has mostly moved into one node,
+    /// fewer suffice). `None` keeps the pool size.
+    pub pool_samples: Option<usize>,
 }
 
 impl SsmConfig {
@@ -81,6 +101,8 @@ impl SsmConfig {
             initial_spread: InitialSpread::Gaussian,
             anneal: None,
             polish: None,
+            comparison: Comparison::Rendered,
+            pool_samples: None,
         }
     }
 
@@ -101,6 +123,7 @@ impl SsmConfig {
                 iterations: 4,
                 factor: 0.5,
             }),
+            comparison: Comparison::Lookup,
             ..SsmConfig::paper()
         }
     }

@@ -1,8 +1,11 @@
 //! The sampling steps of stochastic scan matching (Sec. 4.3 of the hybrid-map paper): initial
 //! samples (Eq. 17), weights (Eq. 19–24), selection and prediction (Eq. 25, 18), the spread of
 //! Eq. 26 and the weighted mean of Eq. 27. Samples carry the index of their candidate node.
+//!
+//! The similarities of a sample set (the costly part) are computed in parallel: they draw no
+//! random numbers, so the result does not depend on the thread count.
 
-use crate::similarity::{DepthComparator, Similarity};
+use crate::similarity::{Comparator, Similarity};
 use crate::ssm_config::InitialSpread;
 use crate::stochastic_scan_matching::StochasticScanMatching;
 use objloc_core::Se2;
@@ -10,6 +13,7 @@ use objloc_core::angle::circular_mean;
 use objloc_core::rng::Rng;
 use rand::RngExt;
 use rand_distr::StandardNormal;
+use rayon::prelude::*;
 
 /// The sample set of one iteration; sample n hypothesises pose `poses[n]` in node `nodes[n]`.
 pub(crate) struct Samples {
@@ -57,16 +61,12 @@ impl StochasticScanMatching {
     }
 
     /// Eq. 19–24: sharpened, normalised weights (one p_max over all candidate nodes).
-    pub(crate) fn weigh(
-        &self,
-        cmps: &[DepthComparator],
-        poses: Vec<Se2>,
-        nodes: Vec<usize>,
-    ) -> Samples {
+    pub(crate) fn weigh(&self, cmps: &[Comparator], poses: Vec<Se2>, nodes: Vec<usize>) -> Samples {
         let min_bins = self.config.min_valid_bins;
         let sims: Vec<Similarity> = poses
-            .iter()
-            .zip(&nodes)
+            .par_iter()
+            .zip(nodes.par_iter())
+            .with_min_len(64)
             .map(|(p, &k)| cmps[k].similarity(p))
             .collect();
         let p: Vec<f64> = sims
@@ -118,12 +118,14 @@ impl StochasticScanMatching {
         }
     }
 
-    /// Steps 1–2 (Eq. 25, 18): resample by binary subdivision of the cumulative weights, predict.
+    /// Steps 1–2 (Eq. 25, 18): `count` draws by binary subdivision of the cumulative weights,
+    /// each predicted with B scaled by `scale`.
     pub(crate) fn resample(
         &self,
         s: &Samples,
         rng: &mut Rng,
         scale: f64,
+        count: usize,
     ) -> (Vec<Se2>, Vec<usize>) {
         let mut cumulative = Vec::with_capacity(s.weights.len());
         let mut c = 0.0;
@@ -132,7 +134,7 @@ impl StochasticScanMatching {
             cumulative.push(c);
         }
         let last = s.poses.len() - 1;
-        (0..s.poses.len())
+        (0..count.max(1))
             .map(|_| {
                 let r: f64 = rng.random::<f64>() * c;
                 let j = cumulative.partition_point(|&cj| cj < r).min(last);
@@ -161,10 +163,15 @@ pub(crate) fn spread(poses: &[Se2]) -> f64 {
         / n
 }
 
-/// Eq. 27 with a circular mean for θ.
+/// Eq. 27 with a circular mean for θ; the weights are normalised here, so a subset of a
+/// sample set (one node's samples) is averaged correctly.
 pub(crate) fn weighted_mean(poses: &[Se2], weights: &[f64]) -> Option<Se2> {
-    let x = poses.iter().zip(weights).map(|(p, w)| p.x * w).sum::<f64>();
-    let y = poses.iter().zip(weights).map(|(p, w)| p.y * w).sum::<f64>();
+    let total = weights.iter().sum::<f64>();
+    if total.is_nan() || total <= 0.0 {
+        return None;
+    }
+    let x = poses.iter().zip(weights).map(|(p, w)| p.x * w).sum::<f64>() / total;
+    let y = poses.iter().zip(weights).map(|(p, w)| p.y * w).sum::<f64>() / total;
     let thetas: Vec<f64> = poses.iter().map(|p| p.theta).collect();
     Some(Se2::new(x, y, circular_mean(&thetas, weights)?))
 }

@@ -25,11 +25,12 @@ use crate::depth_map::DepthMap360;
 use crate::icp_point_to_point::IcpPointToPoint;
 use crate::matcher::{MatchResult, ScanMatcher};
 use crate::scan::Scan;
-use crate::similarity::{DepthComparator, Similarity, confidence};
-pub use crate::ssm_config::{Anneal, InitialSpread, SsmConfig};
+use crate::similarity::{Comparator, Similarity, confidence};
+pub use crate::ssm_config::{Anneal, Comparison, InitialSpread, SsmConfig};
 use crate::ssm_sampling::{Samples, spread, weighted_mean};
 use objloc_core::Se2;
 use objloc_core::rng::Rng;
+use serde::Serialize;
 
 /// The stochastic scan matcher.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -39,12 +40,24 @@ pub struct StochasticScanMatching {
 }
 
 /// The outcome of SSM over several candidate nodes (Sec. 4.3.3).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CandidateMatch {
     /// Index of the node the samples converged into (the correct node).
     pub node: usize,
     /// The fine pose relative to that node, its d_min and confidence (Eq. 27, 28).
     pub result: MatchResult,
+}
+
+/// The samples of one iteration, kept by [`StochasticScanMatching::trace_candidates`] (the
+/// hybrid-map paper's Fig. 16).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SampleSet {
+    /// Iteration (0 = the initial samples of Eq. 17).
+    pub iteration: usize,
+    /// Sample poses, each in the frame of its node.
+    pub poses: Vec<Se2>,
+    /// Index (into the candidates) of each sample's node.
+    pub nodes: Vec<usize>,
 }
 
 impl StochasticScanMatching {
@@ -62,36 +75,76 @@ impl StochasticScanMatching {
         current: &DepthMap360,
         rng: &mut Rng,
     ) -> Option<CandidateMatch> {
+        self.run(candidates, current, rng, None)
+    }
+
+    /// [`StochasticScanMatching::align_candidates`], also returning every iteration's samples
+    /// (the same random draws, so the same result).
+    pub fn trace_candidates(
+        &self,
+        candidates: &[(&DepthMap360, Se2)],
+        current: &DepthMap360,
+        rng: &mut Rng,
+    ) -> Option<(CandidateMatch, Vec<SampleSet>)> {
+        let mut sets = Vec::new();
+        let m = self.run(candidates, current, rng, Some(&mut sets))?;
+        Some((m, sets))
+    }
+
+    fn run(
+        &self,
+        candidates: &[(&DepthMap360, Se2)],
+        current: &DepthMap360,
+        rng: &mut Rng,
+        mut trace: Option<&mut Vec<SampleSet>>,
+    ) -> Option<CandidateMatch> {
         let cfg = &self.config;
-        let cap = cfg.max_bin_difference_m.unwrap_or(f64::INFINITY);
-        let cmps: Vec<DepthComparator> = candidates
-            .iter()
-            .map(|(r, _)| DepthComparator::new(r, current).with_cap(cap))
-            .collect();
         if current.valid_count() == 0 || candidates.iter().all(|(r, _)| r.valid_count() == 0) {
             return None;
         }
+        let cap = cfg.max_bin_difference_m.unwrap_or(f64::INFINITY);
+        let cmps: Vec<Comparator> = candidates
+            .iter()
+            .map(|(r, _)| Comparator::new(cfg.comparison, r, current, cap))
+            .collect();
         let (mut poses, mut nodes) = (Vec::new(), Vec::new());
         for (k, (_, x0)) in candidates.iter().enumerate() {
             poses.extend(self.initial_samples(*x0, rng));
             nodes.resize(poses.len(), k);
         }
+        let pool = cfg.pool_samples.unwrap_or(poses.len());
+        let mut record = |iteration: usize, poses: &[Se2], nodes: &[usize]| {
+            if let Some(sets) = trace.as_deref_mut() {
+                sets.push(SampleSet {
+                    iteration,
+                    poses: poses.to_vec(),
+                    nodes: nodes.to_vec(),
+                });
+            }
+        };
+        record(0, &poses, &nodes);
         let mut samples = self.weigh(&cmps, poses, nodes);
         let (mut iterations, mut converged) = (0, self.is_converged(&samples));
-        while !converged && iterations < cfg.max_iterations {
-            let (poses, nodes) = self.resample(&samples, rng, 1.0);
+        let factor = cfg.anneal.map_or(1.0, |a| a.factor);
+        // Eq. 26 decides when the paper's iteration ends; annealing steps follow with B scaled
+        // by factor^k.
+        let mut k = 0;
+        loop {
+            let scale = if !converged && iterations < cfg.max_iterations {
+                1.0
+            } else if k < cfg.anneal.map_or(0, |a| a.iterations) {
+                k += 1;
+                factor.powi(k as i32)
+            } else {
+                break;
+            };
+            let (poses, nodes) = self.resample(&samples, rng, scale, pool);
+            record(iterations + 1, &poses, &nodes);
             samples = self.weigh(&cmps, poses, nodes);
             iterations += 1;
-            converged = self.is_converged(&samples);
-        }
-        for k in 1..=cfg.anneal.map_or(0, |a| a.iterations) {
-            let (poses, nodes) = self.resample(
-                &samples,
-                rng,
-                cfg.anneal.map_or(1.0, |a| a.factor).powi(k as i32),
-            );
-            samples = self.weigh(&cmps, poses, nodes);
-            iterations += 1;
+            if k == 0 {
+                converged = self.is_converged(&samples);
+            }
         }
         Some(self.estimate(&samples, candidates, iterations, converged))
     }

@@ -1,14 +1,14 @@
-//! The parallel, traced SSM of `fine_pose` gives the result of objloc-scanmatch's pooled SSM.
+//! The fine pose over candidate nodes (objloc-scanmatch's pooled SSM) on rendered horizontal
+//! depth maps: tracing does not change the result, and the samples settle in the right node.
 
 use objloc_core::Se2;
 use objloc_core::rng::stream;
-use objloc_hybrid::fine_pose::{FineOptions, fine_pose};
 use objloc_hybrid::stereo::{StereoConfig, horizontal_depth_map};
 use objloc_render::Scene;
 use objloc_scanmatch::stochastic_scan_matching::{SsmConfig, StochasticScanMatching};
 
 #[test]
-fn fine_pose_matches_scanmatch_and_finds_the_right_node() {
+fn fine_pose_is_traced_faithfully_and_finds_the_right_node() {
     let mut scene = Scene::room(7.0, 4.0, 2.5);
     scene
         .walls
@@ -27,40 +27,23 @@ fn fine_pose_matches_scanmatch_and_finds_the_right_node() {
     let coarse_b = node_b.between(&robot);
     let cands = [(&map_a, coarse_a), (&map_b, coarse_b)];
     for cfg in [SsmConfig::tuned(), SsmConfig::paper()] {
-        let ours = fine_pose(
-            &cands,
-            &current,
-            &cfg,
-            &mut stream(5, &[1]),
-            FineOptions {
-                trace: true,
-                pool_samples: None,
-            },
-        )
-        .unwrap();
-        let theirs = StochasticScanMatching { config: cfg }
+        let ssm = StochasticScanMatching { config: cfg };
+        let (traced, sets) = ssm
+            .trace_candidates(&cands, &current, &mut stream(5, &[1]))
+            .unwrap();
+        let plain = ssm
             .align_candidates(&cands, &current, &mut stream(5, &[1]))
             .unwrap();
-        assert_eq!(ours.candidate, theirs.node);
-        assert_eq!(ours.result.iterations, theirs.result.iterations);
-        assert!(
-            ours.result.pose.distance(&theirs.result.pose) < 1e-9,
-            "{:?} vs {:?}",
-            ours.result,
-            theirs.result
-        );
-        assert_eq!(ours.trace.len(), ours.result.iterations + 1);
-        assert_eq!(ours.trace[0].poses.len(), 2 * cfg.n_samples);
+        assert_eq!(traced, plain, "tracing draws the same numbers");
+        assert_eq!(sets.len(), plain.result.iterations + 1);
+        assert_eq!(sets[0].poses.len(), 2 * cfg.n_samples);
     }
-    let best = fine_pose(
-        &cands,
-        &current,
-        &SsmConfig::tuned(),
-        &mut stream(5, &[1]),
-        FineOptions::default(),
-    )
+    let best = StochasticScanMatching {
+        config: SsmConfig::tuned(),
+    }
+    .align_candidates(&cands, &current, &mut stream(5, &[1]))
     .unwrap();
-    assert_eq!(best.candidate, 0, "node A is the one the robot is in");
+    assert_eq!(best.node, 0, "node A is the one the robot is in");
     assert!(
         best.result.pose.distance(&truth) < 0.05 && best.result.pose.heading_error(&truth) < 0.02,
         "{:?} vs {truth:?}",
