@@ -3,7 +3,9 @@
 use objloc_core::dataset::Dataset;
 use objloc_core::object_map::ObjectMap;
 use objloc_core::tum::{StampedPose, write_tum};
-use objloc_pf::{Appearance, Association, FilterConfig, StepReport, UpdateModel, run_dataset};
+use objloc_pf::{
+    Appearance, Association, FilterConfig, Particles, StepReport, UpdateModel, run_dataset,
+};
 use objloc_pvhk::ModelLibrary;
 use std::path::PathBuf;
 
@@ -42,6 +44,14 @@ pub struct Args {
     /// Print the per-step reports (estimate, covariance, weight near it) as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Directory for particle snapshots, `particles_stepNNNN.ply` (x, y, z = 0, theta, weight),
+    /// which CloudCompare or Open3D open and `objloc report --particles` draws.
+    #[arg(long)]
+    pub particles_ply: Option<PathBuf>,
+    /// Steps to snapshot (comma-separated); the first, quarter, half, three-quarter and last
+    /// steps when omitted.
+    #[arg(long, value_delimiter = ',', requires = "particles_ply")]
+    pub snapshot_steps: Option<Vec<usize>>,
 }
 
 /// Parses an association method name.
@@ -67,6 +77,18 @@ pub fn localize(
     models: Option<&ModelLibrary>,
     seed: u64,
 ) -> anyhow::Result<Vec<StepReport>> {
+    localize_with(ds, cfg, update, models, seed, |_, _| Ok(()))
+}
+
+/// [`localize`], calling `snapshot(step, particles)` after every step (e.g. to write them).
+pub fn localize_with(
+    ds: &Dataset,
+    cfg: FilterConfig,
+    update: UpdateModel,
+    models: Option<&ModelLibrary>,
+    seed: u64,
+    mut snapshot: impl FnMut(usize, &Particles) -> anyhow::Result<()>,
+) -> anyhow::Result<Vec<StepReport>> {
     let tables = match (update, models) {
         (UpdateModel::Position, _) => vec![Appearance::None; ds.len()],
         (_, None) => anyhow::bail!(
@@ -75,15 +97,21 @@ pub fn localize(
         (_, Some(lib)) => objloc_glsor3d::appearance::dataset_appearance(ds, lib, update, 0.0)?,
     };
     let bar = super::progress::bar(ds.len(), "localizing");
+    let mut failed = None;
     let reports = run_dataset(
         ds,
         cfg,
         seed,
         |t| tables[t].clone(),
-        |_, _, _| bar.inc(1),
+        |t, pf, _| {
+            bar.inc(1);
+            if failed.is_none() {
+                failed = snapshot(t, pf.particles()).err();
+            }
+        },
     )?;
     bar.finish_and_clear();
-    Ok(reports)
+    failed.map_or(Ok(reports), Err)
 }
 
 /// The estimates as a TUM trajectory stamped like the dataset's frames.
@@ -112,10 +140,38 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     cfg.update.sigma_position = a.sigma.unwrap_or(ds.meta.sensor.sigma_position);
     cfg.update.association = a.association;
     let models = a.models.as_deref().map(ModelLibrary::load).transpose()?;
-    let reports = localize(&ds, cfg, a.update, models.as_ref(), a.seed)?;
+    let steps = snapshot_steps(a.snapshot_steps.as_deref(), ds.len());
+    let reports = localize_with(&ds, cfg, a.update, models.as_ref(), a.seed, |t, p| match &a
+        .particles_ply
+    {
+        Some(dir) if steps.contains(&t) => write_particles(dir, t, p),
+        _ => Ok(()),
+    })?;
     write_tum(&a.out, &trajectory(&ds, &reports))?;
     if a.json {
         super::print_json(&reports)?;
     }
+    Ok(())
+}
+
+/// The steps to snapshot: those asked for, or five spread over the run.
+fn snapshot_steps(asked: Option<&[usize]>, len: usize) -> Vec<usize> {
+    match asked {
+        Some(s) => s.to_vec(),
+        None if len == 0 => Vec::new(),
+        None => (0..5).map(|k| k * (len - 1) / 4).collect(),
+    }
+}
+
+/// Writes `dir/particles_stepNNNN.ply`: one vertex per particle at z = 0, with its heading and
+/// normalized weight as scalar channels.
+fn write_particles(dir: &std::path::Path, step: usize, p: &Particles) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let points: Vec<[f64; 3]> = p.x.iter().zip(&p.y).map(|(&x, &y)| [x, y, 0.0]).collect();
+    objloc_mesh::ply::write_point_cloud_ply(
+        &dir.join(format!("particles_step{step:04}.ply")),
+        &points,
+        &[("theta", &p.theta), ("weight", &p.weight)],
+    )?;
     Ok(())
 }

@@ -101,6 +101,10 @@ pub struct EvalArgs {
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Directory for `recognition.json` and the confusion matrix (`confusion_matrix.png`),
+    /// which `objloc report --experiment DIR` shows.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 fn names(list: &str) -> Vec<&str> {
@@ -208,6 +212,25 @@ pub fn run_eval(a: &EvalArgs) -> anyhow::Result<()> {
         ..EvalConfig::default()
     };
     let report = evaluate(&library, &srcs, &cfg)?;
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir)?;
+        let c = &report.confusion;
+        objloc_eval::figures::confusion_matrix(
+            &dir.join("confusion_matrix.png"),
+            &format!(
+                "recognition: class accuracy {:.1} %",
+                100.0 * report.overall.class_accuracy
+            ),
+            &c.true_classes,
+            &c.predicted_classes,
+            &c.counts,
+        )?;
+        objloc_core::error::write_atomic(
+            &dir.join("recognition.json"),
+            serde_json::to_string_pretty(&report)?.as_bytes(),
+        )?;
+        super::progress::note(format_args!("wrote {}", dir.display()));
+    }
     if a.json {
         return super::print_json(&report);
     }
