@@ -26,6 +26,11 @@ pub enum Which {
     ///
     /// Example: `objloc experiment hybrid --env home --quick --json`
     Hybrid(HybridArgs),
+    /// Kidnapped robot: converge, teleport the robot (odometry does not see it), and measure the
+    /// re-convergence and the failure flag.
+    ///
+    /// Example: `objloc experiment kidnap --quick --json`
+    Kidnap(super::experiment_kidnap::KidnapArgs),
 }
 
 /// Options of `experiment hybrid`.
@@ -80,6 +85,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     match &a.which {
         Which::Glsor3d(g) => glsor3d(g),
         Which::Hybrid(h) => hybrid(h),
+        Which::Kidnap(k) => super::experiment_kidnap::run(k),
     }
 }
 

@@ -4,6 +4,7 @@ pub mod demo;
 pub mod eval;
 pub mod experiment;
 pub mod experiment_kidnap;
+pub mod experiment_kidnap;
 pub mod hybrid;
 pub mod localize;
 pub mod model;
