@@ -84,6 +84,10 @@ fn run_and_experiment_reports_load_every_figure() {
         "500",
         "--out",
         &p("est.tum"),
+        "--particles-ply",
+        &p("particles"),
+        "--snapshot-steps",
+        "0,40",
     ]);
     objloc(&[
         "report",
@@ -91,11 +95,16 @@ fn run_and_experiment_reports_load_every_figure() {
         &p("ds"),
         "--est",
         &p("est.tum"),
+        "--particles",
+        &p("particles"),
         "--out",
         &p("run"),
     ]);
     let (total, loaded) = figures_loaded(&browser, &dir.path().join("run/index.html"));
-    assert_eq!(total, 2, "trajectories and error per step");
+    assert_eq!(
+        total, 4,
+        "trajectories, error per step, two particle snapshots"
+    );
     assert_eq!(loaded, total);
 
     // An experiment directory: its figures (here the run's) and a JSON of rows.
