@@ -35,6 +35,7 @@ enum Command {
     /// Evaluate recognition on held-out rendered views: class accuracy, view-angle errors.
     RecognizeEval(cmd::model::EvalArgs),
     Report(cmd::report::Args),
+    ExportMap(cmd::export_map::Args),
 }
 
 fn main() -> ExitCode {
@@ -53,6 +54,7 @@ fn main() -> ExitCode {
         Command::Recognize(a) => cmd::model::run_recognize(&a),
         Command::RecognizeEval(a) => cmd::model::run_eval(&a),
         Command::Report(a) => cmd::report::run(&a),
+        Command::ExportMap(a) => cmd::export_map::run(&a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

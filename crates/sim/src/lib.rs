@@ -5,9 +5,11 @@
 //! - [`trajectory`]: the robot's true path along the waypoints.
 //! - [`object_sensor`]: object observations in the field of view, with noise, misses, clutter.
 //! - [`scene3d`]: the 3D scene: meshes, walls, floor plans, people.
+//! - [`occupancy_export`]: the world as a ROS map_server occupancy grid.
 //! - [`simulate`]: the whole run, with noisy odometry from the odometry motion model.
 
 pub mod object_sensor;
+pub mod occupancy_export;
 pub mod scene3d;
 pub mod simulate;
 pub mod trajectory;

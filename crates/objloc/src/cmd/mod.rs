@@ -3,6 +3,7 @@
 pub mod demo;
 pub mod eval;
 pub mod experiment;
+pub mod export_map;
 pub mod experiment_kidnap;
 pub mod experiment_kidnap;
 pub mod hybrid;
