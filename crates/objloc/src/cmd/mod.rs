@@ -5,7 +5,6 @@ pub mod eval;
 pub mod experiment;
 pub mod export_map;
 pub mod experiment_kidnap;
-pub mod experiment_kidnap;
 pub mod hybrid;
 pub mod localize;
 pub mod model;
