@@ -1,3 +1,68 @@
 //! Beyond both papers: one particle filter that uses the objects (GLSOR-3D) and the room's
 //! layout (the horizontal depth scan, as the hybrid-map paper's fine pose does) together, and
 //! says "two places are possible" when it cannot yet tell.
+//!
+//! - [`floor_plan`]: a few rooms cut from a ROS map_server floor plan, its free space and walls.
+//! - [`fused_world`]: those rooms furnished with real meshes, and the robot's paths.
+//! - [`fused_dataset`]: depth-camera object observations plus the horizontal scan per step.
+//! - [`scan_refinement`]: the scan models of a floor plan and the scan-matching refinement of
+//!   hypotheses (the fine stage of coarse-to-fine).
+//! - [`localizer`]: the modes `objects`, `scan` and `fused` over one filter
+//!   (`objloc_pf::ParticleFilter::step_with`), with multi-hypothesis output.
+//! - [`experiment`]: `objloc experiment fused`, next to the papers' figures.
+//!
+//! The scan updates themselves (likelihood field, beam model) and the clustering live in
+//! objloc-pf (`scan_likelihood_field`, `scan_beam_model`, `hypotheses`).
+
+pub mod experiment;
+pub mod floor_plan;
+pub mod fused_dataset;
+pub mod fused_world;
+pub mod localizer;
+pub mod scan_refinement;
+
+pub use experiment::{ExperimentConfig, ExperimentOutput, Row, run_experiment};
+pub use localizer::{LocalizedStep, LocalizerConfig, Mode, ScanGate, ScanModel, localize_run};
+
+/// Why a fused run could not be set up or completed.
+#[derive(Debug, thiserror::Error)]
+pub enum FusedError {
+    /// A map, mesh or world file is malformed or missing.
+    #[error(transparent)]
+    Format(#[from] objloc_core::FormatError),
+    /// The rooms do not fit the building map.
+    #[error(transparent)]
+    Crop(#[from] floor_plan::CropError),
+    /// The distance field could not be built.
+    #[error(transparent)]
+    Field(#[from] objloc_pf::scan_distance_field::FieldError),
+    /// A scan model's settings are invalid.
+    #[error(transparent)]
+    ScanModel(#[from] objloc_pf::scan_likelihood_field::ScanModelError),
+    /// A path runs through a wall.
+    #[error("path {path} passes through or within 0.25 m of a wall at ({:.2}, {:.2})", at[0], at[1])]
+    PathBlocked {
+        /// Path index.
+        path: usize,
+        /// The first blocked point.
+        at: [f64; 2],
+    },
+    /// The 3D scene could not be built.
+    #[error(transparent)]
+    Scene(#[from] objloc_sim::scene3d::SceneError),
+    /// The object models could not be built.
+    #[error(transparent)]
+    Recognition(#[from] objloc_recognition::RecognitionError),
+    /// The appearance tables could not be computed.
+    #[error(transparent)]
+    Appearance(#[from] objloc_glsor3d::appearance::AppearanceError),
+    /// The filter could not start.
+    #[error(transparent)]
+    Init(#[from] objloc_pf::global_initialization::InitError),
+    /// Errors could not be measured.
+    #[error(transparent)]
+    Eval(#[from] objloc_eval::trajectory_error::EvalError),
+    /// The real data is not there.
+    #[error("real data missing: {0}")]
+    MissingData(String),
+}

@@ -1,0 +1,266 @@
+//! The fused experiment: global localization in rooms of a real building, furnished with real
+//! meshes, by objects only, scan only and both; each row next to the papers' figures.
+//!
+//! Protocol: the Willow Garage rooms of [`crate::fused_world::willow_rooms`], its paths, a few
+//! seeds per path (one dataset per path and seed, shared by the three modes), J particles from
+//! a uniform start. Errors at the last step; success = within 0.3 m and 10° (as the GLSOR-3D
+//! experiment); steps to converge = the first step from which the error stays within those.
+
+use crate::FusedError;
+use crate::fused_dataset::{RunSimConfig, simulate_run};
+use crate::fused_world::{FusedWorld, build_world, willow_rooms};
+use crate::localizer::{LocalizerConfig, Mode, localize_run};
+use crate::scan_refinement::ScanMap;
+use objloc_core::tum::StampedPose;
+use objloc_eval::summary::stats;
+use objloc_eval::{SuccessBounds, trajectory_errors};
+use objloc_glsor3d::appearance::dataset_appearance;
+use objloc_pf::UpdateModel;
+use objloc_pf::scan_beam_model::BeamModelConfig;
+use objloc_pf::scan_likelihood_field::LikelihoodFieldConfig;
+use objloc_pvhk::ModelLibrary;
+use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+
+/// Settings of the experiment.
+#[derive(Debug, Clone)]
+pub struct ExperimentConfig {
+    /// `../shared/data` (maps/ and meshes/ inside).
+    pub data_dir: PathBuf,
+    /// Where the rooms' map_server files are written.
+    pub work_dir: PathBuf,
+    /// Seeds per path (dataset noise and filter draws).
+    pub seeds: Vec<u64>,
+    /// Paths of the world to drive (indices).
+    pub paths: Vec<usize>,
+    /// Seed of the furniture placement.
+    pub world_seed: u64,
+    /// The localizer (particles, scan model, gate, refinement).
+    pub localizer: LocalizerConfig,
+    /// The simulation.
+    pub sim: RunSimConfig,
+}
+
+impl ExperimentConfig {
+    /// Three paths × three seeds, 2000 particles.
+    #[must_use]
+    pub fn full(data_dir: &Path, work_dir: &Path, seed: u64) -> Self {
+        ExperimentConfig {
+            data_dir: data_dir.to_path_buf(),
+            work_dir: work_dir.to_path_buf(),
+            seeds: (seed..seed + 3).collect(),
+            paths: vec![0, 1, 2],
+            world_seed: 1,
+            localizer: LocalizerConfig::default(),
+            sim: RunSimConfig::default(),
+        }
+    }
+
+    /// Two paths, one seed.
+    #[must_use]
+    pub fn quick(data_dir: &Path, work_dir: &Path, seed: u64) -> Self {
+        ExperimentConfig {
+            seeds: vec![seed],
+            paths: vec![0, 1],
+            ..ExperimentConfig::full(data_dir, work_dir, seed)
+        }
+    }
+}
+
+/// One localization run.
+#[derive(Debug, Clone, Serialize)]
+pub struct Run {
+    /// Path index.
+    pub path: usize,
+    /// Seed.
+    pub seed: u64,
+    /// Mode.
+    pub mode: Mode,
+    /// Final position error (metres).
+    pub final_position_m: f64,
+    /// Final heading error (degrees).
+    pub final_heading_deg: f64,
+    /// First step from which the error stays within 0.3 m and 10°.
+    pub steps_to_converge: Option<usize>,
+    /// Steps in the run.
+    pub steps: usize,
+    /// Hypotheses reported at the last step.
+    pub final_hypotheses: usize,
+}
+
+/// One row of the table.
+#[derive(Debug, Clone, Serialize)]
+pub struct Row {
+    /// Mode.
+    pub mode: Mode,
+    /// Runs.
+    pub runs: usize,
+    /// Share ending within 0.3 m and 10°.
+    pub success_rate: f64,
+    /// Median steps to converge over the runs that converged.
+    pub median_steps_to_converge: Option<f64>,
+    /// Median final position error (metres).
+    pub median_final_position_m: f64,
+    /// Median final heading error (degrees).
+    pub median_final_heading_deg: f64,
+    /// Mean final position error (metres).
+    pub mean_final_position_m: f64,
+    /// Mean final heading error (degrees).
+    pub mean_final_heading_deg: f64,
+}
+
+/// A published figure to read the rows against.
+#[derive(Debug, Clone, Serialize)]
+pub struct PaperFigure {
+    /// Where it is from.
+    pub source: &'static str,
+    /// Mean position error (metres), or per axis `[x, y]`.
+    pub position_m: Vec<f64>,
+    /// Mean heading error (degrees).
+    pub heading_deg: f64,
+}
+
+/// The papers' figures the issue compares against.
+#[must_use]
+pub fn paper_figures() -> Vec<PaperFigure> {
+    vec![
+        PaperFigure {
+            source: "GLSOR-3D, all objects, glsor3d update (Table I): mean 0.185 m, 5.01°",
+            position_m: vec![0.185],
+            heading_deg: 5.01,
+        },
+        PaperFigure {
+            source: "hybrid maps, home (Fig. 20): mean |Δx| 38.6 mm, |Δy| 40.0 mm, |Δθ| 2.91°",
+            position_m: vec![0.0386, 0.0400],
+            heading_deg: 2.91,
+        },
+    ]
+}
+
+/// Everything the experiment produced.
+#[derive(Debug, Clone, Serialize)]
+pub struct ExperimentOutput {
+    /// The table.
+    pub rows: Vec<Row>,
+    /// The papers' figures.
+    pub papers: Vec<PaperFigure>,
+    /// Every run.
+    pub runs: Vec<Run>,
+    /// Objects placed in the world.
+    pub objects: usize,
+}
+
+/// The five prototype meshes as object models, seen as the experiment's camera sees them,
+/// in one range band (2.1 m, the middle of the default bands).
+pub fn build_models(
+    cfg: &ExperimentConfig,
+    world: &FusedWorld,
+) -> Result<ModelLibrary, FusedError> {
+    let mut names: Vec<&str> = world.map.objects.iter().map(|o| o.class.as_str()).collect();
+    names.sort_unstable();
+    names.dedup();
+    let sources = ObjectSource::from_mesh_dir(&world.meshes_dir, &names)?;
+    let build = ModelBuildConfig {
+        band_ranges_m: vec![2.1],
+        height_m: cfg.sim.depth.camera_height,
+        pvhk: cfg.sim.depth.pvhk.clone(),
+        ..ModelBuildConfig::default()
+    };
+    let mut build = build;
+    build.sensor.resolution_scale = cfg.sim.depth.resolution_scale;
+    Ok(build_library(&sources, &build)?.library.bands()[0]
+        .library
+        .clone())
+}
+
+/// Runs the protocol.
+pub fn run_experiment(cfg: &ExperimentConfig) -> Result<ExperimentOutput, FusedError> {
+    let spec = willow_rooms(&cfg.data_dir);
+    if !spec.map_yaml.is_file() || !spec.meshes_dir.is_dir() {
+        return Err(FusedError::MissingData(format!(
+            "{} and {} are needed (the shared real data)",
+            spec.map_yaml.display(),
+            spec.meshes_dir.display()
+        )));
+    }
+    let world = build_world(&spec, &cfg.work_dir, cfg.world_seed)?;
+    let library = build_models(cfg, &world)?;
+    let map = ScanMap::new(
+        &world.grid,
+        LikelihoodFieldConfig::default(),
+        BeamModelConfig::default(),
+    )?;
+    let mut runs = Vec::new();
+    for &k in &cfg.paths {
+        for &seed in &cfg.seeds {
+            let run = simulate_run(&world, k, &cfg.sim, seed)?;
+            let tables = dataset_appearance(&run.dataset, &library, UpdateModel::Glsor3d, 0.0)?;
+            let truth: &[StampedPose] = run.dataset.ground_truth.as_deref().unwrap_or_default();
+            for mode in Mode::ALL {
+                let mut lc = cfg.localizer;
+                lc.filter.odometry = world.sim_world(k).odometry;
+                let steps = localize_run(&run, &tables, &map, mode, &lc, seed)?;
+                let est: Vec<StampedPose> = steps
+                    .iter()
+                    .zip(&run.dataset.frames)
+                    .map(|(s, f)| StampedPose {
+                        stamp: f.stamp,
+                        pose: s.estimate,
+                    })
+                    .collect();
+                let e = trajectory_errors(truth, &est, 0.01, SuccessBounds::default())?;
+                runs.push(Run {
+                    path: k,
+                    seed,
+                    mode,
+                    final_position_m: e.final_position_error_m,
+                    final_heading_deg: e.final_heading_error_deg,
+                    steps_to_converge: e.steps_to_converge,
+                    steps: steps.len(),
+                    final_hypotheses: steps.last().map_or(0, |s| s.hypotheses.clusters.len()),
+                });
+            }
+        }
+    }
+    Ok(ExperimentOutput {
+        rows: summarize(&runs),
+        papers: paper_figures(),
+        runs,
+        objects: world.map.objects.len(),
+    })
+}
+
+/// One row per mode.
+#[must_use]
+pub fn summarize(runs: &[Run]) -> Vec<Row> {
+    Mode::ALL
+        .iter()
+        .filter_map(|&mode| {
+            let rs: Vec<&Run> = runs.iter().filter(|r| r.mode == mode).collect();
+            if rs.is_empty() {
+                return None;
+            }
+            let pos = stats(&rs.iter().map(|r| r.final_position_m).collect::<Vec<_>>());
+            let head = stats(&rs.iter().map(|r| r.final_heading_deg).collect::<Vec<_>>());
+            let ok = rs
+                .iter()
+                .filter(|r| r.final_position_m <= 0.3 && r.final_heading_deg <= 10.0)
+                .count();
+            let conv: Vec<f64> = rs
+                .iter()
+                .filter_map(|r| r.steps_to_converge.map(|s| s as f64))
+                .collect();
+            Some(Row {
+                mode,
+                runs: rs.len(),
+                success_rate: ok as f64 / rs.len() as f64,
+                median_steps_to_converge: (!conv.is_empty()).then(|| stats(&conv).median),
+                median_final_position_m: pos.median,
+                median_final_heading_deg: head.median,
+                mean_final_position_m: pos.mean,
+                mean_final_heading_deg: head.mean,
+            })
+        })
+        .collect()
+}
