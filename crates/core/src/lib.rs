@@ -8,6 +8,30 @@
 //! - [`odometry`]: the odometry motion model (Probabilistic Robotics, Table 5.6).
 //! - [`rng`]: the seeded random streams all randomness comes from.
 //! - [`error`]: the typed error of every reader, with file, place and expectation.
+//!
+//! # Example
+//!
+//! ```
+//! use objloc_core::Se2;
+//! use objloc_core::object_map::ObjectMap;
+//! use std::path::Path;
+//!
+//! // The robot at (1, 2) facing +y sees an object 1.5 m ahead: where is it in the map?
+//! let robot = Se2::new(1.0, 2.0, std::f64::consts::FRAC_PI_2);
+//! let [x, y] = robot.transform_point([1.5, 0.0]);
+//! assert!((x - 1.0).abs() < 1e-12 && (y - 3.5).abs() < 1e-12);
+//!
+//! let map = ObjectMap::from_json(
+//!     r#"{"version": 1, "bounds": {"min": [0, 0], "max": [5, 4]},
+//!         "objects": [{"id": 1, "class": "sofa", "x": 1.0, "y": 3.5, "theta": 0.0}]}"#,
+//!     Path::new("inline.json"),
+//! )
+//! .unwrap();
+//! assert_eq!(map.objects[0].class, "sofa");
+//! // A malformed map names the field that is wrong.
+//! let bad = ObjectMap::from_json(r#"{"version": 1}"#, Path::new("bad.json"));
+//! assert!(bad.unwrap_err().to_string().contains("bad.json"));
+//! ```
 
 pub mod angle;
 pub mod dataset;

@@ -8,6 +8,22 @@
 //! - [`furniture`]: a built-in library of parametric furniture with known symmetry orders.
 //! - [`depth_image`]: depth and label images, camera intrinsics, back-projection to an organized
 //!   point grid; [`png16`]: 16-bit PNG files in the TUM convention (metres × 5000).
+//!
+//! # Example
+//!
+//! ```
+//! use objloc_mesh::furniture::builtin;
+//! use objloc_mesh::ply::{PlyEncoding, parse_ply, ply_bytes};
+//! use std::path::Path;
+//!
+//! let chair = builtin("chair_a").expect("a built-in");
+//! let bytes = ply_bytes(&chair, PlyEncoding::BinaryLittleEndian);
+//! let back = parse_ply(&bytes, Path::new("chair.ply")).unwrap();
+//! assert_eq!(back.triangles.len(), chair.triangles.len());
+//! // A header claiming more vertices than the file holds is refused before allocating.
+//! let lie = b"ply\nformat ascii 1.0\nelement vertex 1000000000000\nproperty float x\nproperty float y\nproperty float z\nend_header\n";
+//! assert!(parse_ply(lie, Path::new("lie.ply")).is_err());
+//! ```
 
 pub mod depth_image;
 pub mod furniture;

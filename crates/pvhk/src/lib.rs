@@ -12,6 +12,25 @@
 //! (the library, Eq. 7, class posteriors). [`figure`] draws a model like Fig. 4(b);
 //! [`synthetic`] ray-casts analytic objects for tests, benches and examples; [`cloud_io`] reads
 //! PLY / PCD partial views.
+//!
+//! # Example
+//!
+//! ```
+//! use objloc_pvhk::synthetic::{SyntheticCamera, SyntheticObject};
+//! use objloc_pvhk::{DistanceConfig, PvhkConfig, compute_descriptor, rho};
+//!
+//! // A box seen from two view angles 90° apart, and a cylinder (a trash can).
+//! let camera = SyntheticCamera::default();
+//! let cfg = PvhkConfig::default();
+//! let d = |o: &SyntheticObject, v: f64| compute_descriptor(&camera.render(o, v), &cfg).unwrap();
+//! let bin = SyntheticObject::cuboid(0.4, 0.4, 0.7);
+//! let can = SyntheticObject::cylinder(0.2, 0.7);
+//! let (a, b, c) = (d(&bin, 0.3), d(&bin, 0.3 + std::f64::consts::FRAC_PI_2), d(&can, 0.3));
+//! assert_eq!(a.values.len(), cfg.boundary_points);
+//! // The square bin's 4-fold symmetry: views 90° apart look alike.
+//! let dist = DistanceConfig::default();
+//! assert!(rho(&a, &b, &dist) < rho(&a, &c, &dist));
+//! ```
 
 pub mod boundary;
 pub mod cloud;

@@ -22,6 +22,26 @@
 //! recognize-eval`). The defaults ([`ModelBuildConfig`]: 320×240, 5°, bands at 1.6 / 2.1 /
 //! 2.7 m, held-out λ pooled per band) are the best of the variants measured by
 //! `examples/recognition_eval.rs` and `examples/recognition_tuning.rs`.
+//!
+//! # Example
+//!
+//! ```no_run
+//! use objloc_recognition::{
+//!     ModelBuildConfig, ObjectSource, ViewSource, build_library, recognize, save_library,
+//! };
+//! use std::path::Path;
+//!
+//! // Models of two built-ins, one view every 10°, saved as JSON with a Fig. 4(b) per class.
+//! let sources = vec![ObjectSource::builtin("chair_a")?, ObjectSource::builtin("sofa")?];
+//! let cfg = ModelBuildConfig { step_deg: 10.0, ..ModelBuildConfig::default() };
+//! let built = build_library(&sources, &cfg)?;
+//! save_library(&built.library, Path::new("models"))?;
+//! // Recognize a partial view from a point cloud (PLY/PCD) or a depth PNG.
+//! let view = ViewSource::from_path(Path::new("view.ply"))?;
+//! let r = recognize(&built.library, &view)?;
+//! println!("{} ({:?})", r.best_class, r.class_posterior);
+//! # Ok::<(), objloc_recognition::RecognitionError>(())
+//! ```
 
 pub mod described_views;
 pub mod error;

@@ -10,6 +10,20 @@
 //! - [`render_scan`]: the hybrid-map paper's 360-bin horizontal depth map.
 //! - [`world`]: scenes from objloc object maps, with models from files or the built-ins, and
 //!   a furnished room for examples, tests and benchmarks.
+//!
+//! # Example
+//!
+//! ```
+//! use objloc_render::world::{builtin_room, room_viewpoint};
+//! use objloc_render::{DepthCamera, NoiseModel, render_frame};
+//!
+//! // A furnished room seen by a Kinect-like camera (640 × 480, f = 525) with its noise model.
+//! let scene = builtin_room();
+//! let frame = render_frame(&scene, &DepthCamera::default(), room_viewpoint(), &NoiseModel::default(), 1);
+//! let summary = frame.summary(&scene);
+//! assert!(summary.valid_pixels > 100_000);
+//! assert!(!summary.instances.is_empty(), "objects are labelled per pixel");
+//! ```
 
 pub mod camera;
 mod frame;

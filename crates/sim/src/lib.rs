@@ -7,6 +7,19 @@
 //! - [`scene3d`]: the 3D scene: meshes, walls, floor plans, people.
 //! - [`occupancy_export`]: the world as a ROS map_server occupancy grid.
 //! - [`simulate`]: the whole run, with noisy odometry from the odometry motion model.
+//!
+//! # Example
+//!
+//! ```
+//! use objloc_sim::{World, simulate};
+//!
+//! // The embedded default world: a 10 × 8 m room with nine pieces of furniture.
+//! let world = World::default_world();
+//! let dataset = simulate(&world, 7).unwrap();
+//! assert_eq!(dataset.frames.len(), dataset.odometry.len());
+//! // The same seed gives the same dataset, bit for bit.
+//! assert_eq!(simulate(&world, 7).unwrap().odometry, dataset.odometry);
+//! ```
 
 pub mod object_sensor;
 pub mod occupancy_export;
