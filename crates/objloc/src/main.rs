@@ -10,7 +10,16 @@ use std::process::ExitCode;
 
 /// Global localization of a mobile robot in a known map, using everyday objects as landmarks.
 #[derive(Parser)]
-#[command(name = "objloc", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "objloc",
+    version,
+    about,
+    long_about = None,
+    propagate_version = true,
+    after_help = "Every command's --help ends with an example. Start with `objloc demo`.\n\
+Exit codes: 0 success; 1 the run failed; 2 the command line is wrong; 3 an input file is \
+malformed (the message names the file, the line or field, and what was expected)."
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -31,8 +40,12 @@ enum Command {
     Hybrid(cmd::hybrid::Args),
     Model(cmd::model::ModelArgs),
     /// Recognize one partial view: class posterior and most likely view angles.
+    ///
+    /// Example: `objloc recognize --models models/ --view view.ply --json`
     Recognize(cmd::model::RecognizeArgs),
     /// Evaluate recognition on held-out rendered views: class accuracy, view-angle errors.
+    ///
+    /// Example: `objloc recognize-eval --models models/ --views 100 --json --out results/recognition`
     RecognizeEval(cmd::model::EvalArgs),
     Report(cmd::report::Args),
     ExportMap(cmd::export_map::Args),

@@ -6,7 +6,9 @@ use objloc_glsor3d::experiment::{
 };
 use std::path::{Path, PathBuf};
 
-/// Run one of the papers' experiments.
+/// Run one of the papers' experiments (figures and JSON go to --out; see `objloc report`).
+///
+/// Example: `objloc experiment glsor3d --quick --json`
 #[derive(clap::Args)]
 pub struct Args {
     #[command(subcommand)]

@@ -8,7 +8,9 @@ use objloc_recognition::{
 };
 use std::path::PathBuf;
 
-/// Object models.
+/// Object models: PVHK descriptors of an object's partial views indexed by view angle.
+///
+/// Example: `objloc model build --builtin chair_a,sofa --step 5 --out models/`
 #[derive(clap::Args)]
 pub struct ModelArgs {
     #[command(subcommand)]
