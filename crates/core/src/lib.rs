@@ -7,6 +7,7 @@
 //! - [`tum`]: TUM trajectory files, read by `evo`.
 //! - [`odometry`]: the odometry motion model (Probabilistic Robotics, Table 5.6).
 //! - [`rng`]: the seeded random streams all randomness comes from.
+//! - [`progress`]: how long library calls report progress to the CLI.
 //! - [`error`]: the typed error of every reader, with file, place and expectation.
 //!
 //! # Example
@@ -39,6 +40,7 @@ pub mod error;
 pub mod object_map;
 pub mod occupancy_grid;
 pub mod odometry;
+pub mod progress;
 pub mod rng;
 pub mod se2;
 pub mod tum;
