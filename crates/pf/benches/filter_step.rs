@@ -1,64 +1,63 @@
-//! One full filter step (predict + update + estimate + resample) swept over particle counts,
-//! map sizes and observations per frame.
+//! One full filter step (predict + `glsor3d` update + resample + estimate + recovery) on the
+//! synthetic scene, swept over particle counts, map sizes and observations per frame.
+//! Run: `cargo bench -p objloc-pf --bench filter_step`. The targets of issue #8: 1 000 000
+//! particles, 1 000 objects, 3 observations < 100 ms; 2 000 particles < 0.5 ms.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use objloc_core::Se2;
-use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
-use objloc_core::rng::stream;
-use objloc_pf::{Appearance, FilterConfig, ParticleFilter};
-use rand::RngExt;
+use objloc_pf::synthetic_scene::{Scene, build_scene};
+use objloc_pf::{FilterConfig, ParticleFilter};
+use std::time::Duration;
 
-fn map(objects: usize) -> ObjectMap {
-    let side = (objects as f64).sqrt() * 3.0;
-    let mut rng = stream(1, &[]);
-    let objects = (0..objects)
-        .map(|i| MapObject {
-            id: i as u32,
-            class: format!("c{}", i % 5),
-            x: rng.random::<f64>() * side,
-            y: rng.random::<f64>() * side,
-            theta: 0.0,
-            radius: None,
-        })
-        .collect();
-    ObjectMap {
-        version: MAP_VERSION,
-        bounds: Bounds {
-            min: [0.0, 0.0],
-            max: [side, side],
-        },
-        free_space: None,
-        objects,
+/// A filter on `scene` that always resamples (the worst case of a step), driven through
+/// `warmup` frames so that it has converged.
+fn warm_filter(scene: &Scene, particles: usize, warmup: usize) -> ParticleFilter {
+    let cfg = FilterConfig {
+        particles,
+        resample_threshold: 1.0,
+        ..FilterConfig::default()
+    };
+    let mut pf = ParticleFilter::new(&scene.map, cfg, 1).expect("the scene has free space");
+    for f in scene.frames.iter().cycle().take(warmup) {
+        pf.step(f.pose, &f.positions, &f.view);
     }
+    pf
+}
+
+fn bench_step(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    particles: usize,
+    objects: usize,
+    obs: usize,
+) {
+    let scene = build_scene(objects, obs, 7);
+    let mut pf = warm_filter(&scene, particles, 20);
+    let mut frames = scene.frames.iter().cycle().skip(20);
+    g.bench_function(
+        BenchmarkId::from_parameter(format!("{particles}p_{objects}o_{obs}obs")),
+        |b| {
+            b.iter(|| {
+                let f = frames.next().expect("cycle");
+                pf.step(f.pose, &f.positions, &f.view)
+            });
+        },
+    );
 }
 
 fn step(c: &mut Criterion) {
-    let mut g = c.benchmark_group("pf_step_position");
-    g.sample_size(10);
-    for (particles, objects) in [
-        (2_000usize, 5usize),
-        (2_000, 1_000),
-        (100_000, 1_000),
-        (1_000_000, 1_000),
-    ] {
-        let m = map(objects);
-        let cfg = FilterConfig {
-            particles,
-            ..FilterConfig::default()
-        };
-        let mut pf = ParticleFilter::new(&m, cfg, 1).unwrap();
-        let obs = [[1.5, 0.2], [2.5, -0.4], [3.0, 0.8]];
-        let mut x = 0.0;
-        g.bench_with_input(
-            BenchmarkId::from_parameter(format!("{particles}p_{objects}o_3obs")),
-            &particles,
-            |b, _| {
-                b.iter(|| {
-                    x += 0.1;
-                    pf.step(Se2::new(x, 0.0, 0.0), &obs, &Appearance::None)
-                });
-            },
-        );
+    let mut g = c.benchmark_group("pf_step_glsor3d");
+    g.sample_size(10).warm_up_time(Duration::from_millis(500));
+    for particles in [1_000usize, 2_000, 10_000, 100_000] {
+        g.measurement_time(Duration::from_secs(2));
+        bench_step(&mut g, particles, 1_000, 3);
+    }
+    g.measurement_time(Duration::from_secs(4));
+    bench_step(&mut g, 1_000_000, 1_000, 3);
+    g.measurement_time(Duration::from_secs(2));
+    for objects in [5usize, 100, 5_000] {
+        bench_step(&mut g, 2_000, objects, 3);
+    }
+    for obs in [1usize, 5, 10] {
+        bench_step(&mut g, 2_000, 1_000, obs);
     }
     g.finish();
 }

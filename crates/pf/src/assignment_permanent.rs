@@ -57,17 +57,8 @@ pub fn log_joint_likelihood(
         return log_sum_exp(log_a);
     }
     let mut log_scale = 0.0;
-    // The sweep's state has 2^N entries: beyond MAX_SWEEP_ROWS even an explicit request falls
-    // back to the independent approximation rather than allocate without bound.
-    let limit = if method == Association::ColumnSweep {
-        MAX_SWEEP_ROWS
-    } else {
-        MAX_EXACT_ROWS
-    };
-    let sweeps = matches!(method, Association::ColumnSweep | Association::Auto) && rows <= limit;
-    let dp_len = if sweeps { 1usize << rows } else { 0 };
     scratch.clear();
-    scratch.resize(rows * cols + dp_len, 0.0);
+    scratch.resize(rows * cols, 0.0);
     for r in 0..rows {
         let row = &log_a[r * cols..(r + 1) * cols];
         let m = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -79,19 +70,114 @@ pub fn log_joint_likelihood(
             *dst = (l - m).exp();
         }
     }
-    let (a, rest) = scratch.split_at_mut(rows * cols);
-    let perm = match method {
-        Association::Independent => independent(a, rows, cols),
-        Association::Enumerate => enumerate(a, rows, cols),
-        Association::ColumnSweep | Association::Auto if sweeps => column_sweep(a, rows, cols, rest),
-        Association::ColumnSweep | Association::Auto => independent(a, rows, cols),
-        Association::LiteralSum => unreachable!("handled above"),
-    };
+    let mut dp = Vec::new();
+    let perm = joint_likelihood(scratch, rows, cols, method, &mut dp);
     if perm > 0.0 {
         log_scale + perm.ln()
     } else {
         f64::NEG_INFINITY
     }
+}
+
+/// The joint likelihood itself, from the `rows × cols` row-major matrix `a` of likelihoods
+/// (`0` = impossible), for callers that keep entries in the linear domain.
+///
+/// The exact methods first split the rows into groups that share no object (connected
+/// components of the bipartite graph of non-zero entries): the permanent of a block matrix is
+/// the product of its blocks' permanents, so ten observations of ten well-separated objects cost
+/// ten row sums instead of a sweep over 2^10 states. `dp` is scratch for the sweep.
+#[must_use]
+pub fn joint_likelihood(
+    a: &[f64],
+    rows: usize,
+    cols: usize,
+    method: Association,
+    dp: &mut Vec<f64>,
+) -> f64 {
+    debug_assert_eq!(a.len(), rows * cols);
+    if rows == 0 {
+        return 1.0;
+    }
+    // The sweep's state has 2^N entries: beyond MAX_SWEEP_ROWS even an explicit request falls
+    // back to the independent approximation rather than allocate without bound.
+    let limit = if method == Association::ColumnSweep {
+        MAX_SWEEP_ROWS
+    } else {
+        MAX_EXACT_ROWS
+    };
+    match method {
+        Association::LiteralSum => a.iter().sum(),
+        Association::Independent => independent(a, rows, cols),
+        Association::Enumerate => enumerate(a, rows, cols),
+        Association::ColumnSweep | Association::Auto if rows <= limit => {
+            by_components(a, rows, cols, dp)
+        }
+        Association::ColumnSweep | Association::Auto => independent(a, rows, cols),
+    }
+}
+
+/// The permanent as the product over connected groups of rows (see [`joint_likelihood`]).
+fn by_components(a: &[f64], rows: usize, cols: usize, dp: &mut Vec<f64>) -> f64 {
+    let col_rows = |c: usize| -> u32 {
+        (0..rows).fold(0u32, |m, r| m | (u32::from(a[r * cols + c] > 0.0) << r))
+    };
+    let mut groups: [u32; MAX_SWEEP_ROWS] = [0; MAX_SWEEP_ROWS];
+    let mut n_groups = 0usize;
+    let mut covered = 0u32;
+    for c in 0..cols {
+        let mut merged = col_rows(c);
+        if merged == 0 {
+            continue;
+        }
+        covered |= merged;
+        let mut g = 0;
+        while g < n_groups {
+            if groups[g] & merged != 0 {
+                merged |= groups[g];
+                n_groups -= 1;
+                groups[g] = groups[n_groups];
+            } else {
+                g += 1;
+            }
+        }
+        groups[n_groups] = merged;
+        n_groups += 1;
+    }
+    if covered.count_ones() as usize != rows {
+        return 0.0;
+    }
+    let mut total = 1.0;
+    let mut members = [0usize; MAX_SWEEP_ROWS];
+    for &g in &groups[..n_groups] {
+        let mut n = 0;
+        for r in (0..rows).filter(|r| g >> r & 1 == 1) {
+            members[n] = r;
+            n += 1;
+        }
+        let row = |r: usize| &a[r * cols..(r + 1) * cols];
+        total *= match members[..n] {
+            [r] => row(r).iter().sum::<f64>(),
+            [r, s] => two_rows(row(r), row(s)),
+            _ => column_sweep(a, cols, &members[..n], dp),
+        };
+    }
+    total
+}
+
+/// `Σ_{k≠l} x_k y_l`, as `Σ_k x_k (Σ_{l<k} y_l + Σ_{l>k} y_l)` in a forward and a backward
+/// pass, never as `Σx·Σy − Σ x_k y_k` (which cancels when both rows fit one object).
+fn two_rows(x: &[f64], y: &[f64]) -> f64 {
+    let (mut before, mut after) = (0.0, 0.0);
+    let mut total = 0.0;
+    for (p, q) in x.iter().zip(y) {
+        total += p * before;
+        before += q;
+    }
+    for (p, q) in x.iter().zip(y).rev() {
+        total += p * after;
+        after += q;
+    }
+    total
 }
 
 fn log_sum_exp(v: &[f64]) -> f64 {
@@ -127,15 +213,16 @@ fn enumerate(a: &[f64], rows: usize, cols: usize) -> f64 {
     go(a, 0, rows, cols, &mut vec![false; cols])
 }
 
-/// `dp[S]` = the sum over injective assignments of the rows in `S` to the columns seen so far.
-/// Masks are visited in decreasing order, so each column is used at most once per assignment.
-fn column_sweep(a: &[f64], rows: usize, cols: usize, scratch: &mut [f64]) -> f64 {
-    let full = (1usize << rows) - 1;
-    let dp = &mut scratch[..=full];
-    dp.iter_mut().for_each(|v| *v = 0.0);
+/// `dp[S]` = the sum over injective assignments of the rows in `S` (a subset of `members`) to
+/// the columns seen so far. Masks are visited in decreasing order, so each column is used at
+/// most once per assignment.
+fn column_sweep(a: &[f64], cols: usize, members: &[usize], dp: &mut Vec<f64>) -> f64 {
+    let full = (1usize << members.len()) - 1;
+    dp.clear();
+    dp.resize(full + 1, 0.0);
     dp[0] = 1.0;
     for c in 0..cols {
-        if (0..rows).all(|r| a[r * cols + c] == 0.0) {
+        if members.iter().all(|&r| a[r * cols + c] == 0.0) {
             continue;
         }
         for mask in (0..full).rev() {
@@ -143,8 +230,8 @@ fn column_sweep(a: &[f64], rows: usize, cols: usize, scratch: &mut [f64]) -> f64
             if base == 0.0 {
                 continue;
             }
-            for r in 0..rows {
-                let bit = 1 << r;
+            for (i, &r) in members.iter().enumerate() {
+                let bit = 1 << i;
                 if mask & bit == 0 {
                     dp[mask | bit] += base * a[r * cols + c];
                 }

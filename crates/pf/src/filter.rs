@@ -6,6 +6,7 @@ use crate::augmented_mcl::{LikelihoodAverages, RecoveryConfig};
 use crate::free_space::FreeSpace;
 use crate::global_initialization::{InitError, draw_free_pose, initialize_uniform};
 use crate::health::{Health, HealthConfig, HealthMonitor};
+use crate::kld_sampling::{KldConfig, grow_for_injections, resample_kld};
 use crate::landmark_index::LandmarkIndex;
 use crate::landmark_likelihood::Appearance;
 use crate::object_update::{ObjectUpdateConfig, UpdateOutcome, update_weights};
@@ -39,6 +40,9 @@ pub struct FilterConfig {
     pub recovery: Option<RecoveryConfig>,
     /// Thresholds of the failure flag.
     pub health: HealthConfig,
+    /// KLD-adaptive particle count (Fox 2003): resample every step to the KLD sample size,
+    /// starting from `particles`; `None` keeps `J` fixed.
+    pub kld: Option<KldConfig>,
 }
 
 impl Default for FilterConfig {
@@ -51,6 +55,7 @@ impl Default for FilterConfig {
             estimate: EstimateConfig::default(),
             recovery: Some(RecoveryConfig::default()),
             health: HealthConfig::default(),
+            kld: None,
         }
     }
 }
@@ -186,13 +191,21 @@ impl ParticleFilter {
             self.particles.len(),
             positions.len(),
         );
-        let resampled = resample_if_needed(
-            &mut self.particles,
-            self.cfg.resample_threshold,
-            self.seed,
-            t,
-        );
+        let resampled = match &self.cfg.kld {
+            Some(kld) => resample_kld(&mut self.particles, kld, self.seed, t) > 0,
+            None => resample_if_needed(
+                &mut self.particles,
+                self.cfg.resample_threshold,
+                self.seed,
+                t,
+            ),
+        };
         let injected = self.recover(positions, appearance, &update);
+        if let Some(kld) = &self.cfg.kld
+            && injected > 0
+        {
+            grow_for_injections(&mut self.particles, kld, self.seed, t);
+        }
         let report = StepReport {
             step: self.step,
             estimate,

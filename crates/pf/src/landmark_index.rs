@@ -27,7 +27,7 @@ pub struct LandmarkIndex {
     /// Sorted class names; `Landmark::class` indexes this.
     pub classes: Vec<String>,
     origin: [f64; 2],
-    cell: f64,
+    inv_cell: f64,
     dims: [usize; 2],
     starts: Vec<u32>,
     members: Vec<u32>,
@@ -94,7 +94,7 @@ impl LandmarkIndex {
             landmarks,
             classes,
             origin: lo,
-            cell,
+            inv_cell: 1.0 / cell,
             dims,
             starts: counts,
             members,
@@ -105,13 +105,13 @@ impl LandmarkIndex {
     /// and possibly a few beyond it (callers check the distance).
     #[inline]
     pub fn for_each_near(&self, x: f64, y: f64, mut f: impl FnMut(usize)) {
-        let fi = ((x - self.origin[0]) / self.cell).floor();
-        let fj = ((y - self.origin[1]) / self.cell).floor();
-        if !(fi.is_finite() && fj.is_finite()) {
+        let fi = (x - self.origin[0]) * self.inv_cell;
+        let fj = (y - self.origin[1]) * self.inv_cell;
+        if !(fi.abs() < 1e15 && fj.abs() < 1e15) {
             return;
         }
+        let (ci, cj) = (floor_i64(fi), floor_i64(fj));
         let (w, h) = (self.dims[0] as i64, self.dims[1] as i64);
-        let (ci, cj) = (fi as i64, fj as i64);
         for j in (cj - 1).max(0)..=(cj + 1).min(h - 1) {
             let i0 = (ci - 1).max(0);
             let i1 = (ci + 1).min(w - 1);
@@ -128,6 +128,13 @@ impl LandmarkIndex {
             }
         }
     }
+}
+
+/// `⌊v⌋` for |v| < 2^53 without the libm call that `f64::floor` becomes on baseline x86-64.
+#[inline]
+fn floor_i64(v: f64) -> i64 {
+    let t = v as i64;
+    if (t as f64) > v { t - 1 } else { t }
 }
 
 #[cfg(test)]

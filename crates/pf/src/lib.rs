@@ -26,8 +26,10 @@ pub mod free_space;
 pub mod global_initialization;
 pub mod health;
 pub mod hypotheses;
+pub mod kld_sampling;
 pub mod landmark_index;
 pub mod landmark_likelihood;
+pub mod linear_update;
 pub mod object_update;
 pub mod observation_seeding;
 pub mod particles;
@@ -37,6 +39,7 @@ pub mod scan_beam_model;
 pub mod scan_beams;
 pub mod scan_distance_field;
 pub mod scan_likelihood_field;
+pub mod synthetic_scene;
 
 pub use anchor_estimate::{Estimate, EstimateConfig};
 pub use assignment_permanent::Association;

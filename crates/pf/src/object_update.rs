@@ -5,6 +5,7 @@ use crate::assignment_permanent::{Association, log_joint_likelihood};
 use crate::global_initialization::CHUNK;
 use crate::landmark_index::LandmarkIndex;
 use crate::landmark_likelihood::{Appearance, log_position_likelihood, view_angle};
+use crate::linear_update::{FrameTables, Scratch as LinearScratch};
 use crate::particles::Particles;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -79,6 +80,11 @@ pub fn update_weights(
             degenerate: false,
         };
     }
+    if let Some(tables) = FrameTables::new(positions, appearance, cfg)
+        && let Some(outcome) = update_linear(particles, index, &tables)
+    {
+        return outcome;
+    }
     let mut log_l = vec![0.0; particles.len()];
     log_l
         .par_chunks_mut(CHUNK)
@@ -100,6 +106,74 @@ pub fn update_weights(
             }
         });
     apply_log_likelihoods(particles, &log_l)
+}
+
+/// Below this, the best particle's scaled likelihood is too close to underflow for the linear
+/// path to weigh the others faithfully; the log-domain path takes over.
+const LINEAR_FLOOR: f64 = 1e-250;
+
+/// The update by [`FrameTables`]; `None` when the likelihoods underflow (weights untouched).
+fn update_linear(
+    particles: &mut Particles,
+    index: &LandmarkIndex,
+    tables: &FrameTables<'_>,
+) -> Option<UpdateOutcome> {
+    let mut lin = vec![0.0; particles.len()];
+    let best = lin
+        .par_chunks_mut(CHUNK)
+        .enumerate()
+        .map(|(c, out)| {
+            let mut scratch = LinearScratch::default();
+            let mut best = 0.0f64;
+            for (i, l) in out.iter_mut().enumerate() {
+                let j = c * CHUNK + i;
+                let v = tables.likelihood(
+                    particles.x[j],
+                    particles.y[j],
+                    particles.theta[j],
+                    index,
+                    &mut scratch,
+                );
+                // NaN (non-finite particles or observations) counts as impossible.
+                *l = if v >= 0.0 { v } else { 0.0 };
+                best = best.max(*l);
+            }
+            best
+        })
+        .reduce(|| 0.0, f64::max);
+    if !(best >= LINEAR_FLOOR && best.is_finite()) {
+        return None;
+    }
+    // Chunk sums combined in chunk order: the same total on any number of threads.
+    let sums: Vec<f64> = particles
+        .weight
+        .par_chunks_mut(CHUNK)
+        .zip(lin.par_chunks(CHUNK))
+        .map(|(w, l)| {
+            w.iter_mut().zip(l).fold(0.0, |t, (w, l)| {
+                *w *= l;
+                t + *w
+            })
+        })
+        .collect();
+    let total: f64 = sums.iter().sum();
+    if !(total > 0.0 && total.is_finite()) {
+        // Prior weights all sat on impossible particles.
+        particles.reset_weights();
+        return Some(UpdateOutcome {
+            log_evidence: f64::NEG_INFINITY,
+            degenerate: true,
+        });
+    }
+    let inv = 1.0 / total;
+    particles
+        .weight
+        .par_chunks_mut(CHUNK)
+        .for_each(|w| w.iter_mut().for_each(|v| *v *= inv));
+    Some(UpdateOutcome {
+        log_evidence: tables.log_shift + total.ln(),
+        degenerate: false,
+    })
 }
 
 /// Multiplies weights by `exp(log_l)` and renormalizes, in the log domain.
@@ -131,7 +205,7 @@ pub fn apply_log_likelihoods(particles: &mut Particles, log_l: &[f64]) -> Update
 }
 
 #[derive(Default)]
-struct Scratch {
+pub(crate) struct Scratch {
     candidates: Vec<usize>,
     log_a: Vec<f64>,
     perm: Vec<f64>,
@@ -140,7 +214,7 @@ struct Scratch {
 
 /// `log p(Z | s, m)` for one particle `s = (x, y, θ)`.
 #[allow(clippy::too_many_arguments)]
-fn log_likelihood(
+pub(crate) fn log_likelihood(
     x: f64,
     y: f64,
     theta: f64,

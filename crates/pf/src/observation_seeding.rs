@@ -63,55 +63,87 @@ pub fn seed_from_observations<R: Rng + ?Sized>(
     out
 }
 
-/// For one observation, the cumulative appearance weight over (object, view bin).
+/// For one observation, the cumulative appearance weight over (class, view bin), each class
+/// weighted by its number of objects; an object of the drawn class is then drawn uniformly.
+/// This is the proposal over (object, view bin) ∝ `p(d_n | c_k, v)`, at a cost that does not
+/// grow with the map.
 struct SingleProposal {
     bins: usize,
     cdf: Vec<f64>,
+    members: Vec<Vec<usize>>,
 }
 
 impl SingleProposal {
     fn new(index: &LandmarkIndex, appearance: &Appearance, n: usize) -> Self {
+        let mut members = vec![Vec::new(); index.classes.len().max(1)];
+        for (k, o) in index.landmarks.iter().enumerate() {
+            if let Some(m) = members.get_mut(o.class) {
+                m.push(k);
+            }
+        }
         let (bins, weight): (usize, Box<dyn Fn(usize, usize) -> f64>) = match appearance {
             Appearance::None => (1, Box::new(|_, _| 0.0)),
-            Appearance::Class { classes, log_p } => {
-                (1, Box::new(move |c, _| log_p[n * classes + c]))
-            }
+            Appearance::Class { classes, log_p } => (
+                1,
+                Box::new(move |c, _| {
+                    log_p
+                        .get(n * classes + c)
+                        .copied()
+                        .unwrap_or(f64::NEG_INFINITY)
+                }),
+            ),
             Appearance::View {
                 classes,
                 bins,
                 log_p,
             } => (
                 *bins,
-                Box::new(move |c, b| log_p[(n * classes + c) * bins + b]),
+                Box::new(move |c, b| {
+                    log_p
+                        .get((n * classes + c) * bins + b)
+                        .copied()
+                        .unwrap_or(f64::NEG_INFINITY)
+                }),
             ),
         };
-        let logs: Vec<f64> = index
-            .landmarks
-            .iter()
-            .flat_map(|o| (0..bins).map(|b| weight(o.class, b)).collect::<Vec<_>>())
+        let logs: Vec<f64> = (0..members.len())
+            .flat_map(|c| (0..bins).map(move |b| (c, b)))
+            .map(|(c, b)| {
+                if members[c].is_empty() {
+                    f64::NEG_INFINITY
+                } else {
+                    weight(c, b)
+                }
+            })
             .collect();
         let m = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         let mut total = 0.0;
         let cdf = logs
             .iter()
-            .map(|l| {
-                total += if m.is_finite() { (l - m).exp() } else { 1.0 };
+            .enumerate()
+            .map(|(i, l)| {
+                let count = members[i / bins].len() as f64;
+                total += count * if m.is_finite() { (l - m).exp() } else { 1.0 };
                 total
             })
             .collect();
-        SingleProposal { bins, cdf }
+        SingleProposal { bins, cdf, members }
     }
 
     /// An object and a view angle (`None` when the appearance says nothing about it).
     fn draw<R: Rng + ?Sized>(&self, rng: &mut R) -> (usize, Option<f64>) {
         let total = self.cdf.last().copied().unwrap_or(0.0);
-        let i = self
-            .cdf
-            .partition_point(|&c| c < rng.random::<f64>() * total)
-            .min(self.cdf.len() - 1);
+        let u = rng.random::<f64>() * total;
+        let i = self.cdf.partition_point(|&c| c < u).min(self.cdf.len() - 1);
+        let class = &self.members[i / self.bins];
+        let k = if class.is_empty() {
+            0
+        } else {
+            class[rng.random_range(0..class.len())]
+        };
         let view = (self.bins > 1).then(|| (i % self.bins) as f64 + rng.random::<f64>() - 0.5);
         (
-            i / self.bins,
+            k,
             view.map(|b| b * std::f64::consts::TAU / self.bins as f64),
         )
     }

@@ -10,20 +10,32 @@ use rand::RngExt;
 /// walked once (ROS AMCL scans them per draw, O(J²)).
 pub fn resample_systematic(particles: &mut Particles, seed: u64, step: u64) {
     let n = particles.len();
-    if n == 0 {
+    resample_systematic_count(particles, n, comb_offset(seed, step));
+}
+
+/// The comb's offset, as a fraction `u ∈ [0, 1)` of the stride, for resampling at `step`.
+#[must_use]
+pub fn comb_offset(seed: u64, step: u64) -> f64 {
+    stream(seed, &[label::RESAMPLE, step]).random::<f64>()
+}
+
+/// Systematic resampling to `count` particles (teeth at `(u + m) · W / count`), which may
+/// differ from the current count (KLD-sampling); weights become uniform.
+pub fn resample_systematic_count(particles: &mut Particles, count: usize, u: f64) {
+    let n = particles.len();
+    if n == 0 || count == 0 {
         return;
     }
-    let mut rng = stream(seed, &[label::RESAMPLE, step]);
     let total: f64 = particles.weight.iter().sum();
     if !(total > 0.0 && total.is_finite()) {
         particles.reset_weights();
         return;
     }
-    let stride = total / n as f64;
-    let mut target = rng.random::<f64>() * stride;
-    let mut out = Particles::with_len(n);
+    let stride = total / count as f64;
+    let mut target = u * stride;
+    let mut out = Particles::with_len(count);
     let (mut i, mut cumulative) = (0usize, particles.weight[0]);
-    for m in 0..n {
+    for m in 0..count {
         while cumulative < target && i + 1 < n {
             i += 1;
             cumulative += particles.weight[i];

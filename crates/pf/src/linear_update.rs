@@ -1,0 +1,342 @@
+//! The per-particle likelihood `p(Z | s, m)` of the object update (Eq. 3–7 of GLSOR-3D) in the
+//! linear domain, for speed.
+//!
+//! Every entry `p(z_n | s, o_k)` of row `n` is divided by a constant of the frame, `e^{shift_n}`
+//! (the largest value the row's Eq. 4 normalisation and appearance table can take), so entries
+//! are at most 1 and one `exp` per gated (observation, object) pair gives them; the permanent
+//! is then taken directly ([`joint_likelihood`]) and multiplies the weight, with no `ln`/`exp`
+//! per particle. The caller falls back to the log-domain path when every particle underflows.
+//!
+//! The view angle of Eq. 6 is computed with a polynomial `atan2` (error below 1e-5 rad, far under the 1° bins).
+
+use crate::assignment_permanent::{Association, joint_likelihood};
+use crate::landmark_index::{Landmark, LandmarkIndex};
+use crate::landmark_likelihood::Appearance;
+use crate::object_update::ObjectUpdateConfig;
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
+
+/// The constants of one frame.
+pub(crate) struct FrameTables<'a> {
+    positions: &'a [[f64; 2]],
+    appearance: &'a Appearance,
+    cfg: &'a ObjectUpdateConfig,
+    inv_2s2: f64,
+    gate2: f64,
+    /// Added to `−d²/2σ² + log p(d_n | ·)` to give the scaled log entry of row `n`.
+    offset: Vec<f64>,
+    /// The scaled clutter entry of each row (linear), if the clutter model is on.
+    clutter: Vec<f64>,
+    /// `Σ_n shift_n`: the log of the factor the linear likelihood is divided by.
+    pub(crate) log_shift: f64,
+}
+
+/// Per-particle scratch, reused across the particles of a chunk.
+#[derive(Default)]
+pub(crate) struct Scratch {
+    hits: Vec<(usize, usize, f64)>,
+    cols: Vec<usize>,
+    a: Vec<f64>,
+    dp: Vec<f64>,
+}
+
+impl<'a> FrameTables<'a> {
+    /// The frame's constants, or `None` when a row's scale is not finite (an impossible or
+    /// malformed appearance table), which the log-domain path handles.
+    pub(crate) fn new(
+        positions: &'a [[f64; 2]],
+        appearance: &'a Appearance,
+        cfg: &'a ObjectUpdateConfig,
+    ) -> Option<Self> {
+        let s2 = cfg.sigma_position * cfg.sigma_position;
+        let log_norm = -(TAU * s2).ln();
+        let log_detect = cfg.clutter.map_or(0.0, |c| c.detection_probability.ln());
+        let (mut offset, mut clutter) = (Vec::new(), Vec::new());
+        let mut log_shift = 0.0;
+        for n in 0..positions.len() {
+            let base = log_norm + log_detect;
+            let mut shift = base + max_appearance(appearance, n);
+            let clutter_log = cfg.clutter.map(|c| {
+                (c.density * (1.0 - c.detection_probability)).ln()
+                    + appearance.clutter_log_likelihood(n)
+            });
+            if let Some(c) = clutter_log {
+                shift = shift.max(c);
+            }
+            if !shift.is_finite() {
+                return None;
+            }
+            offset.push(base - shift);
+            if let Some(c) = clutter_log {
+                clutter.push((c - shift).exp());
+            }
+            log_shift += shift;
+        }
+        Some(FrameTables {
+            positions,
+            appearance,
+            cfg,
+            inv_2s2: 1.0 / (2.0 * s2),
+            gate2: cfg.gate_radius() * cfg.gate_radius(),
+            offset,
+            clutter,
+            log_shift,
+        })
+    }
+
+    /// `p(Z | s, m) / e^{log_shift}` for the particle `s = (x, y, θ)`.
+    pub(crate) fn likelihood(
+        &self,
+        x: f64,
+        y: f64,
+        theta: f64,
+        index: &LandmarkIndex,
+        s: &mut Scratch,
+    ) -> f64 {
+        let (sn, cs) = theta.sin_cos();
+        s.hits.clear();
+        let mut rows_hit = 0;
+        for (n, t) in self.positions.iter().enumerate() {
+            // Step 1 of Sec. III-A: the observation in global coordinates, (x_s, y_s) + R_s T̃.
+            let p = [x + cs * t[0] - sn * t[1], y + sn * t[0] + cs * t[1]];
+            let before = s.hits.len();
+            index.for_each_near(p[0], p[1], |k| {
+                let o = &index.landmarks[k];
+                let d2 = (p[0] - o.x) * (p[0] - o.x) + (p[1] - o.y) * (p[1] - o.y);
+                if d2 <= self.gate2 {
+                    s.hits.push((n, k, d2));
+                }
+            });
+            if s.hits.len() > before {
+                rows_hit += 1;
+            } else if self.clutter.is_empty() {
+                // An observation no object explains: the permanent is zero.
+                return 0.0;
+            }
+        }
+        if rows_hit == 0 && self.clutter.is_empty() {
+            return 0.0;
+        }
+        if self.clutter.is_empty()
+            && matches!(
+                self.cfg.association,
+                Association::Auto | Association::ColumnSweep | Association::Independent
+            )
+            && (self.cfg.association == Association::Independent || !shares_objects(&s.hits))
+        {
+            // No object is gated by two observations: the permanent is the product of the row
+            // sums (exact), with no matrix to build.
+            return self.product_of_row_sums(x, y, index, s);
+        }
+        self.permanent(x, y, index, s)
+    }
+
+    /// `Π_n Σ_k p(z_n | s, o_k)` over the gated hits (sorted by observation).
+    fn product_of_row_sums(&self, x: f64, y: f64, index: &LandmarkIndex, s: &Scratch) -> f64 {
+        let (mut product, mut row_sum, mut row) = (1.0, 0.0, usize::MAX);
+        for &(n, k, d2) in &s.hits {
+            if n != row {
+                if row != usize::MAX {
+                    product *= row_sum;
+                }
+                (row, row_sum) = (n, 0.0);
+            }
+            row_sum += self.entry(x, y, n, &index.landmarks[k], d2);
+        }
+        product * row_sum
+    }
+
+    /// The scaled `p(z_n | s, o_k)` for a hit at squared distance `d2`.
+    #[inline]
+    fn entry(&self, x: f64, y: f64, n: usize, o: &Landmark, d2: f64) -> f64 {
+        let view = match self.appearance {
+            Appearance::View { .. } => fast_view_angle(x, y, o.x, o.y, o.theta),
+            _ => 0.0,
+        };
+        (self.offset[n] + self.appearance_log(n, o.class, view) - d2 * self.inv_2s2).exp()
+    }
+
+    /// The general case: the matrix of scaled entries (plus the clutter columns) and its
+    /// permanent by [`joint_likelihood`].
+    fn permanent(&self, x: f64, y: f64, index: &LandmarkIndex, s: &mut Scratch) -> f64 {
+        let rows = self.positions.len();
+        s.cols.clear();
+        for &(_, k, _) in &s.hits {
+            if !s.cols.contains(&k) {
+                s.cols.push(k);
+            }
+        }
+        let cols = s.cols.len() + self.clutter.len();
+        s.a.clear();
+        s.a.resize(rows * cols, 0.0);
+        for &(n, k, d2) in &s.hits {
+            let c = s.cols.iter().position(|&q| q == k).unwrap_or(0);
+            s.a[n * cols + c] = self.entry(x, y, n, &index.landmarks[k], d2);
+        }
+        for (n, &c) in self.clutter.iter().enumerate() {
+            s.a[n * cols + s.cols.len() + n] = c;
+        }
+        joint_likelihood(&s.a, rows, cols, self.cfg.association, &mut s.dp)
+    }
+
+    /// `log p(d_n | c, v)`, linearly interpolated between view bins as
+    /// [`Appearance::log_likelihood`] does; `view` is already in `[0, 2π)`.
+    #[inline]
+    fn appearance_log(&self, n: usize, class: usize, view: f64) -> f64 {
+        match self.appearance {
+            Appearance::None => 0.0,
+            Appearance::Class { classes, log_p } => log_p[n * classes + class],
+            Appearance::View {
+                classes,
+                bins,
+                log_p,
+            } => {
+                let row = &log_p[(n * classes + class) * bins..(n * classes + class + 1) * bins];
+                let f = view * (*bins as f64 / TAU);
+                let i = (f as usize).min(bins - 1);
+                let t = f - i as f64;
+                let (a, c) = (row[i], row[(i + 1) % bins]);
+                if t == 0.0 { a } else { a + t * (c - a) }
+            }
+        }
+    }
+}
+
+/// True when one object is gated by two different observations.
+fn shares_objects(hits: &[(usize, usize, f64)]) -> bool {
+    hits.iter()
+        .enumerate()
+        .any(|(i, &(n, k, _))| hits[i + 1..].iter().any(|&(m, q, _)| q == k && m != n))
+}
+
+/// The largest appearance log-likelihood of observation `n` (0 without appearance).
+fn max_appearance(appearance: &Appearance, n: usize) -> f64 {
+    let row = match appearance {
+        Appearance::None => return 0.0,
+        Appearance::Class { classes, log_p } => log_p.get(n * classes..(n + 1) * classes),
+        Appearance::View {
+            classes,
+            bins,
+            log_p,
+        } => log_p.get(n * classes * bins..(n + 1) * classes * bins),
+    };
+    // NaN propagates through the fold as "not finite", sending the frame to the log path.
+    row.map_or(f64::NAN, |r| {
+        r.iter().copied().fold(
+            f64::NEG_INFINITY,
+            |m, v| if v.is_nan() { v } else { m.max(v) },
+        )
+    })
+}
+
+/// The view angle of Eq. 6 (as [`crate::landmark_likelihood::view_angle`]) in `[0, 2π)`, with
+/// [`fast_atan2`].
+#[inline]
+fn fast_view_angle(rx: f64, ry: f64, ox: f64, oy: f64, otheta: f64) -> f64 {
+    let mut v = fast_atan2(ry - oy, rx - ox) - otheta;
+    if !(-8.0 * PI..8.0 * PI).contains(&v) {
+        return objloc_core::angle::wrap_2pi(v);
+    }
+    while v < 0.0 {
+        v += TAU;
+    }
+    while v >= TAU {
+        v -= TAU;
+    }
+    v
+}
+
+/// `atan2(y, x)` by a degree-11 odd minimax polynomial on `[0, 1]` and octant reflections;
+/// absolute error below 1e-5 rad.
+#[inline]
+#[must_use]
+pub fn fast_atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (lo, hi) = if ax < ay { (ax, ay) } else { (ay, ax) };
+    if hi == 0.0 {
+        return 0.0;
+    }
+    let a = lo / hi;
+    let s = a * a;
+    let mut r = a
+        * (0.999_977_26
+            + s * (-0.332_623_47
+                + s * (0.193_543_46 + s * (-0.116_432_87 + s * (0.052_653_32 - s * 0.011_721_2)))));
+    if ay > ax {
+        r = FRAC_PI_2 - r;
+    }
+    if x < 0.0 {
+        r = PI - r;
+    }
+    if y < 0.0 { -r } else { r }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fast_atan2_matches_the_library_everywhere() {
+        let mut worst: f64 = 0.0;
+        for i in 0..3600 {
+            let a = f64::from(i) * TAU / 3600.0 - PI + 1e-4;
+            for r in [1e-3, 1.0, 250.0] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                worst = worst.max((fast_atan2(y, x) - y.atan2(x)).abs());
+            }
+        }
+        assert!(worst < 1e-5, "worst error {worst}");
+        assert_eq!(fast_atan2(0.0, 0.0), 0.0);
+    }
+
+    /// The linear path agrees with the log-domain reference for every appearance model, with
+    /// and without clutter, on particles near and far from the truth.
+    #[test]
+    fn linear_likelihoods_match_the_log_domain_reference() {
+        use crate::object_update::{Clutter, Scratch as LogScratch, log_likelihood};
+        use crate::synthetic_scene::build_scene;
+        use objloc_core::rng::stream;
+        use rand::RngExt;
+        let scene = build_scene(60, 4, 3);
+        let index = LandmarkIndex::new(&scene.map, 0.9);
+        let mut rng = stream(5, &[]);
+        let mut compared = 0;
+        for clutter in [
+            None,
+            Some(Clutter {
+                density: 0.02,
+                detection_probability: 0.9,
+            }),
+        ] {
+            let cfg = ObjectUpdateConfig {
+                clutter,
+                ..ObjectUpdateConfig::default()
+            };
+            for f in scene.frames.iter().step_by(8) {
+                for app in [&Appearance::None, &f.class, &f.view] {
+                    let tables = FrameTables::new(&f.positions, app, &cfg).unwrap();
+                    let (mut s, mut r) = (Scratch::default(), LogScratch::default());
+                    for _ in 0..40 {
+                        let (x, y, t) = (
+                            f.pose.x + 0.3 * (rng.random::<f64>() - 0.5),
+                            f.pose.y + 0.3 * (rng.random::<f64>() - 0.5),
+                            f.pose.theta + 0.2 * (rng.random::<f64>() - 0.5),
+                        );
+                        let want = log_likelihood(x, y, t, &index, &f.positions, app, &cfg, &mut r);
+                        let got =
+                            tables.likelihood(x, y, t, &index, &mut s).ln() + tables.log_shift;
+                        if want.is_finite() {
+                            assert!(
+                                (got - want).abs() < 1e-3 * want.abs().max(1.0),
+                                "{got} vs {want}"
+                            );
+                            compared += 1;
+                        } else {
+                            assert_eq!(got, f64::NEG_INFINITY);
+                        }
+                    }
+                }
+            }
+        }
+        assert!(compared > 300, "{compared}");
+    }
+}
