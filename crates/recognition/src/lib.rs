@@ -62,7 +62,8 @@ pub mod view_sampling;
 pub use error::RecognitionError;
 pub use lambda_readings::{LambdaComparison, LambdaReading, compare_lambda_readings};
 pub use library::{
-    BuiltLibrary, LIBRARY_FILE, SavedLibrary, build_library, library_of, load_library, save_library,
+    BuiltLibrary, LIBRARY_FILE, SavedLibrary, build_library, build_library_with, library_of,
+    load_library, save_library,
 };
 pub use model_from_depth_folder::{FolderModelConfig, build_model_from_folder};
 pub use model_from_mesh::{
@@ -72,7 +73,8 @@ pub use model_from_mesh::{
 pub use object_source::{ObjectSource, PROTOTYPE_MESHES, SHARED_MESH_SYMMETRY, sources_for};
 pub use range_bands::{BandSelection, BandedLibrary, RangeBand};
 pub use recognition_eval::{
-    ConfusionMatrix, EvalConfig, EvalReport, TestSet, evaluate, sample_test_views, score,
+    ConfusionMatrix, EvalConfig, EvalReport, TestSet, evaluate, evaluate_with, sample_test_views,
+    score,
 };
 pub use recognition_stats::ClassStats;
 pub use recognize::{

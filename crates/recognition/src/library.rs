@@ -84,7 +84,17 @@ pub fn build_library(
     sources: &[ObjectSource],
     cfg: &ModelBuildConfig,
 ) -> Result<BuiltLibrary, RecognitionError> {
+    build_library_with(sources, cfg, &objloc_core::progress::Silent)
+}
+
+/// [`build_library`], telling `progress` as each model of each band is built.
+pub fn build_library_with(
+    sources: &[ObjectSource],
+    cfg: &ModelBuildConfig,
+    progress: &dyn objloc_core::progress::Progress,
+) -> Result<BuiltLibrary, RecognitionError> {
     check_unique(sources.iter().map(|s| s.class.as_str()))?;
+    progress.start(band_ranges(cfg).len() * sources.len(), "object models");
     let mut bands = Vec::new();
     let mut reports = Vec::new();
     for b in 0..band_ranges(cfg).len() {
@@ -96,6 +106,7 @@ pub fn build_library(
             depths.push(built.report.view_depth_m);
             models.push(built.model);
             reports.push(built.report);
+            progress.advance(1);
         }
         let library = finish_lambda(models, &bc)?;
         let n = reports.len();

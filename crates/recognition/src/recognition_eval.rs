@@ -64,7 +64,7 @@ pub struct TestView {
 }
 
 /// Described test views of several objects.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct TestSet {
     /// The test classes.
     pub classes: Vec<String>,
@@ -76,6 +76,21 @@ pub struct TestSet {
     pub views: Vec<TestView>,
     /// Wall-clock milliseconds per view to render and describe (all threads).
     pub ms_per_view: f64,
+}
+
+impl TestSet {
+    /// Appends the classes of `other` after this set's (class indices of `other`'s views must
+    /// already count from this set's end); `ms_per_view` becomes the mean over all classes.
+    pub fn append(&mut self, other: TestSet) {
+        let (k, n) = (self.classes.len() as f64, other.classes.len() as f64);
+        if k + n > 0.0 {
+            self.ms_per_view = (self.ms_per_view * k + other.ms_per_view * n) / (k + n);
+        }
+        self.classes.extend(other.classes);
+        self.rejected.extend(other.rejected);
+        self.rejection_examples.extend(other.rejection_examples);
+        self.views.extend(other.views);
+    }
 }
 
 /// The evaluation's answer (JSON for `objloc recognize-eval --json`).
@@ -114,6 +129,16 @@ pub fn evaluate(
     sources: &[ObjectSource],
     cfg: &EvalConfig,
 ) -> Result<EvalReport, RecognitionError> {
+    evaluate_with(library, sources, cfg, &objloc_core::progress::Silent)
+}
+
+/// [`evaluate`], telling `progress` as each class's test views are rendered and described.
+pub fn evaluate_with(
+    library: &BandedLibrary,
+    sources: &[ObjectSource],
+    cfg: &EvalConfig,
+    progress: &dyn objloc_core::progress::Progress,
+) -> Result<EvalReport, RecognitionError> {
     let pvhk = crate::recognize::library_pvhk(library)?;
     let fx = cfg.sensor.intrinsics().fx;
     if let Some(f) = library.focal_px
@@ -123,7 +148,14 @@ pub fn evaluate(
             "test views at focal length {fx} px, library views at {f} px: use the library's resolution"
         )));
     }
-    let tests = sample_test_views(sources, cfg, pvhk)?;
+    progress.start(sources.len(), "classes of test views");
+    let mut tests = TestSet::default();
+    for (c, s) in sources.iter().enumerate() {
+        let mut one = sample_test_views(std::slice::from_ref(s), cfg, pvhk)?;
+        one.views.iter_mut().for_each(|v| v.class_index = c);
+        tests.append(one);
+        progress.advance(1);
+    }
     score(library, &tests, cfg)
 }
 

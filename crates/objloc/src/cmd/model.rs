@@ -4,7 +4,7 @@
 
 use objloc_recognition::{
     EvalConfig, ModelBuildConfig, ObjectSource, PixelSelection, ViewSource, build_library,
-    evaluate, load_library, recognize, save_library,
+    build_library_with, evaluate_with, load_library, recognize, save_library,
 };
 use std::path::PathBuf;
 
@@ -149,7 +149,7 @@ pub fn run_model(a: &ModelArgs) -> anyhow::Result<()> {
         seed: b.seed,
         ..ModelBuildConfig::default()
     };
-    let built = build_library(&srcs, &cfg)?;
+    let built = build_library_with(&srcs, &cfg, &super::progress::Bar::new())?;
     let saved = save_library(&built.library, &b.out)?;
     super::progress::note(format_args!(
         "wrote {} models to {} ({} figures)",
@@ -213,7 +213,7 @@ pub fn run_eval(a: &EvalArgs) -> anyhow::Result<()> {
         seed: a.seed,
         ..EvalConfig::default()
     };
-    let report = evaluate(&library, &srcs, &cfg)?;
+    let report = evaluate_with(&library, &srcs, &cfg, &super::progress::Bar::new())?;
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir)?;
         let c = &report.confusion;

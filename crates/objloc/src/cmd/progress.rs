@@ -39,3 +39,37 @@ pub fn note(line: impl std::fmt::Display) {
         eprintln!("{line}");
     }
 }
+
+/// A bar that library calls drive through [`objloc_core::progress::Progress`]; hidden like
+/// [`bar`]. Cleared when dropped.
+pub struct Bar(ProgressBar);
+
+impl Bar {
+    /// A bar that learns its length from the library's `start`.
+    pub fn new() -> Self {
+        Bar(bar(0, ""))
+    }
+}
+
+impl Default for Bar {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl objloc_core::progress::Progress for Bar {
+    fn start(&self, total: usize, what: &str) {
+        self.0.set_length(total as u64);
+        self.0.set_position(0);
+        self.0.set_message(what.to_string());
+    }
+    fn advance(&self, n: usize) {
+        self.0.inc(n as u64);
+    }
+}
+
+impl Drop for Bar {
+    fn drop(&mut self) {
+        self.0.finish_and_clear();
+    }
+}
