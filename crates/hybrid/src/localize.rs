@@ -18,7 +18,7 @@ use objloc_core::Se2;
 use objloc_core::rng::{label, stream};
 use objloc_scanmatch::DepthMap360;
 use objloc_scanmatch::stochastic_scan_matching::{
-    InitialSpread, SampleSet, SsmConfig, StochasticScanMatching,
+    Anneal, InitialSpread, SampleSet, SsmConfig, StochasticScanMatching,
 };
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -32,9 +32,12 @@ pub enum SsmPreset {
     Paper,
     /// objloc-scanmatch's tuned SSM ([`SsmConfig::tuned`]), for starts up to ±0.4 m / ±45°.
     Tuned,
-    /// The tuned SSM narrowed to the coarse pose's accuracy: 100 samples per node in
-    /// ±0.25 m / ±15° (the coarse pose is typically within a few cm and 1–2°), and a pool of
-    /// 100 samples after the first weighting ([`SsmConfig::pool_samples`]).
+    /// The tuned SSM narrowed to the coarse pose's accuracy (typically within a few cm and
+    /// 1–2°): 60 samples per node in ±0.25 m / ±15°, a pool of 80 after the first weighting
+    /// ([`SsmConfig::pool_samples`]), B halved to 50 mm / 2.5°, sharper weights (K = 20) and
+    /// 6 annealing steps: about a twentieth of [`SsmPreset::Tuned`]'s similarity evaluations.
+    /// Measured on the home experiment (150 positions, seed 1): mean 3.9, 5.9 mm, 0.17°, all
+    /// successes (tuned: 2.9, 4.5 mm, 0.15°).
     Fast,
 }
 
@@ -46,12 +49,20 @@ impl SsmPreset {
             SsmPreset::Paper => SsmConfig::paper(),
             SsmPreset::Tuned => SsmConfig::tuned(),
             SsmPreset::Fast => SsmConfig {
-                n_samples: 100,
+                n_samples: 60,
                 initial_spread: InitialSpread::Uniform {
                     xy_m: 0.25,
                     theta_deg: 15.0,
                 },
-                pool_samples: Some(100),
+                pool_samples: Some(80),
+                e_x_m: 0.05,
+                e_y_m: 0.05,
+                e_theta_deg: 2.5,
+                sharpening_k: 20.0,
+                anneal: Some(Anneal {
+                    iterations: 6,
+                    factor: 0.5,
+                }),
                 ..SsmConfig::tuned()
             },
         }

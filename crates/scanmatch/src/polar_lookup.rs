@@ -1,44 +1,97 @@
 //! d_t of Eq. 22 by table lookup: the reference depth map is resampled once into a fine polar
-//! table (0.1° steps), and each hypothesis moves the current map's points (Eq. 21) and reads
-//! the reference range in each point's own direction. A hypothesis then costs one transform,
-//! one square root, one [`fast_atan2`] and one table read per point, with no re-rendering.
+//! table, and each hypothesis moves the current map's points (Eq. 21) and reads the reference
+//! range in each point's own direction. A hypothesis then costs one transform, one square root,
+//! one division and one table read per point, with no re-rendering.
+//!
+//! The table is indexed by the *diamond angle* of a direction (x, y) — in the first quadrant
+//! y / (x + y), continued through the four quadrants to [0, 4) — which is monotonic in the
+//! angle and needs no arctangent. With [`STEPS_PER_QUADRANT`] steps the table is finer than
+//! 0.064° everywhere (dφ/dt ≤ 2 rad per unit).
 //!
 //! Between two whole-degree bins of the reference the range is interpolated linearly when the
 //! two bins lie on one surface ([`connected`]); across a depth jump the nearer bin's range is
-//! used, as nearest-bin binning would.
+//! used, as nearest-bin binning would. Per whole-degree bin only the nearest moved point
+//! counts (a z-buffer, as in the rendered comparison), so d_t is a mean over bins.
 
 use crate::depth_map::{BINS, DepthMap360};
 use crate::render::{connected, floor_i};
-use crate::similarity::{Similarity, fast_atan2};
+use crate::similarity::Similarity;
 use objloc_core::Se2;
-use std::f64::consts::TAU;
+use std::f64::consts::FRAC_PI_2;
+use std::sync::LazyLock;
 
-/// Table steps per degree.
-pub const STEPS_PER_DEGREE: usize = 10;
-const STEPS: usize = BINS * STEPS_PER_DEGREE;
+/// Table steps per quarter turn of the diamond angle.
+pub const STEPS_PER_QUADRANT: usize = 1800;
+const STEPS: usize = 4 * STEPS_PER_QUADRANT;
+
+/// The diamond angle of (x, y) in [0, 4), times [`STEPS_PER_QUADRANT`].
+#[inline]
+fn diamond_steps(x: f64, y: f64) -> f64 {
+    let m = STEPS_PER_QUADRANT as f64;
+    let d = if y >= 0.0 {
+        if x >= 0.0 {
+            y / (x + y)
+        } else {
+            1.0 - x / (y - x)
+        }
+    } else if x < 0.0 {
+        2.0 - y / (-x - y)
+    } else {
+        3.0 + x / (x - y)
+    };
+    // (0, 0) gives NaN; the caller's index clamp sends it to step 0.
+    d * m
+}
+
+/// The direction (degrees in [0, 360)) of every table step.
+static STEP_DEGREES: LazyLock<Vec<f64>> = LazyLock::new(|| {
+    (0..STEPS)
+        .map(|k| {
+            let (q, t) = (
+                k / STEPS_PER_QUADRANT,
+                (k % STEPS_PER_QUADRANT) as f64 / STEPS_PER_QUADRANT as f64,
+            );
+            (q as f64 * FRAC_PI_2 + t.atan2(1.0 - t)).to_degrees()
+        })
+        .collect()
+});
+
+/// The whole-degree bin (0…359) of every table step, for the per-bin z-buffer.
+static STEP_BINS: LazyLock<Vec<u16>> = LazyLock::new(|| {
+    STEP_DEGREES
+        .iter()
+        .map(|&d| (floor_i(d + 0.5) as usize % BINS) as u16)
+        .collect()
+});
 
 /// The reference side of the lookup comparison, prepared once per alignment.
 #[derive(Debug, Clone)]
 pub struct LookupComparator {
-    /// Reference range per 0.1° step (`INFINITY` = missing).
+    /// Reference range per diamond-angle step (`INFINITY` = missing), step 0 repeated last.
     table: Vec<f32>,
     /// The current map's valid bins as points (current frame).
     current: Vec<[f64; 2]>,
     cap_m: f64,
 }
 
-/// Resamples a whole-degree map at [`STEPS_PER_DEGREE`] steps per degree.
+/// Resamples a whole-degree map at the table's steps.
 fn resample(reference: &DepthMap360) -> Vec<f32> {
     let dense = reference.to_dense();
     let arc = 1f64.to_radians();
-    (0..STEPS)
-        .map(|k| {
-            let (h0, step) = (k / STEPS_PER_DEGREE, k % STEPS_PER_DEGREE);
+    let linked: Vec<bool> = (0..BINS)
+        .map(|h| {
+            let (a, b) = (dense[h], dense[(h + 1) % BINS]);
+            a.is_finite() && b.is_finite() && connected(a, b, chord(a, b, arc))
+        })
+        .collect();
+    STEP_DEGREES
+        .iter()
+        .chain(STEP_DEGREES.first())
+        .map(|&deg| {
+            let h0 = (deg as usize).min(BINS - 1);
+            let f = deg - h0 as f64;
             let (a, b) = (dense[h0], dense[(h0 + 1) % BINS]);
-            let f = step as f64 / STEPS_PER_DEGREE as f64;
-            let z = if step == 0 {
-                a
-            } else if a.is_finite() && b.is_finite() && connected(a, b, chord(a, b, arc)) {
+            let z = if linked[h0] {
                 a + f * (b - a)
             } else if f <= 0.5 {
                 a
@@ -74,22 +127,39 @@ impl LookupComparator {
     }
 
     /// d_t for the current map placed at `pose` in the reference frame: the mean capped
-    /// |z_ref(φ) − r| (mm) over the moved points whose direction φ has a reference range;
-    /// `valid_bins` counts those points.
+    /// |z_ref(φ) − r| (mm) over the whole-degree bins whose nearest moved point (direction φ,
+    /// range r) has a reference range; `valid_bins` counts those bins.
     #[must_use]
     pub fn similarity(&self, pose: &Se2) -> Similarity {
         let (s, c) = pose.theta.sin_cos();
-        let scale = STEPS as f64 / TAU;
-        let (mut sum, mut count) = (0.0, 0usize);
+        let bins = &*STEP_BINS;
+        // Per whole-degree bin the nearest moved point and its |Δz| (NaN: no reference range
+        // in its direction), so that points hidden behind others from the reference's origin
+        // are not compared, as the z-buffer of the rendered comparison would hide them.
+        let (mut nearest, mut diff) = ([f64::INFINITY; BINS], [f64::NAN; BINS]);
         for p in &self.current {
             let (x, y) = (c * p[0] - s * p[1] + pose.x, s * p[0] + c * p[1] + pose.y);
-            let mut k = floor_i(fast_atan2(y, x) * scale + 0.5);
-            if k < 0 {
-                k += STEPS as i64;
+            // Linear between the two steps around the direction; the table repeats step 0 at
+            // the end, and a missing step on either side leaves z undefined (NaN or ∞).
+            let t = diamond_steps(x, y);
+            let k = floor_i(t).clamp(0, STEPS as i64 - 1) as usize;
+            let (a, b) = (f64::from(self.table[k]), f64::from(self.table[k + 1]));
+            let z = a + (t - k as f64) * (b - a);
+            let r = (x * x + y * y).sqrt();
+            let h = usize::from(bins[k]);
+            if r < nearest[h] {
+                nearest[h] = r;
+                diff[h] = if z.is_finite() {
+                    (r - z).abs().min(self.cap_m)
+                } else {
+                    f64::NAN
+                };
             }
-            let z = f64::from(self.table[(k as usize) % STEPS]);
-            if z.is_finite() {
-                sum += ((x * x + y * y).sqrt() - z).abs().min(self.cap_m);
+        }
+        let (mut sum, mut count) = (0.0, 0usize);
+        for d in diff {
+            if !d.is_nan() {
+                sum += d;
                 count += 1;
             }
         }
@@ -131,7 +201,7 @@ mod tests {
         );
         let same = lookup.similarity(&Se2::IDENTITY);
         assert!(
-            same.mean_abs_diff_mm < 1e-3 && same.valid_bins == 360,
+            same.mean_abs_diff_mm < 0.05 && same.valid_bins == 360,
             "{same:?}"
         );
         for pose in [Se2::new(0.1, 0.0, 0.0), Se2::new(0.0, -0.05, 0.03)] {
@@ -143,6 +213,20 @@ mod tests {
         }
         let capped = LookupComparator::new(&map, &map).with_cap(0.01);
         assert!(capped.similarity(&Se2::new(0.5, 0.0, 0.0)).mean_abs_diff_mm <= 10.0 + 1e-9);
+    }
+
+    #[test]
+    fn diamond_steps_find_the_step_of_a_direction() {
+        let mut worst = 0.0f64;
+        for i in 0..36_000 {
+            let deg = i as f64 * 0.01;
+            let (s, c) = deg.to_radians().sin_cos();
+            let k = floor_i(diamond_steps(3.0 * c, 3.0 * s) + 0.5) as usize % STEPS;
+            let mut err = (STEP_DEGREES[k] - deg).abs();
+            err = err.min(360.0 - err);
+            worst = worst.max(err);
+        }
+        assert!(worst < 0.033, "worst {worst}°");
     }
 
     #[test]

@@ -110,7 +110,9 @@ impl SsmConfig {
     /// a uniform start over ±0.5 m / ±50° (Eq. 17's σ = 1 m / 50° mostly lands outside the
     /// window, and its few samples near the truth are lost), |Δz| capped at 0.5 m per bin (one
     /// doorway seen through or occluded no longer outweighs a hundred agreeing bins), then the
-    /// paper's iteration, then 4 annealing iterations with B halved each time.
+    /// paper's iteration, then 4 annealing iterations with B halved each time; d_t by the
+    /// lookup table ([`Comparison::Lookup`]: on the fixed trials 93.5 % / 97.5 % against
+    /// 92.0 % / 97.5 % rendered, at about a tenth of the instructions per hypothesis).
     #[must_use]
     pub fn tuned() -> Self {
         SsmConfig {

@@ -16,7 +16,14 @@
 //! Options beyond the paper, off in [`SsmConfig::paper`] and on in [`SsmConfig::tuned`]: a
 //! uniform initial spread, a cap on each bin's |Δz| (a truncated mean), `anneal` (after
 //! convergence, B shrunk by a factor per iteration, so the estimate is not blurred by the
-//! e_θ = 5° prediction noise), and `polish`, a final point-to-point ICP on the raw points.
+//! e_θ = 5° prediction noise), d_t read from a polar table ([`Comparison::Lookup`]) rather
+//! than rendered, and `polish`, a final point-to-point ICP on the raw points. `pool_samples`
+//! (off in both) shrinks the pooled sample set after the first weighting.
+//!
+//! [`StochasticScanMatching::align_candidates`] is the pooled SSM over candidate nodes of
+//! Sec. 4.3.3, [`StochasticScanMatching::trace_candidates`] the same with every iteration's
+//! samples (Fig. 16), [`StochasticScanMatching::align_depth_maps`] one pair of depth maps, and
+//! [`ScanMatcher::align`] one pair of scans.
 //!
 //! Both scans become depth maps by [`DepthMap360::from_polyline`] (depth *at* each whole
 //! degree), and the moved current map is sampled the same way (see [`crate::similarity`]).
