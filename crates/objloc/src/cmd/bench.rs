@@ -1,0 +1,226 @@
+//! `objloc bench`: a short run of every hot path, as one JSON object of median milliseconds
+//! (the criterion benchmarks of each crate give the full sweeps).
+
+use objloc_core::Se2;
+use objloc_core::rng::stream;
+use objloc_pf::synthetic_scene::build_scene;
+use objloc_pf::{FilterConfig, ParticleFilter};
+use objloc_pvhk::synthetic::{SyntheticCamera, SyntheticObject};
+use objloc_pvhk::{DistanceConfig, ModelLibrary, PvhkConfig, build_model, compute_descriptor};
+use objloc_render::world::{builtin_room, room_viewpoint};
+use objloc_render::{DepthCamera, NoiseModel, ScanConfig, render_frame, render_scan};
+use objloc_scanmatch::Scan;
+use objloc_scanmatch::benchmark::Method;
+use serde::Serialize;
+use std::hint::black_box;
+use std::time::Instant;
+
+/// Time the hot paths: filter steps (2 000 and 1 000 000 particles), a PVHK descriptor, a
+/// library scan, a depth frame and a scan match.
+///
+/// Example: `objloc bench --quick --json`
+#[derive(clap::Args)]
+pub struct Args {
+    /// Fewer repetitions (about a minute on two cores instead of several).
+    #[arg(long)]
+    pub quick: bool,
+    /// Print the figures as one JSON object (the default prints one line per figure).
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The figures, in milliseconds (medians over repetitions).
+#[derive(Serialize)]
+pub struct BenchReport {
+    /// One filter step (predict, glsor3d update with 3 observations, resample, estimate,
+    /// recovery) with 2 000 particles on a 1 000-object map.
+    pub pf_step_ms_2k: f64,
+    /// The same with 1 000 000 particles.
+    pub pf_step_ms_1m: f64,
+    /// One PVHK descriptor of a 640×480 partial view of a chair (20 567 mesh vertices before
+    /// the default decimation).
+    pub pvhk_ms_20k: f64,
+    /// The same at full resolution (no decimation).
+    pub pvhk_ms_20k_full_resolution: f64,
+    /// One descriptor against a 5 classes × 360 views library (ρ for every view).
+    pub library_scan_ms: f64,
+    /// One 640×480 depth frame of the built-in furnished room, with sensor noise.
+    pub render_ms_640x480: f64,
+    /// One stochastic scan matching alignment of two 360-bin scans of the built-in room.
+    pub ssm_ms: f64,
+    /// The machine.
+    pub machine: Machine,
+}
+
+/// Where the figures come from.
+#[derive(Serialize)]
+pub struct Machine {
+    /// Logical cores available to this process.
+    pub cores: usize,
+    /// The 1-minute load average when the run started (other processes share the cores).
+    pub load_average: Option<f64>,
+    /// `rustc --version`, when a compiler is on the path.
+    pub rustc: Option<String>,
+}
+
+/// Runs the subcommand.
+pub fn run(a: &Args) -> anyhow::Result<()> {
+    let reps = |quick: usize, full: usize| if a.quick { quick } else { full };
+    let machine = Machine {
+        cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
+        load_average: std::fs::read_to_string("/proc/loadavg")
+            .ok()
+            .and_then(|s| s.split_whitespace().next()?.parse().ok()),
+        rustc: std::process::Command::new("rustc")
+            .arg("--version")
+            .output()
+            .ok()
+            .and_then(|o| String::from_utf8(o.stdout).ok())
+            .map(|s| s.trim().to_string()),
+    };
+    let report = BenchReport {
+        pf_step_ms_2k: filter_step_ms(2_000, reps(30, 200))?,
+        pf_step_ms_1m: filter_step_ms(1_000_000, reps(3, 10))?,
+        pvhk_ms_20k: descriptor_ms(true, reps(5, 30))?,
+        pvhk_ms_20k_full_resolution: descriptor_ms(false, reps(3, 10))?,
+        library_scan_ms: library_scan_ms(reps(20, 200))?,
+        render_ms_640x480: render_ms(reps(5, 30)),
+        ssm_ms: ssm_ms(reps(5, 30)),
+        machine,
+    };
+    if a.json {
+        super::print_json(&report)?;
+    } else {
+        let v = serde_json::to_value(&report)?;
+        for (k, v) in v.as_object().into_iter().flatten() {
+            println!("{k}: {v}");
+        }
+    }
+    Ok(())
+}
+
+/// The median of `reps` timings of `f`, in milliseconds.
+fn median_ms(reps: usize, mut f: impl FnMut()) -> f64 {
+    let mut t: Vec<f64> = (0..reps.max(1))
+        .map(|_| {
+            let start = Instant::now();
+            f();
+            start.elapsed().as_secs_f64() * 1e3
+        })
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t[t.len() / 2]
+}
+
+/// A converged filter on the synthetic scene (1 000 objects, 3 observations, always resampling),
+/// timed over `reps` further steps.
+fn filter_step_ms(particles: usize, reps: usize) -> anyhow::Result<f64> {
+    let scene = build_scene(1_000, 3, 7);
+    let cfg = FilterConfig {
+        particles,
+        resample_threshold: 1.0,
+        ..FilterConfig::default()
+    };
+    let mut pf = ParticleFilter::new(&scene.map, cfg, 1)?;
+    let warmup = if particles > 100_000 { 5 } else { 20 };
+    let mut frames = scene.frames.iter().cycle();
+    for f in frames.by_ref().take(warmup) {
+        pf.step(f.pose, &f.positions, &f.view);
+    }
+    Ok(median_ms(reps, || {
+        let f = frames.next().expect("the frames cycle");
+        black_box(pf.step(f.pose, &f.positions, &f.view));
+    }))
+}
+
+fn descriptor_ms(decimated: bool, reps: usize) -> anyhow::Result<f64> {
+    let cam = SyntheticCamera {
+        width: 640,
+        height: 480,
+        focal: 525.0,
+        ..SyntheticCamera::default()
+    };
+    let cloud = cam.render(&SyntheticObject::chair(), 0.6);
+    let mut cfg = PvhkConfig::default();
+    if !decimated {
+        cfg.mesh.max_vertices = None;
+    }
+    compute_descriptor(&cloud, &cfg)?;
+    Ok(median_ms(reps, || {
+        black_box(compute_descriptor(black_box(&cloud), &cfg).ok());
+    }))
+}
+
+/// A library of five synthetic objects × 360 one-degree views, rendered at 160×120.
+fn library_scan_ms(reps: usize) -> anyhow::Result<f64> {
+    let cam = SyntheticCamera {
+        width: 160,
+        height: 120,
+        focal: 131.25,
+        ..SyntheticCamera::default()
+    };
+    let cfg = PvhkConfig::default();
+    let objects = [
+        ("chair", SyntheticObject::chair()),
+        ("table", SyntheticObject::table()),
+        ("box", SyntheticObject::cuboid(0.8, 0.4, 0.5)),
+        ("night_stand", SyntheticObject::cuboid(0.45, 0.45, 0.6)),
+        ("trash", SyntheticObject::cylinder(0.15, 0.6)),
+    ];
+    let mut models = Vec::new();
+    for (name, obj) in &objects {
+        let views: Vec<(f64, _)> = (0..360)
+            .map(|k| {
+                let v = f64::from(k).to_radians();
+                (v, cam.render(obj, v))
+            })
+            .collect();
+        models.push(build_model(
+            name,
+            1,
+            &views,
+            &cfg,
+            &DistanceConfig::default(),
+        )?);
+    }
+    let lib = ModelLibrary::new(models)?;
+    let query_cam = SyntheticCamera {
+        distance: 1.8,
+        ..cam
+    };
+    let query = compute_descriptor(&query_cam.render(&SyntheticObject::chair(), 1.1), &cfg)?;
+    Ok(median_ms(reps, || {
+        black_box(lib.likelihoods(black_box(&query)).ok());
+    }))
+}
+
+fn render_ms(reps: usize) -> f64 {
+    let (room, camera, pose, noise) = (
+        builtin_room(),
+        DepthCamera::default(),
+        room_viewpoint(),
+        NoiseModel::default(),
+    );
+    median_ms(reps, || {
+        black_box(render_frame(black_box(&room), &camera, pose, &noise, 7));
+    })
+}
+
+/// SSM between the built-in room's scans from two poses 0.25 m and 8.6° apart, started 0.42 m
+/// and 30° off the truth (the Table 4 window of the hybrid-map paper).
+fn ssm_ms(reps: usize) -> f64 {
+    let room = builtin_room();
+    let scan_at = |p: Se2| {
+        let s = render_scan(&room, p, &ScanConfig::default(), 7);
+        Scan::new(s.points().into_iter().flatten().collect())
+    };
+    let base = room_viewpoint();
+    let (a, b) = (base, base * Se2::new(0.2, -0.15, 0.15));
+    let (reference, current) = (scan_at(a), scan_at(b));
+    let start = a.between(&b) * Se2::new(0.3, -0.3, 30f64.to_radians());
+    let matcher = Method::Ssm.matcher();
+    let mut rng = stream(7, &[9]);
+    median_ms(reps, || {
+        black_box(matcher.align(&reference, &current, start, &mut rng));
+    })
+}
