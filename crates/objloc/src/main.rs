@@ -48,6 +48,7 @@ enum Command {
     /// Example: `objloc recognize-eval --models models/ --views 100 --json --out results/recognition`
     RecognizeEval(cmd::model::EvalArgs),
     Report(cmd::report::Args),
+    Bench(cmd::bench::Args),
     ExportMap(cmd::export_map::Args),
 }
 
@@ -67,6 +68,7 @@ fn main() -> ExitCode {
         Command::Recognize(a) => cmd::model::run_recognize(&a),
         Command::RecognizeEval(a) => cmd::model::run_eval(&a),
         Command::Report(a) => cmd::report::run(&a),
+        Command::Bench(a) => cmd::bench::run(&a),
         Command::ExportMap(a) => cmd::export_map::run(&a),
     };
     match result {

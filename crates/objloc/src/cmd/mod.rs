@@ -1,5 +1,6 @@
 //! One module per subcommand; shared helpers for output and errors.
 
+pub mod bench;
 pub mod demo;
 pub mod eval;
 pub mod experiment;
