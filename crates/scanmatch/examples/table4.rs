@@ -69,19 +69,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             }
         };
         for r in &new {
-            eprintln!(
-                "{:6} {:20} {:4} ok {:5.1} %  median {:6.3} m {:6.2}°  σ ({:.3} m, {:.3} m, {:.2}°)  {:7.2} ms",
-                r.log,
-                r.method,
-                r.trials,
-                100.0 * r.success_rate,
-                r.median_translation_m,
-                r.median_rotation_deg,
-                r.std_x_m,
-                r.std_y_m,
-                r.std_theta_deg,
-                r.ms_per_match
-            );
+            eprintln!("{r}");
         }
         rows.extend(new);
     }

@@ -82,6 +82,26 @@ pub struct Row {
     pub ms_per_match: f64,
 }
 
+impl std::fmt::Display for Row {
+    /// One line: log, method, trials, success, medians, σ, ms per match.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{:6} {:20} {:4} ok {:5.1} %  median {:6.3} m {:6.2}°  σ ({:.3} m, {:.3} m, {:.2}°)  {:7.2} ms",
+            self.log,
+            self.method,
+            self.trials,
+            100.0 * self.success_rate,
+            self.median_translation_m,
+            self.median_rotation_deg,
+            self.std_x_m,
+            self.std_y_m,
+            self.std_theta_deg,
+            self.ms_per_match
+        )
+    }
+}
+
 /// The scans of a log kept as the README says (0.05 m < r < 30 m), and their laser poses.
 #[must_use]
 pub fn scans_of(log: &CarmenLog) -> (Vec<Scan>, Vec<Se2>) {

@@ -120,23 +120,8 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     if a.json {
         return super::print_json(&rows);
     }
-    println!(
-        "{:<20} {:>6} {:>8} {:>10} {:>9} {:>8} {:>8} {:>8} {:>9}",
-        "method", "trials", "success", "median m", "median °", "σx m", "σy m", "σθ °", "ms/match"
-    );
     for r in &rows {
-        println!(
-            "{:<20} {:>6} {:>7.1}% {:>10.3} {:>9.2} {:>8.3} {:>8.3} {:>8.2} {:>9.2}",
-            r.method,
-            r.trials,
-            100.0 * r.success_rate,
-            r.median_translation_m,
-            r.median_rotation_deg,
-            r.std_x_m,
-            r.std_y_m,
-            r.std_theta_deg,
-            r.ms_per_match
-        );
+        println!("{r}");
     }
     Ok(())
 }
