@@ -81,10 +81,14 @@ impl LikelihoodField {
                 "σ_hit, z_max and z_rand must be positive and z_hit non-negative, got {cfg:?}"
             )));
         }
+        // Distances are to cell centres, but a wall's surface is an occupied cell's edge, half
+        // a cell nearer: without the half cell, points just outside a wall (d = one cell)
+        // would score as if they missed it, and the best pose would be pulled into the walls.
+        let half = field.resolution() / 2.0;
         let log_p = field
             .distances()
             .iter()
-            .map(|&d| log_beam(f64::from(d), &cfg) as f32)
+            .map(|&d| log_beam((f64::from(d) - half).max(0.0), &cfg) as f32)
             .collect();
         let log_p_far = log_beam(field.max_distance(), &cfg);
         Ok(LikelihoodField {
