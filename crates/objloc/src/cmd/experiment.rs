@@ -28,6 +28,11 @@ pub enum Which {
     ///
     /// Example: `objloc experiment hybrid --env home --quick --json`
     Hybrid(HybridArgs),
+    /// Objects only, scan only and both in one filter (coarse to fine, multi-hypothesis), in
+    /// rooms of the real Willow Garage floor plan furnished with real meshes.
+    ///
+    /// Example: `objloc experiment fused --quick --json`
+    Fused(super::experiment_fused::Args),
     /// Kidnapped robot: converge, teleport the robot (odometry does not see it), and measure the
     /// re-convergence and the failure flag.
     ///
@@ -87,6 +92,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     match &a.which {
         Which::Glsor3d(g) => glsor3d(g),
         Which::Hybrid(h) => hybrid(h),
+        Which::Fused(f) => super::experiment_fused::run(f),
         Which::Kidnap(k) => super::experiment_kidnap::run(k),
     }
 }

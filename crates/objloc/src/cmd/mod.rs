@@ -4,6 +4,7 @@ pub mod bench;
 pub mod demo;
 pub mod eval;
 pub mod experiment;
+pub mod experiment_fused;
 pub mod export_map;
 pub mod experiment_kidnap;
 pub mod hybrid;
