@@ -78,6 +78,10 @@ pub struct Row {
     pub std_y_m: f64,
     /// Standard deviation of the θ error (degrees).
     pub std_theta_deg: f64,
+    /// σ of x, y (metres) and θ (degrees) over the successful trials only: the spread of a
+    /// converged match, which the σ over all trials hides under a few gross failures (one
+    /// 180° flip adds ~13° to σθ at 200 trials). NaN without successes.
+    pub success_std: [f64; 3],
     /// Mean wall time per alignment (milliseconds, one thread).
     pub ms_per_match: f64,
 }
@@ -87,7 +91,7 @@ impl std::fmt::Display for Row {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "{:6} {:20} {:4} ok {:5.1} %  median {:6.3} m {:6.2}°  σ ({:.3} m, {:.3} m, {:.2}°)  {:7.2} ms",
+            "{:6} {:20} {:4} ok {:5.1} %  median {:6.3} m {:6.2}°  σ ({:.3} m, {:.3} m, {:.2}°), successes ({:.3} m, {:.3} m, {:.2}°)  {:7.2} ms",
             self.log,
             self.method,
             self.trials,
@@ -97,6 +101,9 @@ impl std::fmt::Display for Row {
             self.std_x_m,
             self.std_y_m,
             self.std_theta_deg,
+            self.success_std[0],
+            self.success_std[1],
+            self.success_std[2],
             self.ms_per_match
         )
     }
@@ -198,13 +205,15 @@ fn run_method(log: &str, scans: &[Scan], trials: &[Trial], method: Method, seed:
     summarize(log, &method.name(), &errors, seconds)
 }
 
+/// Table 4's success: error under 0.1 m and 2°.
+fn is_success(e: &Se2) -> bool {
+    e.x.hypot(e.y) < 0.1 && e.theta.abs().to_degrees() < 2.0
+}
+
 /// Row statistics of error poses.
 fn summarize(log: &str, method: &str, errors: &[Se2], seconds: f64) -> Row {
     let n = errors.len().max(1) as f64;
-    let ok = errors
-        .iter()
-        .filter(|e| e.x.hypot(e.y) < 0.1 && e.theta.abs().to_degrees() < 2.0)
-        .count();
+    let ok = errors.iter().filter(|e| is_success(e)).count();
     let median = |mut v: Vec<f64>| {
         v.sort_by(f64::total_cmp);
         if v.is_empty() {
@@ -223,6 +232,17 @@ fn summarize(log: &str, method: &str, errors: &[Se2], seconds: f64) -> Row {
     let (mx, sx) = mean_std(errors.iter().map(|e| e.x).collect());
     let (my, sy) = mean_std(errors.iter().map(|e| e.y).collect());
     let (mt, st) = mean_std(errors.iter().map(|e| e.theta.to_degrees()).collect());
+    let good: Vec<&Se2> = errors.iter().filter(|e| is_success(e)).collect();
+    let std_of = |f: &dyn Fn(&Se2) -> f64| {
+        let k = good.len() as f64;
+        let m = good.iter().map(|e| f(e)).sum::<f64>() / k;
+        (good.iter().map(|e| (f(e) - m).powi(2)).sum::<f64>() / (k - 1.0).max(1.0)).sqrt()
+    };
+    let success_std = [
+        std_of(&|e| e.x),
+        std_of(&|e| e.y),
+        std_of(&|e| e.theta.to_degrees()),
+    ];
     Row {
         log: log.into(),
         method: method.into(),
@@ -236,6 +256,7 @@ fn summarize(log: &str, method: &str, errors: &[Se2], seconds: f64) -> Row {
         std_x_m: sx,
         std_y_m: sy,
         std_theta_deg: st,
+        success_std,
         ms_per_match: 1000.0 * seconds / n,
     }
 }
