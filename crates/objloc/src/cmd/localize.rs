@@ -3,6 +3,7 @@
 use objloc_core::dataset::Dataset;
 use objloc_core::object_map::ObjectMap;
 use objloc_core::tum::{StampedPose, write_tum};
+use objloc_pf::hypotheses::{Hypotheses, HypothesisConfig, cluster_particles};
 use objloc_pf::{
     Appearance, Association, FilterConfig, Particles, StepReport, UpdateModel, run_dataset,
 };
@@ -141,15 +142,29 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     cfg.update.association = a.association;
     let models = a.models.as_deref().map(ModelLibrary::load).transpose()?;
     let steps = snapshot_steps(a.snapshot_steps.as_deref(), ds.len());
-    let reports = localize_with(&ds, cfg, a.update, models.as_ref(), a.seed, |t, p| match &a
-        .particles_ply
-    {
-        Some(dir) if steps.contains(&t) => write_particles(dir, t, p),
-        _ => Ok(()),
+    let mut hypotheses = Vec::with_capacity(ds.len());
+    let reports = localize_with(&ds, cfg, a.update, models.as_ref(), a.seed, |t, p| {
+        hypotheses.push(cluster_particles(p, &HypothesisConfig::default()));
+        match &a.particles_ply {
+            Some(dir) if steps.contains(&t) => write_particles(dir, t, p),
+            _ => Ok(()),
+        }
     })?;
     write_tum(&a.out, &trajectory(&ds, &reports))?;
     if a.json {
-        super::print_json(&reports)?;
+        // Each step's report with the places still possible, heaviest first.
+        #[derive(serde::Serialize)]
+        struct StepJson<'a> {
+            #[serde(flatten)]
+            report: &'a StepReport,
+            hypotheses: &'a Hypotheses,
+        }
+        let steps: Vec<StepJson> = reports
+            .iter()
+            .zip(&hypotheses)
+            .map(|(report, hypotheses)| StepJson { report, hypotheses })
+            .collect();
+        super::print_json(&steps)?;
     }
     Ok(())
 }
