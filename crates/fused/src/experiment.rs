@@ -8,7 +8,7 @@
 
 use crate::FusedError;
 use crate::fused_dataset::{RunSimConfig, simulate_run};
-use crate::fused_world::{FusedWorld, build_world, willow_rooms};
+use crate::fused_world::{FusedWorld, build_world, path_prefix, willow_rooms};
 use crate::localizer::{LocalizerConfig, Mode, localize_run};
 use crate::scan_refinement::ScanMap;
 use objloc_core::tum::StampedPose;
@@ -40,6 +40,10 @@ pub struct ExperimentConfig {
     pub localizer: LocalizerConfig,
     /// The simulation.
     pub sim: RunSimConfig,
+    /// Drive only the first steps of each path (tests); `None` drives all of it.
+    pub max_steps: Option<usize>,
+    /// Angular step of the object models' stored views (degrees).
+    pub model_step_deg: f64,
 }
 
 impl ExperimentConfig {
@@ -54,6 +58,8 @@ impl ExperimentConfig {
             world_seed: 1,
             localizer: LocalizerConfig::default(),
             sim: RunSimConfig::default(),
+            max_steps: None,
+            model_step_deg: 5.0,
         }
     }
 
@@ -163,6 +169,7 @@ pub fn build_models(
     let sources = ObjectSource::from_mesh_dir(&world.meshes_dir, &names)?;
     let build = ModelBuildConfig {
         band_ranges_m: vec![2.1],
+        step_deg: cfg.model_step_deg,
         height_m: cfg.sim.depth.camera_height,
         pvhk: cfg.sim.depth.pvhk.clone(),
         ..ModelBuildConfig::default()
@@ -184,7 +191,13 @@ pub fn run_experiment(cfg: &ExperimentConfig) -> Result<ExperimentOutput, FusedE
             spec.meshes_dir.display()
         )));
     }
-    let world = build_world(&spec, &cfg.work_dir, cfg.world_seed)?;
+    let mut world = build_world(&spec, &cfg.work_dir, cfg.world_seed)?;
+    if let Some(n) = cfg.max_steps {
+        for p in &mut world.paths {
+            // One step more than asked: the path's end may fall short of the n-th step.
+            *p = path_prefix(p, p.step_length * (n + 1) as f64);
+        }
+    }
     let library = build_models(cfg, &world)?;
     let map = ScanMap::new(
         &world.grid,
@@ -194,7 +207,10 @@ pub fn run_experiment(cfg: &ExperimentConfig) -> Result<ExperimentOutput, FusedE
     let mut runs = Vec::new();
     for &k in &cfg.paths {
         for &seed in &cfg.seeds {
-            let run = simulate_run(&world, k, &cfg.sim, seed)?;
+            let mut run = simulate_run(&world, k, &cfg.sim, seed)?;
+            if let Some(n) = cfg.max_steps {
+                run.truncate(n);
+            }
             let tables = dataset_appearance(&run.dataset, &library, UpdateModel::Glsor3d, 0.0)?;
             let truth: &[StampedPose] = run.dataset.ground_truth.as_deref().unwrap_or_default();
             for mode in Mode::ALL {

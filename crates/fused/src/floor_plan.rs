@@ -107,6 +107,46 @@ pub fn free_rectangles(grid: &OccupancyGrid, block: usize, margin: usize) -> Vec
     out
 }
 
+/// `grid` closed along its border by a ring of occupied cells just outside it (where the
+/// simulated scene puts walls along the map bounds), inside `pad` free cells more, so that a
+/// scan point a little beyond a bound still finds that wall.
+#[must_use]
+pub fn close_border(grid: &OccupancyGrid, pad: usize) -> OccupancyGrid {
+    let ring = pad + 1;
+    let (w, h) = (grid.width + 2 * ring, grid.height + 2 * ring);
+    let mut cells = vec![Cell::Free; w * h];
+    for j in 0..h {
+        for i in 0..w {
+            let inner =
+                (ring..ring + grid.width).contains(&i) && (ring..ring + grid.height).contains(&j);
+            cells[j * w + i] = if inner {
+                grid.cells[(j - ring) * grid.width + i - ring]
+            } else if i + 1 == ring
+                || j + 1 == ring
+                || i == ring + grid.width
+                || j == ring + grid.height
+            {
+                Cell::Occupied
+            } else {
+                Cell::Free
+            };
+        }
+    }
+    let shift = ring as f64 * grid.resolution;
+    let (s, c) = grid.origin[2].sin_cos();
+    OccupancyGrid {
+        width: w,
+        height: h,
+        resolution: grid.resolution,
+        origin: [
+            grid.origin[0] - c * shift + s * shift,
+            grid.origin[1] - s * shift - c * shift,
+            grid.origin[2],
+        ],
+        cells,
+    }
+}
+
 /// The map-frame centres of the occupied cells.
 #[must_use]
 pub fn occupied_points(grid: &OccupancyGrid) -> Vec<[f64; 2]> {
@@ -161,6 +201,15 @@ mod tests {
             vec![[0.25, 0.75], [0.75, 0.75], [1.25, 0.75]]
         );
         assert!(crop(&g, CropWindow { col: 6, ..w }).is_err());
+        let closed = close_border(&c, 2);
+        assert_eq!((closed.width, closed.height), (10, 9));
+        assert_eq!(closed.origin, [-1.5, -1.5, 0.0]);
+        // The ring lies just outside the crop; the crop's own cells keep their places.
+        assert_eq!(closed.at(-0.25, 0.5), Cell::Occupied);
+        assert_eq!(closed.at(-0.75, 0.5), Cell::Free);
+        assert_eq!(closed.at(0.25, 0.75), Cell::Occupied);
+        assert_eq!(closed.at(1.75, 0.25), Cell::Free);
+        assert_eq!(closed.at(2.25, 0.25), Cell::Occupied);
     }
 
     #[test]

@@ -52,6 +52,19 @@ pub struct FusedRun {
     pub scans: Vec<BeamScan>,
 }
 
+impl FusedRun {
+    /// Keeps the first `n` steps.
+    pub fn truncate(&mut self, n: usize) {
+        let ds = &mut self.dataset;
+        ds.frames.truncate(n);
+        ds.odometry.truncate(n);
+        if let Some(g) = &mut ds.ground_truth {
+            g.truncate(n);
+        }
+        self.scans.truncate(n);
+    }
+}
+
 /// Simulates path `k` of `world` with `seed`.
 pub fn simulate_run(
     world: &FusedWorld,

@@ -62,9 +62,9 @@ pub fn willow_rooms(data_dir: &Path) -> WorldSpec {
         classes: classes.iter().map(|(c, r)| (c.to_string(), *r)).collect(),
         objects: 12,
         paths: vec![
-            vec![[3.0, 5.0], [3.2, 8.4], [9.0, 8.4], [13.5, 8.4]],
+            vec![[3.0, 5.0], [4.6, 6.0], [4.6, 8.4], [9.0, 8.4], [13.5, 8.4]],
             vec![[14.0, 8.6], [9.5, 8.6], [9.4, 5.5], [11.2, 5.0]],
-            vec![[6.5, 4.5], [6.5, 6.0], [8.2, 8.3], [3.0, 8.6]],
+            vec![[12.5, 9.2], [4.6, 9.0], [4.6, 6.0], [3.5, 4.5]],
         ],
     }
 }
@@ -131,7 +131,9 @@ pub fn build_world(spec: &WorldSpec, dir: &Path, seed: u64) -> Result<FusedWorld
         map,
         paths,
         floor_plan,
-        meshes_dir: spec.meshes_dir.clone(),
+        // The scene resolves the meshes against the floor plan's directory: make them absolute.
+        meshes_dir: std::path::absolute(&spec.meshes_dir)
+            .map_err(|e| objloc_core::FormatError::io(&spec.meshes_dir, e))?,
     })
 }
 
@@ -168,6 +170,30 @@ impl FusedWorld {
             }),
             base_dir: base,
         }
+    }
+}
+
+/// The first `length` metres of `path` (a test drives only the start of a path).
+#[must_use]
+pub fn path_prefix(path: &PathSpec, length: f64) -> PathSpec {
+    let mut left = length;
+    let mut waypoints = vec![path.waypoints[0]];
+    for w in path.waypoints.windows(2) {
+        let seg = (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]);
+        if seg >= left {
+            let s = if seg > 0.0 { left / seg } else { 0.0 };
+            waypoints.push([
+                w[0][0] + s * (w[1][0] - w[0][0]),
+                w[0][1] + s * (w[1][1] - w[0][1]),
+            ]);
+            break;
+        }
+        left -= seg;
+        waypoints.push(w[1]);
+    }
+    PathSpec {
+        waypoints,
+        ..path.clone()
     }
 }
 

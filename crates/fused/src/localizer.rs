@@ -15,7 +15,7 @@ use crate::scan_refinement::{RefineConfig, ScanMap, refine_hypotheses};
 use objloc_core::Se2;
 use objloc_pf::global_initialization::InitError;
 use objloc_pf::hypotheses::{Hypotheses, HypothesisConfig, cluster_particles};
-use objloc_pf::{Appearance, FilterConfig, ParticleFilter};
+use objloc_pf::{Appearance, Clutter, FilterConfig, ParticleFilter};
 use serde::{Deserialize, Serialize};
 
 /// What the filter is fed.
@@ -74,6 +74,11 @@ pub struct LocalizerConfig {
     pub refine: Option<RefineConfig>,
     /// The clustering of the hypotheses.
     pub hypotheses: HypothesisConfig,
+    /// The fused mode's object update explains an observation it cannot associate as clutter
+    /// (GLSOR-3D reading 2 of DESIGN.md) instead of ruling the pose out: next to the scan, an
+    /// object seen 1 m off (a partial view's centroid, a twin piece) must not veto the pose the
+    /// walls agree on.
+    pub fused_clutter: Option<Clutter>,
 }
 
 impl Default for LocalizerConfig {
@@ -87,6 +92,11 @@ impl Default for LocalizerConfig {
             },
             refine: Some(RefineConfig::default()),
             hypotheses: HypothesisConfig::default(),
+            // About one clutter observation per field of view (57°, 4.5 m: ~10 m²).
+            fused_clutter: Some(Clutter {
+                density: 0.1,
+                detection_probability: 0.9,
+            }),
         }
     }
 }
@@ -112,7 +122,11 @@ pub fn localize_run(
     seed: u64,
 ) -> Result<Vec<LocalizedStep>, InitError> {
     let ds = &run.dataset;
-    let mut pf = ParticleFilter::new(&ds.map, cfg.filter, seed)?;
+    let mut filter = cfg.filter;
+    if mode == Mode::Fused && cfg.fused_clutter.is_some() {
+        filter.update.clutter = cfg.fused_clutter;
+    }
+    let mut pf = ParticleFilter::new(&ds.map, filter, seed)?;
     let mut gate_open = matches!(cfg.gate, ScanGate::Always);
     let mut out = Vec::with_capacity(ds.len());
     for (t, frame) in ds.frames.iter().enumerate() {

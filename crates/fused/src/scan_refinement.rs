@@ -10,7 +10,7 @@
 //! (the scan-matched proposal of Grisetti et al.'s improved Rao-Blackwellized filters).
 
 use crate::FusedError;
-use crate::floor_plan::occupied_points;
+use crate::floor_plan::{close_border, occupied_points};
 use objloc_core::Se2;
 use objloc_core::angle::angle_diff;
 use objloc_core::occupancy_grid::OccupancyGrid;
@@ -81,6 +81,10 @@ impl ScanMap {
         field: LikelihoodFieldConfig,
         beam: BeamModelConfig,
     ) -> Result<Self, FusedError> {
+        // The simulated scene, like a building's outer walls, closes the window along its
+        // bounds: the field must know those walls too.
+        let closed = close_border(grid, 20);
+        let grid = &closed;
         let distances = DistanceField::from_occupancy(grid, 2.0)?;
         let all_beams = LikelihoodFieldConfig {
             beams: usize::MAX,
