@@ -1,7 +1,7 @@
 //! Many descriptors of one length L in one contiguous buffer, compared against a query in a
 //! single cache-friendly pass (the per-observation cost of the soft classifier).
 
-use crate::distance::{DistanceConfig, mhd_values};
+use crate::distance::{DistanceConfig, MhdScratch, mhd_values, mhd_values_with};
 use crate::{Pvhk, PvhkError};
 
 /// Descriptors stored row after row.
@@ -64,9 +64,10 @@ impl DescriptorBank {
     ) -> Result<(), PvhkError> {
         self.check(query)?;
         out.clear();
-        out.extend(
-            (0..self.count()).map(|k| mhd_values(&query.values, self.row(k), cfg, f64::INFINITY)),
-        );
+        let mut scratch = MhdScratch::default();
+        out.extend((0..self.count()).map(|k| {
+            mhd_values_with(&query.values, self.row(k), cfg, f64::INFINITY, &mut scratch)
+        }));
         Ok(())
     }
 

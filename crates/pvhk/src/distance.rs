@@ -99,6 +99,25 @@ fn neighbours(i: usize, k: usize, l: usize, cyclic: bool) -> [Option<usize>; 2] 
 /// contiguous slices and vectorise.
 #[must_use]
 pub fn directed_means(a: &[f64], b: &[f64], cfg: &DistanceConfig) -> (f64, f64) {
+    directed_means_with(a, b, cfg, &mut MhdScratch::default())
+}
+
+/// The per-row and per-column nearest distances of [`directed_means`], kept between calls so
+/// that a library scan allocates once, not twice per stored view.
+#[derive(Debug, Clone, Default)]
+pub struct MhdScratch {
+    row: Vec<f64>,
+    col: Vec<f64>,
+}
+
+/// [`directed_means`] with caller-owned scratch.
+#[must_use]
+pub fn directed_means_with(
+    a: &[f64],
+    b: &[f64],
+    cfg: &DistanceConfig,
+    scratch: &mut MhdScratch,
+) -> (f64, f64) {
     let l = a.len().min(b.len());
     if l == 0 {
         return (0.0, 0.0);
@@ -106,12 +125,12 @@ pub fn directed_means(a: &[f64], b: &[f64], cfg: &DistanceConfig) -> (f64, f64) 
     let (a, b) = (&a[..l], &b[..l]);
     let ys2 = cfg.value_scale * cfg.value_scale;
     let dx = 1.0 / l as f64;
-    let mut row: Vec<f64> = a
-        .iter()
-        .zip(b)
-        .map(|(x, y)| ys2 * (x - y) * (x - y))
-        .collect();
-    let mut col = row.clone();
+    let MhdScratch { row, col } = scratch;
+    row.clear();
+    row.extend(a.iter().zip(b).map(|(x, y)| ys2 * (x - y) * (x - y)));
+    col.clear();
+    col.extend_from_slice(row);
+    let (row, col) = (&mut row[..], &mut col[..]);
     let reach = if cfg.cyclic { l / 2 } else { l - 1 };
     for k in 1..=reach {
         let g = (k as f64 * dx).powi(2);
@@ -120,26 +139,30 @@ pub fn directed_means(a: &[f64], b: &[f64], cfg: &DistanceConfig) -> (f64, f64) 
         // cells: finish those few one by one.
         // Counting costs about one diagonal: do it every third.
         if k % 3 == 1 {
-            let active: usize = row.iter().chain(&col).map(|&r| usize::from(r > g)).sum();
+            let active: usize = row
+                .iter()
+                .chain(col.iter())
+                .map(|&r| usize::from(r > g))
+                .sum();
             if active == 0 {
                 break;
             }
             if active <= FEW_ACTIVE {
-                finish_rows(a, b, ys2, dx, k, reach, cfg.cyclic, &mut row);
-                finish_rows(b, a, ys2, dx, k, reach, cfg.cyclic, &mut col);
+                finish_rows(a, b, ys2, dx, k, reach, cfg.cyclic, row);
+                finish_rows(b, a, ys2, dx, k, reach, cfg.cyclic, col);
                 break;
             }
         }
         // Cells (i, i + k) and (i + k, i), then in cyclic mode the wrapped parts of both diagonals.
-        sweep(&a[..l - k], &b[k..], g, ys2, &mut row, 0, &mut col, k);
-        sweep(&a[k..], &b[..l - k], g, ys2, &mut row, k, &mut col, 0);
+        sweep(&a[..l - k], &b[k..], g, ys2, row, 0, col, k);
+        sweep(&a[k..], &b[..l - k], g, ys2, row, k, col, 0);
         if cfg.cyclic {
-            sweep(&a[l - k..], &b[..k], g, ys2, &mut row, l - k, &mut col, 0);
-            sweep(&a[..k], &b[l - k..], g, ys2, &mut row, 0, &mut col, l - k);
+            sweep(&a[l - k..], &b[..k], g, ys2, row, l - k, col, 0);
+            sweep(&a[..k], &b[l - k..], g, ys2, row, 0, col, l - k);
         }
     }
     let mean = |v: &[f64]| v.iter().map(|x| x.sqrt()).sum::<f64>() / l as f64;
-    (mean(&row), mean(&col))
+    (mean(row), mean(col))
 }
 
 /// Below this many unsettled rows + columns the sweep hands over to per-point searches.
@@ -205,8 +228,20 @@ fn sweep(
 /// cutoff"). With an infinite cutoff both directed means come from one diagonal sweep.
 #[must_use]
 pub fn mhd_values(a: &[f64], b: &[f64], cfg: &DistanceConfig, cutoff: f64) -> f64 {
+    mhd_values_with(a, b, cfg, cutoff, &mut MhdScratch::default())
+}
+
+/// [`mhd_values`] with caller-owned scratch (for scans over many descriptors).
+#[must_use]
+pub fn mhd_values_with(
+    a: &[f64],
+    b: &[f64],
+    cfg: &DistanceConfig,
+    cutoff: f64,
+    scratch: &mut MhdScratch,
+) -> f64 {
     if cutoff == f64::INFINITY {
-        let (ab, ba) = directed_means(a, b, cfg);
+        let (ab, ba) = directed_means_with(a, b, cfg, scratch);
         return match cfg.variant {
             MhdVariant::MaxOfMeans => ab.max(ba),
             MhdVariant::MinOfMeans => ab.min(ba),
