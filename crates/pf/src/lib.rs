@@ -6,14 +6,16 @@
 //! | prediction | [`prediction`] | odometry motion model (Probabilistic Robotics, Table 5.6) |
 //! | `p(z_n | s, o_k)` | [`landmark_likelihood`] | Eq. 4, Eq. 5, Eq. 6, Eq. 7 |
 //! | Σ_γ Π_n over assignments | [`assignment_permanent`] | Eq. 5 (DESIGN.md reading 1) |
-//! | update | [`object_update`] | Eq. 3 |
+//! | update | [`object_update`], fast path [`linear_update`] | Eq. 3 |
 //! | resampling | [`resampling`] | systematic, ESS-gated |
+//! | adaptive particle count | [`kld_sampling`] | KLD-sampling (Fox 2003) |
 //! | estimate | [`anchor_estimate`] | Sec. V-A: 1 % anchors, τ = 0.30 m |
 //! | recovery | [`augmented_mcl`], [`observation_seeding`] | augmented MCL, sensor resetting |
 //! | failure flag | [`health`] | can the estimate be trusted? |
 //! | horizontal scan | [`scan_likelihood_field`], [`scan_beam_model`] on a [`scan_distance_field`] | Probabilistic Robotics Tables 6.1, 6.3 |
 //! | multi-hypothesis output | [`hypotheses`] | clusters in (x, y, θ) |
 //! | the loop | [`filter`] | Sec. II-B |
+//! | benchmark scene | [`synthetic_scene`] | |
 //!
 //! Every random draw comes from [`objloc_core::rng::stream`], one stream per fixed-size chunk of
 //! particles, so a seed gives the same particles bit for bit on any number of threads.
@@ -46,6 +48,7 @@ pub use assignment_permanent::Association;
 pub use augmented_mcl::RecoveryConfig;
 pub use filter::{FilterConfig, ParticleFilter, StepReport, run_dataset};
 pub use health::{FailureCause, Health, HealthConfig};
+pub use kld_sampling::KldConfig;
 pub use landmark_likelihood::{Appearance, UpdateModel};
 pub use object_update::{Clutter, ObjectUpdateConfig};
 pub use particles::Particles;
