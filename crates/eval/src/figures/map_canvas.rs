@@ -1,14 +1,70 @@
 //! What every top-down figure of a map shares: the canvas size from the map's bounds, the
 //! objects drawn as labelled squares, and poses drawn as arrows.
 
+use super::{FigureError, fail, register, write_rgb_png};
 use objloc_core::Se2;
 use objloc_core::object_map::ObjectMap;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
+use std::path::Path;
 
 /// A chart in map coordinates (metres).
 pub(crate) type MapChart<'a, 'b> =
     ChartContext<'a, BitMapBackend<'b>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Draws a top-down figure of `map` into the PNG `path`: the caption, the axes in metres and
+/// the objects, then whatever `draw` adds on top, then the legend of its labelled series if
+/// `legend`.
+pub(crate) fn draw_map_figure(
+    path: &Path,
+    title: &str,
+    map: &ObjectMap,
+    legend: bool,
+    draw: impl FnOnce(&mut MapChart<'_, '_>) -> Result<(), String>,
+) -> Result<(), FigureError> {
+    register();
+    let err = fail(path);
+    let b = map.bounds;
+    let (px, py) = canvas_size(map);
+    let mut buf = vec![0u8; (px * py * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (px, py)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(title, ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(30)
+            .y_label_area_size(40)
+            .build_cartesian_2d(b.min[0]..b.max[0], b.min[1]..b.max[1])
+            .map_err(|e| err(e.to_string()))?;
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .label_style(("sans-serif", 12))
+            .draw()
+            .map_err(|e| err(e.to_string()))?;
+        draw_objects(&mut chart, map).map_err(&err)?;
+        draw(&mut chart).map_err(&err)?;
+        if legend {
+            draw_legend(&mut chart).map_err(&err)?;
+        }
+        root.present().map_err(|e| err(e.to_string()))?;
+    }
+    write_rgb_png(path, px, py, &buf)
+}
+
+/// The legend box every figure with named series uses.
+pub(crate) fn draw_legend<'a, 'b: 'a>(chart: &mut MapChart<'a, 'b>) -> Result<(), String> {
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 13))
+        .draw()
+        .map_err(|e| e.to_string())
+}
 
 /// Pixel size of a figure 700 px wide that keeps the map's aspect ratio (plus the caption).
 pub(crate) fn canvas_size(map: &ObjectMap) -> (u32, u32) {
