@@ -61,6 +61,9 @@ pub struct Machine {
     pub load_average: Option<f64>,
     /// `rustc --version`, when a compiler is on the path.
     pub rustc: Option<String>,
+    /// CPU time this run got per core, as a share of its wall time (1.0 = two idle cores for
+    /// two threads; well below 1 means the figures are inflated by other processes).
+    pub cpu_share: Option<f64>,
 }
 
 /// Runs the subcommand.
@@ -77,8 +80,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             .ok()
             .and_then(|o| String::from_utf8(o.stdout).ok())
             .map(|s| s.trim().to_string()),
+        cpu_share: None,
     };
-    let report = BenchReport {
+    let (cpu0, wall0) = (process_cpu_s(), Instant::now());
+    let mut report = BenchReport {
         pf_step_ms_2k: filter_step_ms(2_000, reps(30, 200))?,
         pf_step_ms_1m: filter_step_ms(1_000_000, reps(3, 10))?,
         pvhk_ms_20k: descriptor_ms(true, reps(5, 30))?,
@@ -88,6 +93,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         ssm_ms: ssm_ms(reps(5, 30)),
         machine,
     };
+    let cores = report.machine.cores as f64;
+    report.machine.cpu_share = process_cpu_s()
+        .zip(cpu0)
+        .map(|(c1, c0)| (c1 - c0) / wall0.elapsed().as_secs_f64() / cores);
     if a.json {
         super::print_json(&report)?;
     } else {
@@ -97,6 +106,15 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// CPU seconds of this process (all threads) from `/proc/self/stat`; `None` without `/proc`.
+fn process_cpu_s() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    let fields: Vec<&str> = stat[stat.rfind(')')? + 2..].split_whitespace().collect();
+    let ticks = fields.get(11)?.parse::<f64>().ok()? + fields.get(12)?.parse::<f64>().ok()?;
+    // The kernel's USER_HZ is 100 on every Linux target.
+    Some(ticks / 100.0)
 }
 
 /// The median of `reps` timings of `f`, in milliseconds.
