@@ -85,6 +85,7 @@ pub enum PvhkError {
         source: Box<PvhkError>,
     },
     /// Reading or writing a file failed.
-    #[error(transparent)]
+    // Not transparent: the FormatError must stay in the source chain (CLI exit code 3).
+    #[error("{0}")]
     Format(#[from] FormatError),
 }

@@ -8,7 +8,8 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 pub enum RecognitionError {
     /// A file could not be read, or its content is wrong (the error names file and place).
-    #[error(transparent)]
+    // Not transparent: the FormatError must stay in the source chain (CLI exit code 3).
+    #[error("{0}")]
     Format(#[from] FormatError),
     /// The PVHK descriptor of the partial view in `file` could not be computed.
     #[error("{}: no PVHK descriptor: {source}", file.display())]
@@ -69,6 +70,7 @@ pub enum RecognitionError {
     #[error("invalid configuration: {0}")]
     InvalidConfig(String),
     /// A PVHK model or library operation failed.
-    #[error(transparent)]
+    // Not transparent: the FormatError must stay in the source chain (CLI exit code 3).
+    #[error("{0}")]
     Pvhk(#[from] PvhkError),
 }

@@ -40,7 +40,8 @@ pub enum WorldError {
     #[error("object id {0} cannot be a label: ids must be 1–65535")]
     BadId(u32),
     /// A mesh file was found but could not be read.
-    #[error(transparent)]
+    // Not transparent: the FormatError must stay in the source chain (CLI exit code 3).
+    #[error("{0}")]
     Mesh(#[from] FormatError),
 }
 

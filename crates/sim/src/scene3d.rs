@@ -108,7 +108,8 @@ pub enum SceneError {
     #[error(transparent)]
     World(#[from] WorldError),
     /// The floor plan could not be read.
-    #[error(transparent)]
+    // Not transparent: the FormatError must stay in the source chain (CLI exit code 3).
+    #[error("{0}")]
     Format(#[from] FormatError),
 }
 
