@@ -3,20 +3,10 @@
 //! position and heading RMSE as `objloc eval`. Without `evo_ape` on PATH the test says so and
 //! passes, unless `OBJLOC_REQUIRE_EVO=1` (set by `.ci/reference-checks`, which installs it).
 
-use std::process::Command;
+mod common;
 
-fn objloc(args: &[&str]) -> Vec<u8> {
-    let out = Command::new(env!("CARGO_BIN_EXE_objloc"))
-        .args(args)
-        .output()
-        .expect("the objloc binary runs");
-    assert!(
-        out.status.success(),
-        "objloc {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    out.stdout
-}
+use common::{objloc_ok, simulate_and_localize};
+use std::process::Command;
 
 /// The `rmse` line of `evo_ape tum GT EST -r RELATION`, or None when evo is not installed.
 fn evo_rmse(gt: &str, est: &str, relation: &str) -> Option<f64> {
@@ -41,16 +31,7 @@ fn evo_rmse(gt: &str, est: &str, relation: &str) -> Option<f64> {
 fn evo_reads_our_trajectories_and_agrees_on_the_errors() {
     let dir = tempfile::tempdir().unwrap();
     let p = |s: &str| dir.path().join(s).display().to_string();
-    objloc(&["simulate", "--seed", "3", "--out", &p("ds"), "--quiet"]);
-    objloc(&[
-        "localize",
-        "--dataset",
-        &p("ds"),
-        "--particles",
-        "500",
-        "--out",
-        &p("est.tum"),
-    ]);
+    simulate_and_localize(dir.path(), "3", &[]);
     let gt = p("ds/groundtruth.tum");
     let Some(evo_position) = evo_rmse(&gt, &p("est.tum"), "trans_part") else {
         assert!(
@@ -61,7 +42,7 @@ fn evo_reads_our_trajectories_and_agrees_on_the_errors() {
         return;
     };
     let evo_heading = evo_rmse(&gt, &p("est.tum"), "angle_deg").unwrap();
-    let ours: serde_json::Value = serde_json::from_slice(&objloc(&[
+    let ours: serde_json::Value = serde_json::from_slice(&objloc_ok(&[
         "eval",
         "--gt",
         &gt,

@@ -2,20 +2,11 @@
 //! figure must decode. Without Chromium the test says so and passes, unless
 //! `OBJLOC_REQUIRE_CHROMIUM=1` (set by `.ci/run`, which installs Debian's `chromium`).
 
+mod common;
+
+use common::{objloc_ok as objloc, simulate_and_localize};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-fn objloc(args: &[&str]) {
-    let out = Command::new(env!("CARGO_BIN_EXE_objloc"))
-        .args(args)
-        .output()
-        .expect("the objloc binary runs");
-    assert!(
-        out.status.success(),
-        "objloc {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-}
 
 fn chromium() -> Option<PathBuf> {
     let found = ["chromium", "chromium-browser", "google-chrome"]
@@ -75,20 +66,16 @@ fn run_and_experiment_reports_load_every_figure() {
     let Some(browser) = chromium() else { return };
     let dir = tempfile::tempdir().unwrap();
     let p = |s: &str| dir.path().join(s).display().to_string();
-    objloc(&["simulate", "--seed", "2", "--out", &p("ds"), "--quiet"]);
-    objloc(&[
-        "localize",
-        "--dataset",
-        &p("ds"),
-        "--particles",
-        "500",
-        "--out",
-        &p("est.tum"),
-        "--particles-ply",
-        &p("particles"),
-        "--snapshot-steps",
-        "0,40",
-    ]);
+    simulate_and_localize(
+        dir.path(),
+        "2",
+        &[
+            "--particles-ply",
+            &p("particles"),
+            "--snapshot-steps",
+            "0,40",
+        ],
+    );
     objloc(&[
         "report",
         "--dataset",
