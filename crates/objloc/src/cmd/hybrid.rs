@@ -13,7 +13,9 @@ use objloc_hybrid::{
 use objloc_render::Scene;
 use std::path::PathBuf;
 
-/// Hybrid maps: build one, or localize in one.
+/// Hybrid maps (Park et al. 2009): build one, or localize in one.
+///
+/// Example: `objloc hybrid build --env home --out home.json && objloc hybrid localize --map home.json --env home --pose 2.0,1.5,0.3 --json`
 #[derive(clap::Args)]
 pub struct Args {
     #[command(subcommand)]
