@@ -10,12 +10,46 @@
 //!
 //! Step `t` pairs odometry pose `t`, ground-truth pose `t` and frame `t`; the localizer moves
 //! its particles by the odometry increment from step `t − 1` to `t`, then weighs frame `t`.
+//!
+//! # Frames datasets: depth images instead of objects
+//!
+//! A dataset can instead carry what a depth camera recorded, and leave perception to the
+//! localizer (`objloc localize` segments each frame, describes each view by PVHK and estimates
+//! its `T̃` itself). Then `dataset.json` has a `camera` — the intrinsics of the frames and the
+//! camera's mounting on the robot — and each frame of `observations.json` names its depth PNG
+//! (16-bit, TUM convention: metres × 5000, 0 = no data; the z depth along the optical axis),
+//! relative to the dataset directory, with `objects` empty:
+//!
+//! ```json
+//! "camera": {
+//!   "intrinsics": { "width": 320, "height": 240, "fx": 262.5, "fy": 262.5, "cx": 159.5, "cy": 119.5 },
+//!   "mounting": { "height": 1.2, "tilt": 0.35 }
+//! }
+//! ```
+//!
+//! ```json
+//! { "version": 1, "frames": [ { "stamp": 0.0, "objects": [], "depth": "frames/000000.png",
+//!                                "labels": "labels/000000.png" }, … ] }
+//! ```
+//!
+//! The mounting is either `height` (metres, optical centre above the floor) with an optional
+//! `tilt` (radians, positive looks down; the optical axis otherwise along robot x), or a full
+//! extrinsic `robot_from_camera`: the 4×4 row-major homogeneous transform taking points of the
+//! optical frame (x right, y down, z forward) to the robot frame (x forward, y left, z up, origin
+//! on the floor under the robot's reference point). `labels` (optional, 16-bit instance ids,
+//! 0 = nothing) is ground truth for scoring the segmentation; the localizer never reads it.
+//! [`Dataset::load_with_frames`] reads both kinds; [`Dataset::load`] returns the stored
+//! observations only (empty for a frames dataset).
 
 use crate::error::{FormatError, TEXT_LIMIT, read_text_limited, write_atomic};
 use crate::object_map::ObjectMap;
 use crate::tum::{StampedPose, read_tum, write_tum};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
+
+mod frames;
+pub use frames::{CameraMounting, DepthCameraSpec, DepthFrames, FrameFiles, IntrinsicsSpec};
+use frames::{check_camera, frame_files};
 
 /// The dataset format version this build reads and writes.
 pub const DATASET_VERSION: u32 = 1;
@@ -102,12 +136,38 @@ pub struct Frame {
     pub objects: Vec<ObjectObservation>,
 }
 
+/// `dataset.json` as stored: [`DatasetMeta`] and a frames dataset's camera.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MetaFile {
+    version: u32,
+    name: String,
+    sensor: ObjectSensorSpec,
+    #[serde(default)]
+    source: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    camera: Option<DepthCameraSpec>,
+}
+
+/// A frame of `observations.json` as stored: [`Frame`] and a frames dataset's files.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct FrameRecord {
+    stamp: f64,
+    #[serde(default)]
+    objects: Vec<ObjectObservation>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) depth: Option<String>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub(crate) labels: Option<String>,
+}
+
 /// `observations.json`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct ObservationsFile {
     version: u32,
-    frames: Vec<Frame>,
+    frames: Vec<FrameRecord>,
 }
 
 /// A whole dataset in memory.
@@ -154,24 +214,63 @@ impl Dataset {
 
     /// Writes the dataset into `dir` (created if needed); each file is written atomically.
     pub fn save(&self, dir: &Path) -> Result<(), FormatError> {
+        self.save_with_frames(dir, None)
+    }
+
+    /// Writes the dataset, and with `frames` the camera and each step's image files (which the
+    /// caller writes), as a frames dataset (see the [module docs](self)).
+    pub fn save_with_frames(
+        &self,
+        dir: &Path,
+        frames: Option<&DepthFrames>,
+    ) -> Result<(), FormatError> {
         std::fs::create_dir_all(dir).map_err(|e| FormatError::io(dir, e))?;
-        let meta = serde_json::to_string_pretty(&self.meta).expect("metadata serializes");
+        let m = &self.meta;
+        let meta = MetaFile {
+            version: m.version,
+            name: m.name.clone(),
+            sensor: m.sensor,
+            source: m.source.clone(),
+            camera: frames.map(|f| f.camera),
+        };
+        let meta = serde_json::to_string_pretty(&meta).expect("metadata serializes");
         write_atomic(&dir.join(files::META), meta.as_bytes())?;
         self.map.save(&dir.join(files::MAP))?;
         write_tum(&dir.join(files::ODOMETRY), &self.odometry)?;
         if let Some(gt) = &self.ground_truth {
             write_tum(&dir.join(files::GROUND_TRUTH), gt)?;
         }
+        let records = self
+            .frames
+            .iter()
+            .enumerate()
+            .map(|(t, f)| {
+                let files = frames.and_then(|d| d.files.get(t));
+                FrameRecord {
+                    stamp: f.stamp,
+                    objects: f.objects.clone(),
+                    depth: files.map(|x| x.depth.clone()),
+                    labels: files.and_then(|x| x.labels.clone()),
+                }
+            })
+            .collect();
         let obs = ObservationsFile {
             version: DATASET_VERSION,
-            frames: self.frames.clone(),
+            frames: records,
         };
         let text = serde_json::to_string(&obs).expect("observations serialize");
         write_atomic(&dir.join(files::OBSERVATIONS), text.as_bytes())
     }
 
-    /// Reads and cross-checks a dataset directory.
+    /// Reads and cross-checks a dataset directory; a frames dataset's observations are the
+    /// stored ones (empty), see [`Dataset::load_with_frames`].
     pub fn load(dir: &Path) -> Result<Self, FormatError> {
+        Ok(Self::load_with_frames(dir)?.0)
+    }
+
+    /// Reads and cross-checks a dataset directory, and for a frames dataset its camera and
+    /// frame files (each checked to be a relative path inside `dir` to an existing file).
+    pub fn load_with_frames(dir: &Path) -> Result<(Self, Option<DepthFrames>), FormatError> {
         if !dir.is_dir() {
             return Err(FormatError::file(
                 dir,
@@ -179,8 +278,15 @@ impl Dataset {
             ));
         }
         let meta_path = dir.join(files::META);
-        let meta: DatasetMeta = serde_json::from_str(&read_text_limited(&meta_path, TEXT_LIMIT)?)
+        let stored: MetaFile = serde_json::from_str(&read_text_limited(&meta_path, TEXT_LIMIT)?)
             .map_err(|e| FormatError::json(&meta_path, &e))?;
+        let camera = stored.camera;
+        let meta = DatasetMeta {
+            version: stored.version,
+            name: stored.name,
+            sensor: stored.sensor,
+            source: stored.source,
+        };
         if meta.version != DATASET_VERSION {
             return Err(FormatError::field(
                 &meta_path,
@@ -229,15 +335,26 @@ impl Dataset {
                 format!("is {}, expected {DATASET_VERSION}", obs.version),
             ));
         }
+        let depth_frames = frame_files(dir, &obs_path, camera, &obs.frames)?;
         let ds = Dataset {
             meta,
             map,
             odometry,
             ground_truth,
-            frames: obs.frames,
+            frames: obs
+                .frames
+                .into_iter()
+                .map(|f| Frame {
+                    stamp: f.stamp,
+                    objects: f.objects,
+                })
+                .collect(),
         };
         ds.check_consistency(dir)?;
-        Ok(ds)
+        if let Some(c) = &depth_frames {
+            check_camera(&meta_path, &c.camera)?;
+        }
+        Ok((ds, depth_frames))
     }
 
     fn check_consistency(&self, dir: &Path) -> Result<(), FormatError> {
@@ -294,7 +411,7 @@ mod tests {
     use crate::object_map::{Bounds, MAP_VERSION, MapObject};
     use crate::se2::Se2;
 
-    fn sample() -> Dataset {
+    pub(super) fn sample() -> Dataset {
         let map = ObjectMap {
             version: MAP_VERSION,
             bounds: Bounds {

@@ -2,16 +2,24 @@
 //! the camera's frame is rendered, cut into the partial views of the objects it shows, and each
 //! view becomes an observation `z_n = (T̃_n, d_n)` with its PVHK descriptor (GLSOR-3D Sec. III-C).
 //!
+//! The views come from the ground-truth labels ([`ObservationSource::Labels`]) or from
+//! segmenting the depth alone ([`ObservationSource::Segmentation`], [`crate::segmentation`]),
+//! which gives the dataset real segmentation errors (merged, split, missed and spurious
+//! views); the labels then serve only to fill each observation's `truth`.
+//!
 //! Ground truth and odometry are those of the 2D simulator ([`objloc_sim::simulate`]), so a 3D
 //! dataset and a 2D one of the same world and seed share the robot's path and odometry.
 
-use crate::partial_view::{PartialView, partial_views};
+use crate::partial_view::{FrameCamera, PartialView, PositionEstimator, partial_views};
+use crate::segmentation::{SegmentationConfig, segment_frame};
+use crate::segmentation_score::score_frame;
 use objloc_core::Se2;
 use objloc_core::angle::{angle_diff, wrap_2pi};
-use objloc_core::dataset::{Dataset, Frame, ObjectObservation, ObservationTruth};
+use objloc_core::dataset::{Dataset, Frame, ObjectObservation, ObjectSensorSpec, ObservationTruth};
 use objloc_core::object_map::ObjectMap;
 use objloc_pvhk::{PvhkConfig, compute_descriptor};
-use objloc_render::{DepthCamera, NoiseModel, render_frame};
+use objloc_render::Scene;
+use objloc_render::{DepthCamera, Frame as DepthFrame, NoiseModel, render_frame};
 use objloc_sim::World;
 use objloc_sim::scene3d::{SceneError, add_people, build_scene};
 use rayon::prelude::*;
@@ -36,6 +44,24 @@ pub struct DepthSimConfig {
     pub noise: NoiseModel,
     /// The PVHK parameters (the object models must use the same).
     pub pvhk: PvhkConfig,
+    /// Where the views come from: the labels, or segmentation of the depth alone.
+    pub observe: ObservationSource,
+    /// How `T̃` is estimated from a view's points.
+    pub position: PositionEstimator,
+    /// Segmentation settings (with [`ObservationSource::Segmentation`]); its `noise`,
+    /// `min_points` and `estimator` are replaced by `noise`, `min_pixels` and `position`.
+    pub segmentation: SegmentationConfig,
+}
+
+/// Where a simulated frame's object views come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ObservationSource {
+    /// The renderer's instance labels: perfect segmentation.
+    #[default]
+    Labels,
+    /// [`segment_frame`] on the depth alone; labels only fill `truth`.
+    Segmentation,
 }
 
 impl Default for DepthSimConfig {
@@ -48,6 +74,9 @@ impl Default for DepthSimConfig {
             describe_border_views: false,
             noise: NoiseModel::default(),
             pvhk: PvhkConfig::default(),
+            observe: ObservationSource::Labels,
+            position: PositionEstimator::SurfaceCentroid,
+            segmentation: SegmentationConfig::default(),
         }
     }
 }
@@ -62,6 +91,34 @@ impl DepthSimConfig {
         cam.intrinsics = cam.intrinsics.scaled(self.resolution_scale);
         cam
     }
+
+    /// The segmentation settings in force: [`Self::segmentation`] with this config's noise,
+    /// minimum view size and position estimator.
+    #[must_use]
+    pub fn segmentation_config(&self) -> SegmentationConfig {
+        SegmentationConfig {
+            noise: self.noise,
+            min_points: self.min_pixels,
+            estimator: self.position,
+            ..self.segmentation.clone()
+        }
+    }
+}
+
+/// The frame the camera takes at step `t` from `pose`, with the world's people at step `t`.
+#[must_use]
+pub fn render_step(
+    scene: &Scene,
+    world: &World,
+    camera: &DepthCamera,
+    noise: &NoiseModel,
+    pose: Se2,
+    t: usize,
+    seed: u64,
+) -> DepthFrame {
+    let mut scene = scene.clone();
+    add_people(&mut scene, world, t);
+    render_frame(&scene, camera, pose, noise, seed.wrapping_add(t as u64))
 }
 
 /// Simulates `world` with a depth camera; observations carry descriptors and ground truth.
@@ -84,21 +141,8 @@ pub fn simulate_depth(
         .par_iter()
         .enumerate()
         .map(|(t, pose)| {
-            let mut scene = scene.clone();
-            add_people(&mut scene, world, t);
-            let frame = render_frame(
-                &scene,
-                &camera,
-                *pose,
-                &cfg.noise,
-                seed.wrapping_add(t as u64),
-            );
-            let views = partial_views(&frame.depth, &frame.labels, &camera, cfg.min_pixels);
-            let objects = views
-                .iter()
-                .filter(|v| in_sensor_range(world, v))
-                .filter_map(|v| observe(&map, pose, v, &camera, cfg))
-                .collect();
+            let frame = render_step(&scene, world, &camera, &cfg.noise, *pose, t, seed);
+            let objects = frame_observations(&frame, world, &map, pose, &camera, cfg);
             Frame {
                 stamp: ds.frames[t].stamp,
                 objects,
@@ -113,41 +157,104 @@ pub fn simulate_depth(
     Ok(ds)
 }
 
-fn in_sensor_range(world: &World, v: &PartialView) -> bool {
-    let s = &world.sensor;
+/// The observations of one rendered frame, from its labels or by segmentation.
+fn frame_observations(
+    frame: &DepthFrame,
+    world: &World,
+    map: &ObjectMap,
+    pose: &Se2,
+    camera: &DepthCamera,
+    cfg: &DepthSimConfig,
+) -> Vec<ObjectObservation> {
+    let fc = FrameCamera::from_depth_camera(camera, frame.depth.width);
+    let (views, truth_ids): (Vec<PartialView>, Vec<Option<u16>>) = match cfg.observe {
+        ObservationSource::Labels => {
+            let v = partial_views(
+                &frame.depth,
+                &frame.labels,
+                &fc,
+                cfg.min_pixels,
+                cfg.position,
+            );
+            let ids = v.iter().map(|v| Some(v.instance)).collect();
+            (v, ids)
+        }
+        ObservationSource::Segmentation => {
+            let Ok(seg) = segment_frame(&frame.depth, &fc, &cfg.segmentation_config()) else {
+                return Vec::new();
+            };
+            let (_, matches) = score_frame(&seg.segments, &frame.labels, 1);
+            let ids = seg
+                .views
+                .iter()
+                .map(|v| {
+                    matches
+                        .iter()
+                        .find(|m| m.segment == v.instance)
+                        .map(|m| m.object)
+                })
+                .collect();
+            (seg.views, ids)
+        }
+    };
+    views
+        .iter()
+        .zip(truth_ids)
+        .filter(|(v, _)| in_sensor_range(&world.sensor.spec(), v))
+        .filter_map(|(v, id)| observe(map, pose, v, id, cfg))
+        .collect()
+}
+
+/// True when a view's `T̃` is within the object sensor's range and field of view (with a
+/// 0.2 rad margin: an object's centre can lie outside the image while its view is inside).
+#[must_use]
+pub fn in_sensor_range(s: &ObjectSensorSpec, v: &PartialView) -> bool {
     v.range >= s.min_range
         && v.range <= s.max_range
         && angle_diff(v.position[1].atan2(v.position[0]), 0.0).abs()
             <= s.fov_deg.to_radians() / 2.0 + 0.2
 }
 
-/// One view as an observation; people and other unmapped instances are skipped.
+/// The PVHK descriptor of a view, unless it touches the border and `describe_border` is off
+/// (or PVHK cannot describe it).
+#[must_use]
+pub fn describe_view(
+    v: &PartialView,
+    describe_border: bool,
+    pvhk: &PvhkConfig,
+) -> Option<Vec<f64>> {
+    if v.touches_border && !describe_border {
+        return None;
+    }
+    v.cloud()
+        .ok()
+        .and_then(|c| compute_descriptor(&c, pvhk).ok())
+        .map(|d| d.values)
+}
+
+/// One view as an observation. With labels, people and other unmapped instances are skipped;
+/// a segment that matches no map object is kept as clutter (`truth.object_id = None`).
 fn observe(
     map: &ObjectMap,
     pose: &Se2,
     v: &PartialView,
-    camera: &DepthCamera,
+    truth_id: Option<u16>,
     cfg: &DepthSimConfig,
 ) -> Option<ObjectObservation> {
-    let object = map.objects.iter().find(|o| o.id == u32::from(v.instance))?;
-    let descriptor = if v.touches_border && !cfg.describe_border_views {
-        None
-    } else {
-        v.cloud(camera)
-            .ok()
-            .and_then(|c| compute_descriptor(&c, &cfg.pvhk).ok())
-            .map(|d| d.values)
-    };
+    let object = truth_id.and_then(|id| map.objects.iter().find(|o| o.id == u32::from(id)));
+    if object.is_none() && cfg.observe == ObservationSource::Labels {
+        return None;
+    }
     // Eq. 6 of GLSOR-3D: the direction from the object to the robot, in the object's frame.
-    let view_angle = wrap_2pi((pose.y - object.y).atan2(pose.x - object.x) - object.theta);
+    let view_angle = object.map(|o| wrap_2pi((pose.y - o.y).atan2(pose.x - o.x) - o.theta));
     Some(ObjectObservation {
         position: v.position,
         class: None,
-        descriptor,
+        descriptor: describe_view(v, cfg.describe_border_views, &cfg.pvhk),
         partial_view: None,
         truth: Some(ObservationTruth {
-            object_id: Some(object.id),
-            view_angle: Some(view_angle),
+            object_id: object.map(|o| o.id),
+            view_angle,
         }),
     })
 }

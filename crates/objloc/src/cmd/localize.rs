@@ -1,14 +1,19 @@
 //! `objloc localize`: run the particle filter over a dataset and write the estimated trajectory.
+//! A frames dataset (depth PNGs, see `objloc_core::dataset`) is perceived first: each frame is
+//! segmented, and each view's `T̃` and PVHK descriptor computed here.
 
-use objloc_core::dataset::Dataset;
+use objloc_core::dataset::{Dataset, DepthFrames, Frame};
 use objloc_core::object_map::ObjectMap;
 use objloc_core::tum::{StampedPose, write_tum};
+use objloc_glsor3d::frame_observations::{FrameObservationConfig, observe_frames};
+use objloc_glsor3d::partial_view::PositionEstimator;
+use objloc_glsor3d::segmentation::SegmentationConfig;
 use objloc_pf::hypotheses::{Hypotheses, HypothesisConfig, cluster_particles};
 use objloc_pf::{
     Appearance, Association, FilterConfig, Particles, StepReport, UpdateModel, run_dataset,
 };
 use objloc_pvhk::ModelLibrary;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Localize globally in a dataset with the GLSOR-3D particle filter.
 ///
@@ -53,6 +58,13 @@ pub struct Args {
     /// steps when omitted.
     #[arg(long, value_delimiter = ',', requires = "particles_ply")]
     pub snapshot_steps: Option<Vec<usize>>,
+    /// Frames datasets: the smallest segment reported as an object (pixels).
+    #[arg(long, default_value_t = 150)]
+    pub min_pixels: usize,
+    /// Frames datasets: push each `T̃` away from the camera along its ray by this many metres
+    /// (0 = the visible surface's centroid).
+    #[arg(long, default_value_t = 0.0)]
+    pub ray_offset: f64,
 }
 
 /// Parses an association method name.
@@ -128,9 +140,42 @@ pub fn trajectory(ds: &Dataset, reports: &[StepReport]) -> Vec<StampedPose> {
         .collect()
 }
 
+/// A frames dataset's observations, perceived from its depth PNGs: segmentation, the object
+/// sensor's range and field of view, and (when `library` is given) PVHK descriptors with the
+/// library's parameters.
+pub fn perceive(
+    ds: &Dataset,
+    frames: &DepthFrames,
+    dir: &Path,
+    library: Option<&ModelLibrary>,
+    min_pixels: usize,
+    ray_offset: f64,
+) -> anyhow::Result<Vec<Frame>> {
+    if !(ray_offset.is_finite() && ray_offset >= 0.0) {
+        anyhow::bail!("--ray-offset must be a finite, non-negative distance");
+    }
+    let estimator = if ray_offset == 0.0 {
+        PositionEstimator::SurfaceCentroid
+    } else {
+        PositionEstimator::RayOffset(ray_offset)
+    };
+    let cfg = FrameObservationConfig {
+        segmentation: SegmentationConfig {
+            min_points: min_pixels,
+            estimator,
+            ..SegmentationConfig::default()
+        },
+        pvhk: library
+            .and_then(|l| l.models().first())
+            .map(|m| m.pvhk.clone()),
+        describe_border_views: false,
+    };
+    Ok(observe_frames(ds, frames, dir, &cfg)?)
+}
+
 /// Runs the subcommand.
 pub fn run(a: &Args) -> anyhow::Result<()> {
-    let mut ds = Dataset::load(&a.dataset)?;
+    let (mut ds, frames) = Dataset::load_with_frames(&a.dataset)?;
     if let Some(m) = &a.map {
         ds.map = ObjectMap::load(m)?;
     }
@@ -141,6 +186,12 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     cfg.update.sigma_position = a.sigma.unwrap_or(ds.meta.sensor.sigma_position);
     cfg.update.association = a.association;
     let models = a.models.as_deref().map(ModelLibrary::load).transpose()?;
+    if let Some(f) = &frames {
+        let library = models
+            .as_ref()
+            .filter(|_| a.update != UpdateModel::Position);
+        ds.frames = perceive(&ds, f, &a.dataset, library, a.min_pixels, a.ray_offset)?;
+    }
     let steps = snapshot_steps(a.snapshot_steps.as_deref(), ds.len());
     let mut hypotheses = Vec::with_capacity(ds.len());
     let reports = localize_with(&ds, cfg, a.update, models.as_ref(), a.seed, |t, p| {

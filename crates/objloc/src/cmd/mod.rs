@@ -14,6 +14,7 @@ pub mod progress;
 pub mod render;
 pub mod report;
 pub mod scanmatch_bench;
+pub mod segment;
 pub mod simulate;
 
 use objloc_core::FormatError;

@@ -1,6 +1,9 @@
 //! `objloc simulate`: a world file (or the embedded default world) to a dataset directory.
 
 use anyhow::Context;
+use objloc_glsor3d::DepthSimConfig;
+use objloc_glsor3d::frame_observations::write_frames_dataset;
+use objloc_glsor3d::simulate3d::ObservationSource;
 use objloc_sim::World;
 use std::path::PathBuf;
 
@@ -22,6 +25,27 @@ pub struct Args {
     /// and describe each by PVHK (GLSOR-3D); without it, objects are seen as noisy points.
     #[arg(long)]
     pub depth_camera: bool,
+    /// With `--depth-camera`: write a frames dataset — each step's depth PNG (TUM) and
+    /// ground-truth label PNG, the camera in dataset.json, no objects — for `objloc localize`
+    /// to perceive itself.
+    #[arg(long, requires = "depth_camera")]
+    pub frames: bool,
+    /// With `--depth-camera`: cut views by the labels (`labels`, perfect segmentation) or by
+    /// segmenting the depth alone (`segmentation`, real errors; labels only fill `truth`).
+    #[arg(long, default_value = "labels", value_parser = ["labels", "segmentation"], requires = "depth_camera")]
+    pub observe: String,
+    /// Image size as a share of 640×480.
+    #[arg(long, default_value_t = 0.5)]
+    pub scale: f64,
+    /// Camera height above the floor (metres).
+    #[arg(long, default_value_t = 0.8)]
+    pub camera_height: f64,
+    /// Camera tilt (radians, positive looks down).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub camera_tilt: f64,
+    /// Views with fewer valid pixels are not reported.
+    #[arg(long, default_value_t = 150)]
+    pub min_pixels: usize,
 }
 
 /// Loads `--world`, or the embedded default world.
@@ -35,13 +59,34 @@ pub fn load_world(path: Option<&PathBuf>) -> anyhow::Result<World> {
 /// Runs the subcommand.
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let world = load_world(a.world.as_ref())?;
-    let ds = if a.depth_camera {
-        objloc_glsor3d::simulate_depth(&world, &objloc_glsor3d::DepthSimConfig::default(), a.seed)?
-    } else {
-        objloc_sim::simulate(&world, a.seed)?
+    if !(a.scale > 0.0 && a.scale <= 2.0 && a.camera_height > 0.0 && a.camera_tilt.is_finite()) {
+        anyhow::bail!("--scale must be in (0, 2], --camera-height positive, --camera-tilt finite");
+    }
+    let cfg = DepthSimConfig {
+        resolution_scale: a.scale,
+        camera_height: a.camera_height,
+        camera_tilt: a.camera_tilt,
+        min_pixels: a.min_pixels,
+        observe: if a.observe == "segmentation" {
+            ObservationSource::Segmentation
+        } else {
+            ObservationSource::Labels
+        },
+        ..DepthSimConfig::default()
     };
-    ds.save(&a.out)
-        .with_context(|| format!("writing dataset {}", a.out.display()))?;
+    let ds = if a.frames {
+        write_frames_dataset(&world, &cfg, a.seed, &a.out)
+            .with_context(|| format!("writing frames dataset {}", a.out.display()))?
+    } else {
+        let ds = if a.depth_camera {
+            objloc_glsor3d::simulate_depth(&world, &cfg, a.seed)?
+        } else {
+            objloc_sim::simulate(&world, a.seed)?
+        };
+        ds.save(&a.out)
+            .with_context(|| format!("writing dataset {}", a.out.display()))?;
+        ds
+    };
     if !super::progress::quiet() {
         let seen: usize = ds.frames.iter().map(|f| f.objects.len()).sum();
         let described = ds
@@ -50,6 +95,14 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             .flat_map(|f| &f.objects)
             .filter(|o| o.descriptor.is_some())
             .count();
+        if a.frames {
+            eprintln!(
+                "wrote {} steps of depth frames to {}",
+                ds.len(),
+                a.out.display()
+            );
+            return Ok(());
+        }
         eprintln!(
             "wrote {} steps, {seen} object observations ({described} with descriptors) to {}",
             ds.len(),

@@ -1,0 +1,207 @@
+//! Frames datasets (issue #5 item 3): each step's depth PNG instead of its objects, perceived by
+//! the localizer itself. [`write_frames_dataset`] renders a world into one;
+//! [`observe_frames`] turns its frames into observations `z_n = (T̃_n, d_n)`: segmentation
+//! ([`crate::segmentation`]), the object sensor's range and field of view, PVHK descriptors.
+//! The format is documented in [`objloc_core::dataset`].
+
+use crate::partial_view::FrameCamera;
+use crate::segmentation::{SegmentationConfig, SegmentationError, segment_frame};
+use crate::simulate3d::{DepthSimConfig, describe_view, in_sensor_range, render_step};
+use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion};
+use objloc_core::FormatError;
+use objloc_core::dataset::{
+    CameraMounting, Dataset, DepthCameraSpec, DepthFrames, Frame, FrameFiles, IntrinsicsSpec,
+    ObjectObservation,
+};
+use objloc_mesh::CameraIntrinsics;
+use objloc_mesh::png16::{read_depth_png, write_depth_png, write_label_png};
+use objloc_pvhk::PvhkConfig;
+use objloc_render::DepthCamera;
+use objloc_sim::World;
+use objloc_sim::scene3d::{SceneError, build_scene};
+use rayon::prelude::*;
+use std::path::Path;
+
+/// Why a frames dataset could not be written or perceived.
+#[derive(Debug, thiserror::Error)]
+pub enum FrameDatasetError {
+    /// A file could not be read or written, or is malformed.
+    #[error(transparent)]
+    Format(#[from] FormatError),
+    /// The world's scene could not be built.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// A frame could not be segmented.
+    #[error("{path}: {source}")]
+    Segmentation {
+        /// The depth PNG.
+        path: String,
+        /// Why.
+        source: SegmentationError,
+    },
+}
+
+/// The `camera` entry of a simulated camera.
+#[must_use]
+pub fn camera_spec(camera: &DepthCamera) -> DepthCameraSpec {
+    let k = camera.intrinsics;
+    DepthCameraSpec {
+        intrinsics: IntrinsicsSpec {
+            width: k.width,
+            height: k.height,
+            fx: k.fx,
+            fy: k.fy,
+            cx: k.cx,
+            cy: k.cy,
+        },
+        mounting: CameraMounting {
+            height: Some(camera.height),
+            tilt: Some(camera.tilt),
+            robot_from_camera: None,
+        },
+    }
+}
+
+/// The camera a `camera` entry describes (checked by [`Dataset::load_with_frames`]).
+#[must_use]
+pub fn frame_camera(spec: &DepthCameraSpec) -> FrameCamera {
+    let k = spec.intrinsics;
+    let intrinsics = CameraIntrinsics {
+        width: k.width,
+        height: k.height,
+        fx: k.fx,
+        fy: k.fy,
+        cx: k.cx,
+        cy: k.cy,
+    };
+    let m = spec.mounting;
+    let robot_from_camera = match (m.robot_from_camera, m.height) {
+        (Some(t), _) => {
+            let r = Rotation3::from_matrix_unchecked(Matrix3::from_fn(|i, j| t[i][j]));
+            Isometry3::from_parts(
+                Translation3::new(t[0][3], t[1][3], t[2][3]),
+                UnitQuaternion::from_rotation_matrix(&r),
+            )
+        }
+        (None, h) => DepthCamera::default()
+            .with_height(h.unwrap_or(DepthCamera::default().height))
+            .with_tilt(m.tilt.unwrap_or(0.0))
+            .robot_from_camera(),
+    };
+    FrameCamera {
+        intrinsics,
+        robot_from_camera,
+    }
+}
+
+/// Simulates `world` with `cfg`'s depth camera and writes a frames dataset into `dir`:
+/// `frames/NNNNNN.png` (depth) and `labels/NNNNNN.png` (ground truth) per step, no objects.
+pub fn write_frames_dataset(
+    world: &World,
+    cfg: &DepthSimConfig,
+    seed: u64,
+    dir: &Path,
+) -> Result<Dataset, FrameDatasetError> {
+    let mut ds =
+        objloc_sim::simulate(world, seed).map_err(|_| SceneError::NoMap(world.name.clone()))?;
+    let scene = build_scene(world, &world.base_dir)?;
+    let camera = cfg.camera();
+    for sub in ["frames", "labels"] {
+        std::fs::create_dir_all(dir.join(sub)).map_err(|e| FormatError::io(&dir.join(sub), e))?;
+    }
+    let poses: Vec<_> = ds.ground_truth.iter().flatten().map(|p| p.pose).collect();
+    let files = poses
+        .par_iter()
+        .enumerate()
+        .map(|(t, pose)| {
+            let frame = render_step(&scene, world, &camera, &cfg.noise, *pose, t, seed);
+            let f = FrameFiles {
+                depth: format!("frames/{t:06}.png"),
+                labels: Some(format!("labels/{t:06}.png")),
+            };
+            write_depth_png(&dir.join(&f.depth), &frame.depth)?;
+            write_label_png(
+                &dir.join(f.labels.as_deref().expect("set above")),
+                &frame.labels,
+            )?;
+            Ok(f)
+        })
+        .collect::<Result<Vec<_>, FormatError>>()?;
+    ds.frames.iter_mut().for_each(|f| f.objects.clear());
+    ds.meta.source = format!(
+        "objloc simulate --depth-camera --frames --world {} --seed {seed}",
+        world.name
+    );
+    let frames = DepthFrames {
+        camera: camera_spec(&camera),
+        files,
+    };
+    ds.save_with_frames(dir, Some(&frames))?;
+    Ok(ds)
+}
+
+/// What [`observe_frames`] does with each frame.
+#[derive(Debug, Clone, Default)]
+pub struct FrameObservationConfig {
+    /// The segmentation.
+    pub segmentation: SegmentationConfig,
+    /// PVHK parameters of the object models; `None` computes no descriptors (update `position`).
+    pub pvhk: Option<PvhkConfig>,
+    /// Describe views that touch the image border (they may be cut off).
+    pub describe_border_views: bool,
+}
+
+/// The observations of every frame of a frames dataset in `dir`.
+pub fn observe_frames(
+    ds: &Dataset,
+    frames: &DepthFrames,
+    dir: &Path,
+    cfg: &FrameObservationConfig,
+) -> Result<Vec<Frame>, FrameDatasetError> {
+    let camera = frame_camera(&frames.camera);
+    let k = camera.intrinsics;
+    frames
+        .files
+        .par_iter()
+        .zip(&ds.frames)
+        .map(|(files, frame)| {
+            let path = dir.join(&files.depth);
+            let depth = read_depth_png(&path)?;
+            if (depth.width, depth.height) != (k.width, k.height) {
+                return Err(FormatError::file(
+                    &path,
+                    format!(
+                        "is {}×{} pixels but camera.intrinsics are for {}×{}",
+                        depth.width, depth.height, k.width, k.height
+                    ),
+                )
+                .into());
+            }
+            let seg = segment_frame(&depth, &camera, &cfg.segmentation).map_err(|source| {
+                FrameDatasetError::Segmentation {
+                    path: path.display().to_string(),
+                    source,
+                }
+            })?;
+            let objects = seg
+                .views
+                .iter()
+                .filter(|v| in_sensor_range(&ds.meta.sensor, v))
+                .map(|v| ObjectObservation {
+                    position: v.position,
+                    class: None,
+                    descriptor: cfg
+                        .pvhk
+                        .as_ref()
+                        .and_then(|p| describe_view(v, cfg.describe_border_views, p)),
+                    partial_view: None,
+                    truth: None,
+                })
+                .collect();
+            Ok(Frame {
+                stamp: frame.stamp,
+                objects,
+            })
+        })
+        .collect()
+}

@@ -1,0 +1,258 @@
+//! `objloc segment`: a depth frame without labels into object partial views (floor and walls
+//! removed, Euclidean clusters), scored against labels when given; or the evaluation of the
+//! segmentation on rendered frames of a world.
+
+use super::simulate::load_world;
+use objloc_glsor3d::DepthSimConfig;
+use objloc_glsor3d::partial_view::{FrameCamera, PositionEstimator};
+use objloc_glsor3d::segmentation::{SegmentationConfig, segment_frame};
+use objloc_glsor3d::segmentation_eval::{ESTIMATORS, evaluate_segmentation};
+use objloc_glsor3d::segmentation_score::score_frame;
+use objloc_mesh::CameraIntrinsics;
+use objloc_mesh::png16::{read_depth_png, read_label_png, write_label_png};
+use objloc_render::DepthCamera;
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// Segment a depth frame into object partial views, or evaluate segmentation on a world.
+///
+/// Example: `objloc segment --depth depth.png --labels labels.png --height 0.8 --json`
+/// Example: `objloc segment --evaluate --frames 40 --height 1.2 --tilt 0.35 --json`
+#[derive(clap::Args)]
+pub struct Args {
+    /// Depth PNG (16-bit, TUM: metres × 5000, 0 = no data).
+    #[arg(long, required_unless_present = "evaluate")]
+    pub depth: Option<PathBuf>,
+    /// Ground-truth instance-label PNG of the same frame, to score against.
+    #[arg(long, conflicts_with = "evaluate")]
+    pub labels: Option<PathBuf>,
+    /// Write the segments as a 16-bit label PNG (0 = floor, walls, nothing).
+    #[arg(long, conflicts_with = "evaluate")]
+    pub segments_out: Option<PathBuf>,
+    /// Intrinsics `fx,fy,cx,cy` (pixels); the Kinect's (525, 319.5, 239.5 at 640×480) scaled
+    /// to the image width when omitted.
+    #[arg(long, value_parser = parse_intrinsics)]
+    pub intrinsics: Option<[f64; 4]>,
+    /// Camera height above the floor (metres).
+    #[arg(long, default_value_t = 0.8)]
+    pub height: f64,
+    /// Camera tilt (radians, positive looks down).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    pub tilt: f64,
+    /// Push `T̃` away from the camera along its ray by this many metres (0 = surface centroid).
+    #[arg(long, default_value_t = 0.0)]
+    pub ray_offset: f64,
+    /// Smallest segment (pixels).
+    #[arg(long, default_value_t = 150)]
+    pub min_pixels: usize,
+    /// Evaluate on rendered frames of `--world` (the default world when omitted).
+    #[arg(long)]
+    pub evaluate: bool,
+    /// World file for `--evaluate`.
+    #[arg(long, requires = "evaluate")]
+    pub world: Option<PathBuf>,
+    /// Frames rendered by `--evaluate`.
+    #[arg(long, default_value_t = 40)]
+    pub frames: usize,
+    /// Image size as a share of 640×480 for `--evaluate`.
+    #[arg(long, default_value_t = 0.5)]
+    pub scale: f64,
+    /// Seed of `--evaluate` (path noise, sensor noise).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print the result as JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Parses `fx,fy,cx,cy`.
+fn parse_intrinsics(s: &str) -> Result<[f64; 4], String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("`{s}` is not `fx,fy,cx,cy`"))?;
+    match v.as_slice() {
+        [fx, fy, cx, cy] if v.iter().all(|c| c.is_finite()) && *fx > 0.0 && *fy > 0.0 => {
+            Ok([*fx, *fy, *cx, *cy])
+        }
+        _ => Err(format!(
+            "`{s}` is not `fx,fy,cx,cy` (positive focal lengths)"
+        )),
+    }
+}
+
+#[derive(Serialize)]
+struct ViewReport {
+    segment: u16,
+    pixels: usize,
+    position: [f64; 2],
+    range: f64,
+    lateral_extent: f64,
+    touches_border: bool,
+}
+
+/// Runs the subcommand.
+pub fn run(a: &Args) -> anyhow::Result<()> {
+    if !(a.height.is_finite() && a.height > 0.0 && a.tilt.is_finite() && a.ray_offset.is_finite()) {
+        anyhow::bail!("--height must be positive, --tilt and --ray-offset finite");
+    }
+    let estimator = if a.ray_offset == 0.0 {
+        PositionEstimator::SurfaceCentroid
+    } else {
+        PositionEstimator::RayOffset(a.ray_offset)
+    };
+    if a.evaluate {
+        return evaluate(a);
+    }
+    let path = a
+        .depth
+        .as_ref()
+        .expect("clap requires --depth without --evaluate");
+    let depth = read_depth_png(path)?;
+    let intrinsics = match a.intrinsics {
+        Some([fx, fy, cx, cy]) => CameraIntrinsics {
+            width: depth.width,
+            height: depth.height,
+            fx,
+            fy,
+            cx,
+            cy,
+        },
+        None => CameraIntrinsics::default().scaled(f64::from(depth.width) / 640.0),
+    };
+    if (intrinsics.width, intrinsics.height) != (depth.width, depth.height) {
+        anyhow::bail!(
+            "{}: is {}×{}, not 4:3; pass --intrinsics fx,fy,cx,cy",
+            path.display(),
+            depth.width,
+            depth.height
+        );
+    }
+    let mount = DepthCamera::default()
+        .with_height(a.height)
+        .with_tilt(a.tilt);
+    let camera = FrameCamera {
+        intrinsics,
+        robot_from_camera: mount.robot_from_camera(),
+    };
+    let cfg = SegmentationConfig {
+        min_points: a.min_pixels,
+        estimator,
+        ..SegmentationConfig::default()
+    };
+    let seg = segment_frame(&depth, &camera, &cfg)?;
+    if let Some(out) = &a.segments_out {
+        write_label_png(out, &seg.segments)?;
+    }
+    let score = match &a.labels {
+        Some(p) => {
+            let labels = read_label_png(p)?;
+            if (labels.width, labels.height) != (depth.width, depth.height) {
+                anyhow::bail!("{}: labels and depth differ in size", p.display());
+            }
+            Some(score_frame(&seg.segments, &labels, a.min_pixels))
+        }
+        None => None,
+    };
+    let views: Vec<ViewReport> = seg
+        .views
+        .iter()
+        .map(|v| ViewReport {
+            segment: v.instance,
+            pixels: v.pixels,
+            position: v.position,
+            range: v.range,
+            lateral_extent: v.lateral_extent,
+            touches_border: v.touches_border,
+        })
+        .collect();
+    if a.json {
+        super::print_json(&serde_json::json!({
+            "floor": seg.floor,
+            "walls": seg.walls,
+            "rejected_clusters": seg.rejected,
+            "views": views,
+            "score": score.as_ref().map(|(s, _)| serde_json::json!({
+                "counts": s, "precision": s.precision(), "recall": s.recall(), "mean_iou": s.mean_iou(),
+            })),
+            "matches": score.as_ref().map(|(_, m)| m),
+        }))?;
+    } else {
+        println!(
+            "floor offset {:+.3} m, {} walls, {} views",
+            seg.floor.c,
+            seg.walls.len(),
+            views.len()
+        );
+        for v in &views {
+            println!(
+                "  segment {:3}: {:6} px at ({:.2}, {:.2}) m, range {:.2} m",
+                v.segment, v.pixels, v.position[0], v.position[1], v.range
+            );
+        }
+        if let Some((s, _)) = &score {
+            println!(
+                "objects {} found {} | precision {:.3} recall {:.3} mean IoU {:.3} | over {} under {}",
+                s.objects,
+                s.found,
+                s.precision(),
+                s.recall(),
+                s.mean_iou(),
+                s.over_segmented,
+                s.under_segmented
+            );
+        }
+    }
+    Ok(())
+}
+
+fn evaluate(a: &Args) -> anyhow::Result<()> {
+    if !(a.scale > 0.0 && a.scale <= 2.0) || a.frames == 0 {
+        anyhow::bail!("--scale must be in (0, 2] and --frames positive");
+    }
+    let world = load_world(a.world.as_ref())?;
+    let cfg = DepthSimConfig {
+        resolution_scale: a.scale,
+        camera_height: a.height,
+        camera_tilt: a.tilt,
+        min_pixels: a.min_pixels,
+        ..DepthSimConfig::default()
+    };
+    let mut estimators = ESTIMATORS.to_vec();
+    if a.ray_offset != 0.0 {
+        estimators.push(PositionEstimator::RayOffset(a.ray_offset));
+    }
+    let ev = evaluate_segmentation(&world, &cfg, a.frames, a.seed, &estimators)?;
+    if a.json {
+        return super::print_json(&ev);
+    }
+    let s = &ev.score;
+    println!(
+        "{} frames {}×{}: objects {} segments {} found {} | precision {:.3} recall {:.3} mean IoU {:.3} | over-seg {} under-seg {} | walls/frame {:.2}",
+        ev.frames,
+        ev.image[0],
+        ev.image[1],
+        s.objects,
+        s.segments,
+        s.found,
+        ev.precision,
+        ev.recall,
+        ev.mean_iou,
+        s.over_segmented,
+        s.under_segmented,
+        ev.walls_per_frame
+    );
+    for p in &ev.position {
+        println!(
+            "  {:12} {:28} n={:4} mean {:.3} m median {:.3} m range bias {:+.3} m",
+            p.views,
+            format!("{:?}", p.estimator),
+            p.count,
+            p.mean_error_m,
+            p.median_error_m,
+            p.mean_range_bias_m
+        );
+    }
+    Ok(())
+}
