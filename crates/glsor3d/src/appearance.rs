@@ -103,6 +103,43 @@ pub fn dataset_appearance(
     update: UpdateModel,
     epsilon: f64,
 ) -> Result<Vec<Appearance>, AppearanceError> {
+    dataset_appearance_with(
+        ds,
+        library,
+        update,
+        &Calibration {
+            outlier: epsilon,
+            ..Calibration::default()
+        },
+    )
+}
+
+/// How Eq. 7's likelihoods are adjusted before the filter sees them.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Calibration {
+    /// ε of [`robustify`] (0: none).
+    pub outlier: f64,
+    /// σ (degrees) of [`blur_views`] (0: none).
+    pub view_blur_deg: f64,
+}
+
+impl Default for Calibration {
+    fn default() -> Self {
+        Calibration {
+            outlier: 0.0,
+            view_blur_deg: 0.0,
+        }
+    }
+}
+
+/// [`dataset_appearance`] with every adjustment of `cal`: the view blur first, then the
+/// outlier mixing.
+pub fn dataset_appearance_with(
+    ds: &objloc_core::dataset::Dataset,
+    library: &ModelLibrary,
+    update: UpdateModel,
+    cal: &Calibration,
+) -> Result<Vec<Appearance>, AppearanceError> {
     let index = objloc_pf::landmark_index::LandmarkIndex::new(&ds.map, 1.0);
     let models = class_models(library, &index.classes)?;
     ds.frames
@@ -115,7 +152,8 @@ pub fn dataset_appearance(
                 .collect();
             let refs: Vec<Option<&Pvhk>> = d.iter().map(Option::as_ref).collect();
             let mut app = frame_appearance(library, &models, &refs, update)?;
-            robustify(&mut app, epsilon);
+            blur_views(&mut app, cal.view_blur_deg);
+            robustify(&mut app, cal.outlier);
             Ok(app)
         })
         .collect()
@@ -149,6 +187,45 @@ pub fn robustify(app: &mut Appearance, epsilon: f64) {
     }
 }
 
+/// Smooths each `glsor3d` row over the view angle: `p'(v) = Σ_u K(v − u)·p(u)` with a wrapped
+/// Gaussian `K` of σ `sigma_deg`. A descriptor pins its view only to the recognition's view error
+/// (median 9° in situ, `glsor3d_diagnose`), but Eq. 7 with a small λ tells views a few degrees
+/// apart by nats: a particle 0.3 m off the truth, whose view angle differs by ~8°, could win on
+/// appearance alone. The blur keeps what the descriptor does know — which side of a pair or of
+/// a symmetric object is seen — and drops the precision it does not have.
+pub fn blur_views(app: &mut Appearance, sigma_deg: f64) {
+    let Appearance::View { bins, log_p, .. } = app else {
+        return;
+    };
+    let bins = *bins;
+    if sigma_deg <= 0.0 || bins == 0 {
+        return;
+    }
+    let step = 360.0 / bins as f64;
+    let reach = ((3.0 * sigma_deg / step).ceil() as usize).min(bins / 2);
+    let kernel: Vec<f64> = (0..=reach)
+        .map(|i| (-0.5 * (i as f64 * step / sigma_deg).powi(2)).exp())
+        .collect();
+    let norm = kernel[0] + 2.0 * kernel[1..].iter().sum::<f64>();
+    let mut p = vec![0.0; bins];
+    for row in log_p.chunks_mut(bins) {
+        let m = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if !m.is_finite() {
+            continue;
+        }
+        for (b, v) in p.iter_mut().enumerate() {
+            *v = kernel[0] * (row[b] - m).exp();
+            for (i, k) in kernel.iter().enumerate().skip(1) {
+                *v +=
+                    k * ((row[(b + i) % bins] - m).exp() + (row[(b + bins - i) % bins] - m).exp());
+            }
+        }
+        for (l, v) in row.iter_mut().zip(&p) {
+            *l = m + (v / norm).ln();
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -168,5 +245,28 @@ mod tests {
         assert!((ratio - 9.0).abs() < 1e-6, "{ratio}");
         // A flat row stays flat.
         assert!((log_p[2] - log_p[3]).abs() < 1e-12 && (log_p[2] + 3.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn blur_spreads_a_peak_and_keeps_far_views_apart() {
+        let mut row = vec![-30.0; 360];
+        row[10] = 0.0;
+        let mut app = Appearance::View {
+            classes: 1,
+            bins: 360,
+            log_p: row,
+        };
+        blur_views(&mut app, 10.0);
+        let Appearance::View { log_p, .. } = app else {
+            unreachable!()
+        };
+        // 10° off the peak is one σ: e^{-1/2} of the peak; across the circle stays ~e^-30.
+        assert!(
+            ((log_p[20] - log_p[10]) + 0.5).abs() < 1e-3,
+            "{}",
+            log_p[20] - log_p[10]
+        );
+        assert!((log_p[0] - log_p[20]).abs() < 1e-9, "wraps symmetrically");
+        assert!(log_p[190] - log_p[10] < -25.0);
     }
 }

@@ -6,16 +6,18 @@
 //! and a robot. Each path circles the objects at about 2 m with the camera pointed at them, as
 //! the paper's hand-held Kinect was. Errors are taken at the last step of each path.
 
-use crate::appearance::dataset_appearance;
+use crate::appearance::{Calibration, dataset_appearance_with};
+use crate::position_bias::{PositionBias, PositionCorrection, run_corrected};
 use crate::simulate3d::{DepthSimConfig, simulate_depth};
 use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
 use objloc_core::tum::StampedPose;
 use objloc_eval::summary::stats;
 use objloc_eval::{SuccessBounds, trajectory_errors};
-use objloc_pf::{FilterConfig, UpdateModel, run_dataset};
+use objloc_pf::{FilterConfig, UpdateModel};
 use objloc_pvhk::ModelLibrary;
 use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
 use objloc_sim::World;
+use objloc_sim::scene3d::SceneError;
 use objloc_sim::world::{PathSpec, SensorSettings};
 use serde::Serialize;
 
@@ -47,7 +49,7 @@ pub struct Layout {
     pub paths: Vec<PathSpec>,
 }
 
-fn object(id: u32, class: &str, x: f64, y: f64, theta: f64) -> MapObject {
+pub(crate) fn object(id: u32, class: &str, x: f64, y: f64, theta: f64) -> MapObject {
     MapObject {
         id,
         class: class.to_string(),
@@ -59,7 +61,7 @@ fn object(id: u32, class: &str, x: f64, y: f64, theta: f64) -> MapObject {
 }
 
 /// An arc of radius `r` around `c` from `a0` to `a1` (degrees), facing `c`.
-fn arc(c: [f64; 2], r: f64, a0: f64, a1: f64) -> PathSpec {
+pub(crate) fn arc(c: [f64; 2], r: f64, a0: f64, a1: f64) -> PathSpec {
     let n = 12;
     let waypoints = (0..=n)
         .map(|i| {
@@ -163,9 +165,17 @@ pub struct ExperimentConfig {
     pub sensor: DepthSimConfig,
     /// Update models to compare.
     pub updates: Vec<UpdateModel>,
-    /// ε of [`crate::appearance::robustify`]: how much each appearance likelihood is mixed with
-    /// its mean (0 = Eq. 7 as printed).
-    pub appearance_outlier: f64,
+    /// The object sets (rows) whose maps are run.
+    pub sets: Vec<ObjectSet>,
+    /// How the bias of `T̃` is removed, with offsets calibrated on the object models
+    /// ([`crate::position_bias`]).
+    pub position_correction: PositionCorrection,
+    /// Augmented-MCL recovery (observation-seeded injections) on.
+    pub recovery: bool,
+    /// τ of the anchor estimate (metres; GLSOR-3D Sec. V-A: 0.30).
+    pub tau: f64,
+    /// How Eq. 7's likelihoods are adjusted ([`crate::appearance::Calibration`]).
+    pub appearance: Calibration,
 }
 
 impl ExperimentConfig {
@@ -191,7 +201,11 @@ impl ExperimentConfig {
                 UpdateModel::Class,
                 UpdateModel::Glsor3d,
             ],
-            appearance_outlier: 0.0,
+            sets: vec![ObjectSet::Single, ObjectSet::Pairs, ObjectSet::All],
+            appearance: Calibration::default(),
+            position_correction: PositionCorrection::ConvergedBelief,
+            recovery: true,
+            tau: 0.3,
         }
     }
 
@@ -293,6 +307,40 @@ pub fn build_models(
         .clone())
 }
 
+/// The filter of one run: J particles, the world's odometry noise, recovery and τ as `cfg`
+/// says, the rest as [`FilterConfig::default`].
+#[must_use]
+pub fn filter_config(cfg: &ExperimentConfig, w: &World) -> FilterConfig {
+    let mut fc = FilterConfig {
+        particles: cfg.particles,
+        odometry: w.odometry,
+        ..FilterConfig::default()
+    };
+    if !cfg.recovery {
+        fc.recovery = None;
+    }
+    fc.estimate.tau = cfg.tau;
+    fc
+}
+
+/// Seed of the position-bias calibration rings (apart from every test seed).
+pub const CALIBRATION_SEED: u64 = 1_000_003;
+
+/// The offsets of `T̃` of the five classes, each alone at the centre of the room, seen from a
+/// full ring at 2 m (the ranges of the protocol's paths) by the experiment's camera.
+pub fn calibrate_position_bias(sensor: &DepthSimConfig) -> Result<PositionBias, SceneError> {
+    let c = [3.5, 3.0];
+    PositionBias::calibrate(&CLASSES, sensor, CALIBRATION_SEED, |class| {
+        let layout = Layout {
+            name: format!("calibration-{class}"),
+            set: ObjectSet::Single,
+            objects: vec![object(1, class, c[0], c[1], 0.0)],
+            paths: vec![arc(c, 2.0, 0.0, 360.0)],
+        };
+        world(&layout, &layout.paths[0])
+    })
+}
+
 /// Everything an experiment produced.
 #[derive(Debug, Clone, Serialize)]
 pub struct ExperimentOutput {
@@ -317,7 +365,10 @@ pub fn run_experiment(
 ) -> Result<ExperimentOutput, ExperimentError> {
     let mut runs = Vec::new();
     let mut snapshots = Vec::new();
-    for layout in layouts() {
+    let bias = (cfg.position_correction != PositionCorrection::None)
+        .then(|| calibrate_position_bias(&cfg.sensor))
+        .transpose()?;
+    for layout in layouts().into_iter().filter(|l| cfg.sets.contains(&l.set)) {
         for (p, path) in layout.paths.iter().enumerate() {
             let w = world(&layout, path);
             for &seed in &cfg.seeds {
@@ -327,18 +378,15 @@ pub fn run_experiment(
                     if update == UpdateModel::Position && layout.set == ObjectSet::Single {
                         continue; // Table II: a single object's position cannot fix a pose.
                     }
-                    let tables = dataset_appearance(&ds, library, update, cfg.appearance_outlier)?;
-                    let fc = FilterConfig {
-                        particles: cfg.particles,
-                        odometry: w.odometry,
-                        ..FilterConfig::default()
-                    };
+                    let tables = dataset_appearance_with(&ds, library, update, &cfg.appearance)?;
+                    let fc = filter_config(cfg, &w);
                     let capture = layout.set == ObjectSet::All && p == 0 && seed == cfg.seeds[0];
-                    let reports = run_dataset(
+                    let reports = run_corrected(
                         &ds,
+                        &tables,
                         fc,
                         seed,
-                        |t| tables[t].clone(),
+                        bias.as_ref().map(|b| (b, cfg.position_correction)),
                         |t, pf, r| {
                             if capture && SNAPSHOT_STEPS.contains(&t) {
                                 let q = pf.particles();

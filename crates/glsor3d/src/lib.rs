@@ -14,6 +14,7 @@ pub mod experiment;
 pub mod floor_plane;
 pub mod frame_observations;
 pub mod partial_view;
+pub mod position_bias;
 pub mod segmentation;
 pub mod segmentation_eval;
 pub mod segmentation_score;

@@ -79,6 +79,12 @@ pub struct Glsor3dArgs {
     /// ε: mix each appearance likelihood with its mean, (1 − ε)·p + ε·mean (0 = Eq. 7 as is).
     #[arg(long, default_value_t = 0.0)]
     pub appearance_outlier: f64,
+    /// σ (degrees) of the blur of p(d | c, v) over the view angle (0 = Eq. 7 as is).
+    #[arg(long, default_value_t = 0.0)]
+    pub view_blur_deg: f64,
+    /// Use T̃ as the partial views give it, without removing its calibrated bias.
+    #[arg(long)]
+    pub raw_positions: bool,
     /// Print the table rows as JSON.
     #[arg(long)]
     pub json: bool,
@@ -104,7 +110,11 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
         ExperimentConfig::full()
     };
     cfg.particles = a.particles;
-    cfg.appearance_outlier = a.appearance_outlier;
+    cfg.appearance.outlier = a.appearance_outlier;
+    cfg.appearance.view_blur_deg = a.view_blur_deg;
+    if a.raw_positions {
+        cfg.position_correction = objloc_glsor3d::position_bias::PositionCorrection::None;
+    }
     let library = build_models(&cfg)?;
     let out = run_experiment(&library, &cfg).map_err(|e| anyhow::anyhow!("{e}"))?;
     std::fs::create_dir_all(&a.out)?;
