@@ -28,16 +28,16 @@ pub use localizer::{LocalizedStep, LocalizerConfig, Mode, ScanGate, ScanModel, l
 #[derive(Debug, thiserror::Error)]
 pub enum FusedError {
     /// A map, mesh or world file is malformed or missing.
-    #[error(transparent)]
+    #[error("{0}")]
     Format(#[from] objloc_core::FormatError),
     /// The rooms do not fit the building map.
-    #[error(transparent)]
+    #[error("{0}")]
     Crop(#[from] floor_plan::CropError),
     /// The distance field could not be built.
-    #[error(transparent)]
+    #[error("{0}")]
     Field(#[from] objloc_pf::scan_distance_field::FieldError),
     /// A scan model's settings are invalid.
-    #[error(transparent)]
+    #[error("{0}")]
     ScanModel(#[from] objloc_pf::scan_likelihood_field::ScanModelError),
     /// A path runs through a wall.
     #[error("path {path} passes through or within 0.25 m of a wall at ({:.2}, {:.2})", at[0], at[1])]
@@ -48,19 +48,19 @@ pub enum FusedError {
         at: [f64; 2],
     },
     /// The 3D scene could not be built.
-    #[error(transparent)]
+    #[error("{0}")]
     Scene(#[from] objloc_sim::scene3d::SceneError),
     /// The object models could not be built.
-    #[error(transparent)]
+    #[error("{0}")]
     Recognition(#[from] objloc_recognition::RecognitionError),
     /// The appearance tables could not be computed.
-    #[error(transparent)]
+    #[error("{0}")]
     Appearance(#[from] objloc_glsor3d::appearance::AppearanceError),
     /// The filter could not start.
-    #[error(transparent)]
+    #[error("{0}")]
     Init(#[from] objloc_pf::global_initialization::InitError),
     /// Errors could not be measured.
-    #[error(transparent)]
+    #[error("{0}")]
     Eval(#[from] objloc_eval::trajectory_error::EvalError),
     /// The real data is not there.
     #[error("real data missing: {0}")]

@@ -22,7 +22,7 @@ pub enum AppearanceError {
     #[error("map class `{0}` has no object model in the library (classes: {1})")]
     MissingModel(String, String),
     /// A descriptor could not be compared.
-    #[error(transparent)]
+    #[error("{0}")]
     Pvhk(#[from] PvhkError),
 }
 
