@@ -154,7 +154,6 @@ struct MetaFile {
 #[serde(deny_unknown_fields)]
 pub(crate) struct FrameRecord {
     stamp: f64,
-    #[serde(default)]
     objects: Vec<ObjectObservation>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub(crate) depth: Option<String>,
