@@ -185,7 +185,11 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
     cfg.update.sigma_position = a.sigma.unwrap_or(ds.meta.sensor.sigma_position);
     cfg.update.association = a.association;
-    let models = a.models.as_deref().map(ModelLibrary::load).transpose()?;
+    let models = a
+        .models
+        .as_deref()
+        .map(|p| load_models(p, &ds))
+        .transpose()?;
     if let Some(f) = &frames {
         let library = models
             .as_ref()
@@ -240,4 +244,41 @@ fn write_particles(dir: &std::path::Path, step: usize, p: &Particles) -> anyhow:
         &[("theta", &p.theta), ("weight", &p.weight)],
     )?;
     Ok(())
+}
+
+/// The object models of `objloc model build` (a directory or its `library.json`, one
+/// `ModelLibrary` per range band), or a single `ModelLibrary` file. Of a banded library, the
+/// band whose camera range is nearest (in ratio) to the dataset's median observation range
+/// serves the whole run; band 0 when the dataset has no observations yet (frames datasets).
+fn load_models(path: &std::path::Path, ds: &Dataset) -> anyhow::Result<ModelLibrary> {
+    let banded = match objloc_recognition::load_library(path) {
+        Ok(b) => b,
+        Err(banded_error) => {
+            return ModelLibrary::load(path).or(Err(banded_error.into()));
+        }
+    };
+    let mut ranges: Vec<f64> = ds
+        .frames
+        .iter()
+        .flat_map(|f| &f.objects)
+        .map(|o| o.position[0].hypot(o.position[1]))
+        .filter(|r| r.is_finite() && *r > 0.0)
+        .collect();
+    ranges.sort_by(f64::total_cmp);
+    let band = match ranges.get(ranges.len() / 2) {
+        Some(&median) => banded
+            .bands()
+            .iter()
+            .enumerate()
+            .filter(|(_, b)| b.range_m.is_finite() && b.range_m > 0.0)
+            .min_by(|(_, a), (_, b)| {
+                (a.range_m / median)
+                    .ln()
+                    .abs()
+                    .total_cmp(&(b.range_m / median).ln().abs())
+            })
+            .map_or(0, |(i, _)| i),
+        None => 0,
+    };
+    Ok(banded.bands()[band].library.clone())
 }
