@@ -363,6 +363,20 @@ pub fn run_experiment(
     library: &ModelLibrary,
     cfg: &ExperimentConfig,
 ) -> Result<ExperimentOutput, ExperimentError> {
+    run_experiment_with(library, cfg, &objloc_core::progress::Silent)
+}
+
+/// [`run_experiment`], telling `progress` as each (map, path, seed) is done with every update.
+pub fn run_experiment_with(
+    library: &ModelLibrary,
+    cfg: &ExperimentConfig,
+    progress: &dyn objloc_core::progress::Progress,
+) -> Result<ExperimentOutput, ExperimentError> {
+    let chosen = layouts().into_iter().filter(|l| cfg.sets.contains(&l.set));
+    progress.start(
+        chosen.map(|l| l.paths.len() * cfg.seeds.len()).sum(),
+        "paths × seeds",
+    );
     let mut runs = Vec::new();
     let mut snapshots = Vec::new();
     let bias = (cfg.position_correction != PositionCorrection::None)
@@ -424,6 +438,7 @@ pub fn run_experiment(
                         per_step_heading_deg: e.per_step.iter().map(|s| s.heading_deg).collect(),
                     });
                 }
+                progress.advance(1);
             }
         }
     }

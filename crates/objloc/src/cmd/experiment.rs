@@ -2,7 +2,7 @@
 
 use objloc_eval::figures::{Series, error_per_step, particle_snapshot};
 use objloc_glsor3d::experiment::{
-    ExperimentConfig, ExperimentOutput, build_models, run_experiment,
+    ExperimentConfig, ExperimentOutput, build_models, run_experiment_with,
 };
 use std::path::{Path, PathBuf};
 
@@ -116,7 +116,8 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
         cfg.position_correction = objloc_glsor3d::position_bias::PositionCorrection::None;
     }
     let library = build_models(&cfg)?;
-    let out = run_experiment(&library, &cfg).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let out = run_experiment_with(&library, &cfg, &super::progress::Bar::new())
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
     std::fs::create_dir_all(&a.out)?;
     write_figures(&out, &a.out)?;
     objloc_core::error::write_atomic(
