@@ -3,7 +3,7 @@
 //! Every heading in objloc is in radians; every heading error reported to a user is the
 //! absolute value of [`angle_diff`], so it lies in `[0, π]`.
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
 /// Wraps `a` into `(-π, π]`.
 ///
@@ -64,9 +64,63 @@ pub fn mean_resultant_length(angles: &[f64], weights: &[f64]) -> f64 {
     }
 }
 
+/// `atan2(y, x)` by a degree-11 odd minimax polynomial for atan on `[0, 1]` plus octant
+/// reflections; absolute error below 2e-5 rad, ample for 1° bins and Eq. 6's view angle, and
+/// several times faster than libm's in the particle and scan-matching inner loops.
+#[inline]
+#[must_use]
+pub fn fast_atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (lo, hi) = if ax < ay { (ax, ay) } else { (ay, ax) };
+    if hi == 0.0 {
+        return 0.0;
+    }
+    let a = lo / hi;
+    let s = a * a;
+    let mut r = a
+        * (0.999_977_26
+            + s * (-0.332_623_47
+                + s * (0.193_543_46 + s * (-0.116_432_87 + s * (0.052_653_32 - s * 0.011_721_2)))));
+    if ay > ax {
+        r = FRAC_PI_2 - r;
+    }
+    if x < 0.0 {
+        r = PI - r;
+    }
+    if y < 0.0 { -r } else { r }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fast_atan2_matches_the_library_everywhere() {
+        let mut worst: f64 = 0.0;
+        for i in 0..3600 {
+            let a = f64::from(i) * TAU / 3600.0 - PI + 1e-4;
+            for r in [1e-3, 1.0, 250.0] {
+                let (y, x) = (r * a.sin(), r * a.cos());
+                worst = worst.max((fast_atan2(y, x) - y.atan2(x)).abs());
+            }
+        }
+        assert!(worst < 1e-5, "worst error {worst}");
+        assert_eq!(fast_atan2(0.0, 0.0), 0.0);
+    }
+
+    #[test]
+    fn fast_atan2_matches_libm() {
+        let mut worst = 0.0f64;
+        for k in 0..10_000 {
+            let t = k as f64 * 0.000_628_3;
+            for r in [0.01, 1.0, 37.0] {
+                let (y, x) = (r * (t * 1.7).sin(), r * t.cos());
+                worst = worst.max((fast_atan2(y, x) - y.atan2(x)).abs());
+            }
+        }
+        assert!(worst < 2e-5, "worst error {worst}");
+        assert_eq!(fast_atan2(0.0, 0.0), 0.0);
+    }
 
     #[test]
     fn wrap_pi_keeps_the_half_open_range() {

@@ -13,7 +13,8 @@ use crate::assignment_permanent::{Association, joint_likelihood};
 use crate::landmark_index::{Landmark, LandmarkIndex};
 use crate::landmark_likelihood::Appearance;
 use crate::object_update::ObjectUpdateConfig;
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use objloc_core::angle::fast_atan2;
+use std::f64::consts::{PI, TAU};
 
 /// The constants of one frame.
 pub(crate) struct FrameTables<'a> {
@@ -229,7 +230,7 @@ fn max_appearance(appearance: &Appearance, n: usize) -> f64 {
 }
 
 /// The view angle of Eq. 6 (as [`crate::landmark_likelihood::view_angle`]) in `[0, 2π)`, with
-/// [`fast_atan2`].
+/// [`fast_atan2`](objloc_core::angle::fast_atan2).
 #[inline]
 fn fast_view_angle(rx: f64, ry: f64, ox: f64, oy: f64, otheta: f64) -> f64 {
     let mut v = fast_atan2(ry - oy, rx - ox) - otheta;
@@ -245,48 +246,9 @@ fn fast_view_angle(rx: f64, ry: f64, ox: f64, oy: f64, otheta: f64) -> f64 {
     v
 }
 
-/// `atan2(y, x)` by a degree-11 odd minimax polynomial on `[0, 1]` and octant reflections;
-/// absolute error below 1e-5 rad.
-#[inline]
-#[must_use]
-pub fn fast_atan2(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let (lo, hi) = if ax < ay { (ax, ay) } else { (ay, ax) };
-    if hi == 0.0 {
-        return 0.0;
-    }
-    let a = lo / hi;
-    let s = a * a;
-    let mut r = a
-        * (0.999_977_26
-            + s * (-0.332_623_47
-                + s * (0.193_543_46 + s * (-0.116_432_87 + s * (0.052_653_32 - s * 0.011_721_2)))));
-    if ay > ax {
-        r = FRAC_PI_2 - r;
-    }
-    if x < 0.0 {
-        r = PI - r;
-    }
-    if y < 0.0 { -r } else { r }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn fast_atan2_matches_the_library_everywhere() {
-        let mut worst: f64 = 0.0;
-        for i in 0..3600 {
-            let a = f64::from(i) * TAU / 3600.0 - PI + 1e-4;
-            for r in [1e-3, 1.0, 250.0] {
-                let (y, x) = (r * a.sin(), r * a.cos());
-                worst = worst.max((fast_atan2(y, x) - y.atan2(x)).abs());
-            }
-        }
-        assert!(worst < 1e-5, "worst error {worst}");
-        assert_eq!(fast_atan2(0.0, 0.0), 0.0);
-    }
 
     /// The linear path agrees with the log-domain reference for every appearance model, with
     /// and without clutter, on particles near and far from the truth.

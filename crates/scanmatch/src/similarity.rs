@@ -11,7 +11,7 @@ use crate::depth_map::{BINS, DepthMap360, render};
 use crate::polar_lookup::LookupComparator;
 use crate::ssm_config::Comparison;
 use objloc_core::Se2;
-use std::f64::consts::{FRAC_PI_2, PI};
+pub use objloc_core::angle::fast_atan2;
 
 /// d_t for one hypothesis: mean |Δz| in mm over `valid_bins` bins valid in both maps.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,32 +30,6 @@ pub fn confidence(best: &Similarity, gamma_per_mm: f64, min_bins: usize) -> f64 
     } else {
         1.0 / (1.0 + gamma_per_mm * best.mean_abs_diff_mm)
     }
-}
-
-/// atan2 to within 2e-5 rad (a degree-11 minimax polynomial for atan on [0, 1] plus octant
-/// folding):
-/// ample for 1° bins, and several times faster than libm's in the inner loop.
-#[must_use]
-pub fn fast_atan2(y: f64, x: f64) -> f64 {
-    let (ax, ay) = (x.abs(), y.abs());
-    let (lo, hi) = if ax < ay { (ax, ay) } else { (ay, ax) };
-    if hi == 0.0 {
-        return 0.0;
-    }
-    let a = lo / hi;
-    let s = a * a;
-    let mut r = a
-        * (0.999_977_26
-            + s * (-0.332_623_47
-                + s * (0.193_543_46
-                    + s * (-0.116_432_87 + s * (0.052_653_32 - 0.011_721_20 * s)))));
-    if ay > ax {
-        r = FRAC_PI_2 - r;
-    }
-    if x < 0.0 {
-        r = PI - r;
-    }
-    if y < 0.0 { -r } else { r }
 }
 
 /// The reference side of the comparison, prepared once per alignment.
@@ -164,20 +138,6 @@ impl Comparator {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn fast_atan2_matches_libm() {
-        let mut worst = 0.0f64;
-        for k in 0..10_000 {
-            let t = k as f64 * 0.000_628_3;
-            for r in [0.01, 1.0, 37.0] {
-                let (y, x) = (r * (t * 1.7).sin(), r * t.cos());
-                worst = worst.max((fast_atan2(y, x) - y.atan2(x)).abs());
-            }
-        }
-        assert!(worst < 2e-5, "worst error {worst}");
-        assert_eq!(fast_atan2(0.0, 0.0), 0.0);
-    }
 
     #[test]
     fn identical_maps_have_zero_difference_and_a_shift_shows() {
