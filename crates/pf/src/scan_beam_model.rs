@@ -12,12 +12,11 @@
 //! The hit term's normalizer over `[0, z_max]` is taken as 1 (the Gaussian is narrow next to
 //! the range, as in ROS AMCL).
 
-use crate::object_update::{UpdateOutcome, apply_log_likelihoods};
+use crate::object_update::UpdateOutcome;
 use crate::particles::Particles;
 use crate::scan_beams::BeamScan;
 use crate::scan_distance_field::DistanceField;
-use crate::scan_likelihood_field::{SCAN_CHUNK, ScanModelError};
-use rayon::prelude::*;
+use crate::scan_likelihood_field::{ScanModelError, reweight_in_chunks};
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the beam model.
@@ -143,23 +142,9 @@ impl BeamModel {
                 degenerate: false,
             };
         }
-        let mut log_l = vec![0.0; particles.len()];
-        log_l
-            .par_chunks_mut(SCAN_CHUNK)
-            .enumerate()
-            .for_each(|(c, out)| {
-                for (i, l) in out.iter_mut().enumerate() {
-                    let j = c * SCAN_CHUNK + i;
-                    *l = self.log_likelihood(
-                        particles.x[j],
-                        particles.y[j],
-                        particles.theta[j],
-                        scan,
-                        &beams,
-                    );
-                }
-            });
-        apply_log_likelihoods(particles, &log_l)
+        reweight_in_chunks(particles, |x, y, theta| {
+            self.log_likelihood(x, y, theta, scan, &beams)
+        })
     }
 }
 

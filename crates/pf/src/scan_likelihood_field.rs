@@ -150,23 +150,30 @@ impl LikelihoodField {
                 degenerate: false,
             };
         }
-        let mut log_l = vec![0.0; particles.len()];
-        log_l
-            .par_chunks_mut(SCAN_CHUNK)
-            .enumerate()
-            .for_each(|(c, out)| {
-                for (i, l) in out.iter_mut().enumerate() {
-                    let j = c * SCAN_CHUNK + i;
-                    *l = self.log_likelihood(
-                        particles.x[j],
-                        particles.y[j],
-                        particles.theta[j],
-                        &ends,
-                    );
-                }
-            });
-        apply_log_likelihoods(particles, &log_l)
+        reweight_in_chunks(particles, |x, y, theta| {
+            self.log_likelihood(x, y, theta, &ends)
+        })
     }
+}
+
+/// Multiplies every particle's weight by `exp(log_likelihood(x, y, θ))`, evaluated in parallel
+/// over fixed chunks of [`SCAN_CHUNK`] particles (no random draws, so the result does not
+/// depend on the thread count); both scan models' updates end here.
+pub fn reweight_in_chunks(
+    particles: &mut Particles,
+    log_likelihood: impl Fn(f64, f64, f64) -> f64 + Sync,
+) -> UpdateOutcome {
+    let mut log_l = vec![0.0; particles.len()];
+    log_l
+        .par_chunks_mut(SCAN_CHUNK)
+        .enumerate()
+        .for_each(|(c, out)| {
+            for (i, l) in out.iter_mut().enumerate() {
+                let j = c * SCAN_CHUNK + i;
+                *l = log_likelihood(particles.x[j], particles.y[j], particles.theta[j]);
+            }
+        });
+    apply_log_likelihoods(particles, &log_l)
 }
 
 #[cfg(test)]
