@@ -38,18 +38,9 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     }
     let library = build_models(&cfg)?;
     let out = run_experiment(&library, &cfg)?;
+    println!("{}", objloc_glsor3d::experiment::Row::HEADER);
     for r in &out.rows {
-        println!(
-            "{:<7} {:<9} {:>3} {:>6.3} {:>6.3} {:>7.2} {:>7.2} {:>4.0}%",
-            format!("{:?}", r.objects).to_lowercase(),
-            format!("{:?}", r.update).to_lowercase(),
-            r.runs,
-            r.mean_position_m,
-            r.median_position_m,
-            r.mean_heading_deg,
-            r.median_heading_deg,
-            100.0 * r.success_rate
-        );
+        println!("{r}");
     }
     Ok(())
 }

@@ -267,6 +267,34 @@ pub struct Row {
     pub median_steps_to_converge: Option<f64>,
 }
 
+impl Row {
+    /// The column names of [`Row`]'s `Display`, aligned with it.
+    pub const HEADER: &'static str =
+        "objects update     runs    mean m  median m    mean °  median °  success   steps";
+}
+
+impl std::fmt::Display for Row {
+    /// One line of Tables I / II, as `objloc experiment glsor3d` prints it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let steps = self
+            .median_steps_to_converge
+            .map_or("-".to_string(), |s| format!("{s:.0}"));
+        write!(
+            f,
+            "{:<7} {:<9} {:>5} {:>9.3} {:>9.3} {:>9.2} {:>9.2} {:>7.0}% {:>7}",
+            format!("{:?}", self.objects).to_lowercase(),
+            format!("{:?}", self.update).to_lowercase(),
+            self.runs,
+            self.mean_position_m,
+            self.median_position_m,
+            self.mean_heading_deg,
+            self.median_heading_deg,
+            100.0 * self.success_rate,
+            steps
+        )
+    }
+}
+
 /// The particles of one run at one step, for Fig. 6 and Fig. 9.
 #[derive(Debug, Clone, Serialize)]
 pub struct Snapshot {

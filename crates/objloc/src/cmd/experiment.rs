@@ -133,26 +133,9 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
         cfg.seeds.len(),
         a.out.display()
     );
-    println!(
-        "{:<7} {:<9} {:>5} {:>9} {:>9} {:>9} {:>9} {:>8} {:>7}",
-        "objects", "update", "runs", "mean m", "median m", "mean °", "median °", "success", "steps"
-    );
+    println!("{}", objloc_glsor3d::experiment::Row::HEADER);
     for r in &out.rows {
-        let steps = r
-            .median_steps_to_converge
-            .map_or("-".to_string(), |s| format!("{s:.0}"));
-        println!(
-            "{:<7} {:<9} {:>5} {:>9.3} {:>9.3} {:>9.2} {:>9.2} {:>7.0}% {:>7}",
-            format!("{:?}", r.objects).to_lowercase(),
-            format!("{:?}", r.update).to_lowercase(),
-            r.runs,
-            r.mean_position_m,
-            r.median_position_m,
-            r.mean_heading_deg,
-            r.median_heading_deg,
-            100.0 * r.success_rate,
-            steps
-        );
+        println!("{r}");
     }
     Ok(())
 }
