@@ -127,6 +127,15 @@ impl ParticleFilter {
         &mut self.particles
     }
 
+    /// Makes the position term of Eq. 4 expect each object where its visible surface is
+    /// ([`crate::observation_offset`]); `None` goes back to the object centres.
+    pub fn set_observation_offsets(
+        &mut self,
+        offsets: Option<crate::ObservationOffsets>,
+    ) -> Result<(), crate::observation_offset::OffsetError> {
+        self.index.set_observation_offsets(offsets)
+    }
+
     /// The map objects as the filter indexes them (class indices follow `index().classes`).
     #[must_use]
     pub fn index(&self) -> &LandmarkIndex {

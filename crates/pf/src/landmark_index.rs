@@ -2,6 +2,7 @@
 //! particle's predicted observation: its cost grows with the local object density, not with
 //! the size of the map.
 
+use crate::observation_offset::{ObservationOffsets, OffsetError};
 use objloc_core::object_map::ObjectMap;
 
 /// A map object as the filter needs it.
@@ -26,6 +27,15 @@ pub struct LandmarkIndex {
     pub landmarks: Vec<Landmark>,
     /// Sorted class names; `Landmark::class` indexes this.
     pub classes: Vec<String>,
+    grid: Grid,
+    radius: f64,
+    offsets: Option<ObservationOffsets>,
+    /// `(cos θ_k, sin θ_k)` per object, for [`Self::predicted_position`].
+    heading: Vec<(f64, f64)>,
+}
+
+#[derive(Debug, Clone)]
+struct Grid {
     origin: [f64; 2],
     inv_cell: f64,
     dims: [usize; 2],
@@ -52,8 +62,85 @@ impl LandmarkIndex {
                 radius: o.radius.unwrap_or(0.0),
             })
             .collect();
+        let heading = landmarks.iter().map(|l| (l.theta.cos(), l.theta.sin())).collect();
+        LandmarkIndex {
+            grid: Grid::new(&landmarks, radius),
+            landmarks,
+            classes,
+            radius,
+            offsets: None,
+            heading,
+        }
+    }
+
+    /// Makes the position term expect each object at `o_k + R(θ_k)·δ_{c_k}(v)`
+    /// ([`crate::observation_offset`]) instead of at its centre, and widens the grid so that
+    /// queries still reach every object whose expected position is within the radius.
+    pub fn set_observation_offsets(
+        &mut self,
+        offsets: Option<ObservationOffsets>,
+    ) -> Result<(), OffsetError> {
+        if let Some(o) = &offsets {
+            o.validate(self.classes.len())?;
+        }
+        let reach = self.radius + offsets.as_ref().map_or(0.0, ObservationOffsets::max_norm);
+        self.grid = Grid::new(&self.landmarks, reach);
+        self.offsets = offsets;
+        Ok(())
+    }
+
+    /// The offset table, if the filter uses one.
+    #[must_use]
+    pub fn observation_offsets(&self) -> Option<&ObservationOffsets> {
+        self.offsets.as_ref()
+    }
+
+    /// Where object `k` is expected to be observed from view angle `view` (Eq. 6, in
+    /// `[0, 2π)`): its centre without an offset table.
+    #[inline]
+    #[must_use]
+    pub fn predicted_position(&self, k: usize, view: f64) -> [f64; 2] {
+        let o = &self.landmarks[k];
+        match &self.offsets {
+            None => [o.x, o.y],
+            Some(t) => t.predicted_position(o.x, o.y, self.heading[k], o.class, view),
+        }
+    }
+
+    /// Calls `f(k)` for every object within the query radius given at construction of `(x, y)`,
+    /// and possibly a few beyond it (callers check the distance).
+    #[inline]
+    pub fn for_each_near(&self, x: f64, y: f64, mut f: impl FnMut(usize)) {
+        let g = &self.grid;
+        let fi = (x - g.origin[0]) * g.inv_cell;
+        let fj = (y - g.origin[1]) * g.inv_cell;
+        if !(fi.abs() < 1e15 && fj.abs() < 1e15) {
+            return;
+        }
+        let (ci, cj) = (floor_i64(fi), floor_i64(fj));
+        let (w, h) = (g.dims[0] as i64, g.dims[1] as i64);
+        for j in (cj - 1).max(0)..=(cj + 1).min(h - 1) {
+            let i0 = (ci - 1).max(0);
+            let i1 = (ci + 1).min(w - 1);
+            if i0 > i1 {
+                continue;
+            }
+            let row = (j * w) as usize;
+            let (a, b) = (
+                g.starts[row + i0 as usize],
+                g.starts[row + i1 as usize + 1],
+            );
+            for &k in &g.members[a as usize..b as usize] {
+                f(k as usize);
+            }
+        }
+    }
+}
+
+impl Grid {
+    fn new(landmarks: &[Landmark], radius: f64) -> Self {
         let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for l in &landmarks {
+        for l in landmarks {
             lo = [lo[0].min(l.x), lo[1].min(l.y)];
             hi = [hi[0].max(l.x), hi[1].max(l.y)];
         }
@@ -77,7 +164,7 @@ impl LandmarkIndex {
             j * dims[0] + i
         };
         let mut counts = vec![0u32; dims[0] * dims[1] + 1];
-        for l in &landmarks {
+        for l in landmarks {
             counts[cell_of(l) + 1] += 1;
         }
         for c in 1..counts.len() {
@@ -90,42 +177,12 @@ impl LandmarkIndex {
             members[fill[c] as usize] = k as u32;
             fill[c] += 1;
         }
-        LandmarkIndex {
-            landmarks,
-            classes,
+        Grid {
             origin: lo,
             inv_cell: 1.0 / cell,
             dims,
             starts: counts,
             members,
-        }
-    }
-
-    /// Calls `f(k)` for every object within the query radius given at construction of `(x, y)`,
-    /// and possibly a few beyond it (callers check the distance).
-    #[inline]
-    pub fn for_each_near(&self, x: f64, y: f64, mut f: impl FnMut(usize)) {
-        let fi = (x - self.origin[0]) * self.inv_cell;
-        let fj = (y - self.origin[1]) * self.inv_cell;
-        if !(fi.abs() < 1e15 && fj.abs() < 1e15) {
-            return;
-        }
-        let (ci, cj) = (floor_i64(fi), floor_i64(fj));
-        let (w, h) = (self.dims[0] as i64, self.dims[1] as i64);
-        for j in (cj - 1).max(0)..=(cj + 1).min(h - 1) {
-            let i0 = (ci - 1).max(0);
-            let i1 = (ci + 1).min(w - 1);
-            if i0 > i1 {
-                continue;
-            }
-            let row = (j * w) as usize;
-            let (a, b) = (
-                self.starts[row + i0 as usize],
-                self.starts[row + i1 as usize + 1],
-            );
-            for &k in &self.members[a as usize..b as usize] {
-                f(k as usize);
-            }
         }
     }
 }

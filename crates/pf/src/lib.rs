@@ -5,6 +5,7 @@
 //! | global initialization | [`global_initialization`], [`free_space`] | uniform over `S` |
 //! | prediction | [`prediction`] | odometry motion model (Probabilistic Robotics, Table 5.6) |
 //! | `p(z_n | s, o_k)` | [`landmark_likelihood`] | Eq. 4, Eq. 5, Eq. 6, Eq. 7 |
+//! | where `T̃` is expected | [`observation_offset`] | Eq. 4 with the visible-surface offset |
 //! | Σ_γ Π_n over assignments | [`assignment_permanent`] | Eq. 5 (DESIGN.md reading 1) |
 //! | update | [`object_update`], fast path [`linear_update`] | Eq. 3 |
 //! | resampling | [`resampling`] | systematic, ESS-gated |
@@ -33,6 +34,7 @@ pub mod landmark_index;
 pub mod landmark_likelihood;
 pub mod linear_update;
 pub mod object_update;
+pub mod observation_offset;
 pub mod observation_seeding;
 pub mod particles;
 pub mod prediction;
@@ -51,4 +53,5 @@ pub use health::{FailureCause, Health, HealthConfig};
 pub use kld_sampling::KldConfig;
 pub use landmark_likelihood::{Appearance, UpdateModel};
 pub use object_update::{Clutter, ObjectUpdateConfig};
+pub use observation_offset::ObservationOffsets;
 pub use particles::Particles;

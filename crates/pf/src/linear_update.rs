@@ -23,6 +23,11 @@ pub(crate) struct FrameTables<'a> {
     cfg: &'a ObjectUpdateConfig,
     inv_2s2: f64,
     gate2: f64,
+    /// The squared gate on an object's centre: wider than `gate2` by the largest observation
+    /// offset ([`crate::observation_offset`]), if the index has any.
+    centre_gate2: f64,
+    /// Whether hits need the view angle of Eq. 6 (for the appearance table or the offsets).
+    needs_view: bool,
     /// Added to `−d²/2σ² + log p(d_n | ·)` to give the scaled log entry of row `n`.
     offset: Vec<f64>,
     /// The scaled clutter entry of each row (linear), if the clutter model is on.
@@ -34,7 +39,8 @@ pub(crate) struct FrameTables<'a> {
 /// Per-particle scratch, reused across the particles of a chunk.
 #[derive(Default)]
 pub(crate) struct Scratch {
-    hits: Vec<(usize, usize, f64)>,
+    /// `(observation n, object k, squared distance, view angle)` of each gated pair.
+    hits: Vec<(usize, usize, f64, f64)>,
     cols: Vec<usize>,
     a: Vec<f64>,
     dp: Vec<f64>,
@@ -47,6 +53,7 @@ impl<'a> FrameTables<'a> {
         positions: &'a [[f64; 2]],
         appearance: &'a Appearance,
         cfg: &'a ObjectUpdateConfig,
+        index: &LandmarkIndex,
     ) -> Option<Self> {
         let s2 = cfg.sigma_position * cfg.sigma_position;
         let log_norm = -(TAU * s2).ln();
@@ -78,6 +85,13 @@ impl<'a> FrameTables<'a> {
             cfg,
             inv_2s2: 1.0 / (2.0 * s2),
             gate2: cfg.gate_radius() * cfg.gate_radius(),
+            centre_gate2: (cfg.gate_radius()
+                + index
+                    .observation_offsets()
+                    .map_or(0.0, |o| o.max_norm()))
+            .powi(2),
+            needs_view: matches!(appearance, Appearance::View { .. })
+                || index.observation_offsets().is_some(),
             offset,
             clutter,
             log_shift,
@@ -102,9 +116,22 @@ impl<'a> FrameTables<'a> {
             let before = s.hits.len();
             index.for_each_near(p[0], p[1], |k| {
                 let o = &index.landmarks[k];
-                let d2 = (p[0] - o.x) * (p[0] - o.x) + (p[1] - o.y) * (p[1] - o.y);
+                let mut d2 = (p[0] - o.x) * (p[0] - o.x) + (p[1] - o.y) * (p[1] - o.y);
+                if d2 > self.centre_gate2 {
+                    return;
+                }
+                let view = if self.needs_view {
+                    fast_view_angle(x, y, o.x, o.y, o.theta)
+                } else {
+                    0.0
+                };
+                if index.observation_offsets().is_some() {
+                    // Eq. 4 against where the object's visible surface is expected.
+                    let q = index.predicted_position(k, view);
+                    d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]);
+                }
                 if d2 <= self.gate2 {
-                    s.hits.push((n, k, d2));
+                    s.hits.push((n, k, d2, view));
                 }
             });
             if s.hits.len() > before {
@@ -126,42 +153,38 @@ impl<'a> FrameTables<'a> {
         {
             // No object is gated by two observations: the permanent is the product of the row
             // sums (exact), with no matrix to build.
-            return self.product_of_row_sums(x, y, index, s);
+            return self.product_of_row_sums(index, s);
         }
-        self.permanent(x, y, index, s)
+        self.permanent(index, s)
     }
 
     /// `Π_n Σ_k p(z_n | s, o_k)` over the gated hits (sorted by observation).
-    fn product_of_row_sums(&self, x: f64, y: f64, index: &LandmarkIndex, s: &Scratch) -> f64 {
+    fn product_of_row_sums(&self, index: &LandmarkIndex, s: &Scratch) -> f64 {
         let (mut product, mut row_sum, mut row) = (1.0, 0.0, usize::MAX);
-        for &(n, k, d2) in &s.hits {
+        for &(n, k, d2, view) in &s.hits {
             if n != row {
                 if row != usize::MAX {
                     product *= row_sum;
                 }
                 (row, row_sum) = (n, 0.0);
             }
-            row_sum += self.entry(x, y, n, &index.landmarks[k], d2);
+            row_sum += self.entry(n, &index.landmarks[k], d2, view);
         }
         product * row_sum
     }
 
-    /// The scaled `p(z_n | s, o_k)` for a hit at squared distance `d2`.
+    /// The scaled `p(z_n | s, o_k)` for a hit at squared distance `d2` and view angle `view`.
     #[inline]
-    fn entry(&self, x: f64, y: f64, n: usize, o: &Landmark, d2: f64) -> f64 {
-        let view = match self.appearance {
-            Appearance::View { .. } => fast_view_angle(x, y, o.x, o.y, o.theta),
-            _ => 0.0,
-        };
+    fn entry(&self, n: usize, o: &Landmark, d2: f64, view: f64) -> f64 {
         (self.offset[n] + self.appearance_log(n, o.class, view) - d2 * self.inv_2s2).exp()
     }
 
     /// The general case: the matrix of scaled entries (plus the clutter columns) and its
     /// permanent by [`joint_likelihood`].
-    fn permanent(&self, x: f64, y: f64, index: &LandmarkIndex, s: &mut Scratch) -> f64 {
+    fn permanent(&self, index: &LandmarkIndex, s: &mut Scratch) -> f64 {
         let rows = self.positions.len();
         s.cols.clear();
-        for &(_, k, _) in &s.hits {
+        for &(_, k, _, _) in &s.hits {
             if !s.cols.contains(&k) {
                 s.cols.push(k);
             }
@@ -169,9 +192,9 @@ impl<'a> FrameTables<'a> {
         let cols = s.cols.len() + self.clutter.len();
         s.a.clear();
         s.a.resize(rows * cols, 0.0);
-        for &(n, k, d2) in &s.hits {
+        for &(n, k, d2, view) in &s.hits {
             let c = s.cols.iter().position(|&q| q == k).unwrap_or(0);
-            s.a[n * cols + c] = self.entry(x, y, n, &index.landmarks[k], d2);
+            s.a[n * cols + c] = self.entry(n, &index.landmarks[k], d2, view);
         }
         for (n, &c) in self.clutter.iter().enumerate() {
             s.a[n * cols + s.cols.len() + n] = c;
@@ -203,10 +226,10 @@ impl<'a> FrameTables<'a> {
 }
 
 /// True when one object is gated by two different observations.
-fn shares_objects(hits: &[(usize, usize, f64)]) -> bool {
+fn shares_objects(hits: &[(usize, usize, f64, f64)]) -> bool {
     hits.iter()
         .enumerate()
-        .any(|(i, &(n, k, _))| hits[i + 1..].iter().any(|&(m, q, _)| q == k && m != n))
+        .any(|(i, &(n, k, _, _))| hits[i + 1..].iter().any(|&(m, q, _, _)| q == k && m != n))
 }
 
 /// The largest appearance log-likelihood of observation `n` (0 without appearance).
@@ -251,7 +274,7 @@ mod tests {
     use super::*;
 
     /// The linear path agrees with the log-domain reference for every appearance model, with
-    /// and without clutter, on particles near and far from the truth.
+    /// and without clutter and observation offsets, on particles near and far from the truth.
     #[test]
     fn linear_likelihoods_match_the_log_domain_reference() {
         use crate::object_update::{Clutter, Scratch as LogScratch, log_likelihood};
@@ -259,23 +282,43 @@ mod tests {
         use objloc_core::rng::stream;
         use rand::RngExt;
         let scene = build_scene(60, 4, 3);
-        let index = LandmarkIndex::new(&scene.map, 0.9);
+        let mut index = LandmarkIndex::new(&scene.map, 0.9);
         let mut rng = stream(5, &[]);
         let mut compared = 0;
-        for clutter in [
-            None,
-            Some(Clutter {
-                density: 0.02,
-                detection_probability: 0.9,
-            }),
+        let bins = 12;
+        let offsets: Vec<[f64; 2]> = (0..index.classes.len() * bins)
+            .map(|_| [0.4 * rng.random::<f64>() - 0.3, 0.2 * rng.random::<f64>() - 0.1])
+            .collect();
+        for (clutter, offsets) in [
+            (None, None),
+            (
+                Some(Clutter {
+                    density: 0.02,
+                    detection_probability: 0.9,
+                }),
+                None,
+            ),
+            (None, Some(offsets.clone())),
+            (
+                Some(Clutter {
+                    density: 0.02,
+                    detection_probability: 0.9,
+                }),
+                Some(offsets),
+            ),
         ] {
+            index
+                .set_observation_offsets(
+                    offsets.map(|offsets| crate::ObservationOffsets { bins, offsets }),
+                )
+                .unwrap();
             let cfg = ObjectUpdateConfig {
                 clutter,
                 ..ObjectUpdateConfig::default()
             };
             for f in scene.frames.iter().step_by(8) {
                 for app in [&Appearance::None, &f.class, &f.view] {
-                    let tables = FrameTables::new(&f.positions, app, &cfg).unwrap();
+                    let tables = FrameTables::new(&f.positions, app, &cfg, &index).unwrap();
                     let (mut s, mut r) = (Scratch::default(), LogScratch::default());
                     for _ in 0..40 {
                         let (x, y, t) = (
@@ -299,6 +342,6 @@ mod tests {
                 }
             }
         }
-        assert!(compared > 300, "{compared}");
+        assert!(compared > 600, "{compared}");
     }
 }

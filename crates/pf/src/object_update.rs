@@ -80,7 +80,7 @@ pub fn update_weights(
             degenerate: false,
         };
     }
-    if let Some(tables) = FrameTables::new(positions, appearance, cfg)
+    if let Some(tables) = FrameTables::new(positions, appearance, cfg, index)
         && let Some(outcome) = update_linear(particles, index, &tables)
     {
         return outcome;
@@ -226,6 +226,7 @@ pub(crate) fn log_likelihood(
 ) -> f64 {
     let (sn, cs) = theta.sin_cos();
     let gate2 = cfg.gate_radius() * cfg.gate_radius();
+    let offsets = index.observation_offsets().is_some();
     s.candidates.clear();
     s.predicted.clear();
     for t in positions {
@@ -251,11 +252,17 @@ pub(crate) fn log_likelihood(
         let row = &mut s.log_a[n * cols..(n + 1) * cols];
         for (col, &k) in s.candidates.iter().enumerate() {
             let o = &index.landmarks[k];
-            let d2 = (p[0] - o.x).powi(2) + (p[1] - o.y).powi(2);
+            let view = || view_angle(x, y, o.x, o.y, o.theta);
+            // Eq. 4 against the object's centre, or where its visible surface is expected.
+            let q = if offsets {
+                index.predicted_position(k, view())
+            } else {
+                [o.x, o.y]
+            };
+            let d2 = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2);
             if d2 <= gate2 {
                 // Eq. 4 times the appearance term (Eq. 5 or Eq. 6–7).
-                let app =
-                    appearance.log_likelihood(n, o.class, || view_angle(x, y, o.x, o.y, o.theta));
+                let app = appearance.log_likelihood(n, o.class, view);
                 row[col] = log_position_likelihood(d2, cfg.sigma_position) + app + log_detect;
             }
         }
