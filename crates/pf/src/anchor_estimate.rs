@@ -2,13 +2,25 @@
 //! at random as anchors; the anchor whose `τ = 0.30 m` neighbourhood holds the most weight wins,
 //! and is refined to the weighted mean of that neighbourhood (circular mean for θ). A covariance
 //! and the share of weight near the estimate say how much to trust it.
+//!
+//! With a million particles the estimate must stay a few milliseconds: anchors are scored on
+//! per-cell weights ([`cell_weights`]), and the winner's neighbourhood is gathered in two
+//! streaming passes over the particles, in parallel over fixed chunks whose partial sums are
+//! added in chunk order (the same bits on any number of threads), with no per-particle lists.
+
+mod cell_weights;
+mod chunk_sums;
+mod small_angle;
 
 use crate::particles::Particles;
+use crate::prediction::wrap_near;
+use cell_weights::CellWeights;
+use chunk_sums::sum_over_chunks;
 use objloc_core::Se2;
-use objloc_core::angle::{angle_diff, circular_mean};
 use objloc_core::rng::{label, stream};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
+use small_angle::{sin_cos_near_zero, wrap_difference};
 
 /// Settings of the anchor estimate.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -47,156 +59,12 @@ pub struct Estimate {
 /// centres lie within τ of the anchor's cell centre, a disc discretized at τ/4 (7.5 cm).
 const CELLS_PER_TAU: f64 = 4.0;
 
-/// A uniform grid over the particles (compressed rows) with the weight held by each cell, so
-/// that an anchor's neighbourhood weight costs ~50 cell reads however dense the cloud is.
-///
-/// Cells are stored densely while the cloud's bounding box holds at most a few cells per
-/// particle; a sparse cloud (few particles spread over a large map) keeps only its occupied
-/// cells, sorted by key, so memory and time stay O(J) either way.
-struct Grid {
-    origin: [f64; 2],
-    cell: f64,
-    dims: [usize; 2],
-    /// Occupied cell keys (`j·dims[0] + i`), sorted; empty when the grid is dense.
-    sparse_keys: Vec<u64>,
-    starts: Vec<u32>,
-    members: Vec<u32>,
-    weight: Vec<f64>,
-}
-
-impl Grid {
-    fn new(p: &Particles, cell: f64) -> Self {
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for j in 0..p.len() {
-            lo = [lo[0].min(p.x[j]), lo[1].min(p.y[j])];
-            hi = [hi[0].max(p.x[j]), hi[1].max(p.y[j])];
-        }
-        let mut cell = cell;
-        let dims_for = |c: f64| {
-            [
-                ((hi[0] - lo[0]) / c) as usize + 1,
-                ((hi[1] - lo[1]) / c) as usize + 1,
-            ]
-        };
-        // Keys must fit in u64 and cell indices in i64: coarsen absurdly large extents.
-        while dims_for(cell)[0].saturating_mul(dims_for(cell)[1]) > (1usize << 40) {
-            cell *= 2.0;
-        }
-        let dims = dims_for(cell);
-        let mut g = Grid {
-            origin: lo,
-            cell,
-            dims,
-            sparse_keys: Vec::new(),
-            starts: Vec::new(),
-            members: vec![0u32; p.len()],
-            weight: Vec::new(),
-        };
-        let cells = dims[0] * dims[1];
-        let keys: Vec<u64> = (0..p.len()).map(|j| g.key(p.x[j], p.y[j])).collect();
-        let slot: Vec<usize> = if cells <= 4 * p.len() + 65_536 {
-            keys.iter().map(|&k| k as usize).collect()
-        } else {
-            let mut sorted = keys.clone();
-            sorted.sort_unstable();
-            sorted.dedup();
-            g.sparse_keys = sorted;
-            keys.iter()
-                .map(|k| {
-                    g.sparse_keys
-                        .binary_search(k)
-                        .expect("every key is present")
-                })
-                .collect()
-        };
-        let slots = if g.sparse_keys.is_empty() {
-            cells
-        } else {
-            g.sparse_keys.len()
-        };
-        g.starts = vec![0u32; slots + 1];
-        g.weight = vec![0.0; slots];
-        for (j, &c) in slot.iter().enumerate() {
-            g.starts[c + 1] += 1;
-            g.weight[c] += p.weight[j];
-        }
-        for c in 1..g.starts.len() {
-            g.starts[c] += g.starts[c - 1];
-        }
-        let mut fill = g.starts.clone();
-        for (j, &c) in slot.iter().enumerate() {
-            g.members[fill[c] as usize] = j as u32;
-            fill[c] += 1;
-        }
-        g
-    }
-
-    fn cell_of(&self, x: f64, y: f64) -> (i64, i64) {
-        (
-            ((x - self.origin[0]) / self.cell) as i64,
-            ((y - self.origin[1]) / self.cell) as i64,
-        )
-    }
-
-    fn key(&self, x: f64, y: f64) -> u64 {
-        let (i, j) = self.cell_of(x, y);
-        (j.clamp(0, self.dims[1] as i64 - 1) as u64) * self.dims[0] as u64
-            + i.clamp(0, self.dims[0] as i64 - 1) as u64
-    }
-
-    /// The storage slot of cell `(i, j)`, if it holds particles.
-    fn slot(&self, i: i64, j: i64) -> Option<usize> {
-        let key = j as u64 * self.dims[0] as u64 + i as u64;
-        if self.sparse_keys.is_empty() {
-            Some(key as usize)
-        } else {
-            self.sparse_keys.binary_search(&key).ok()
-        }
-    }
-
-    /// Calls `f(di, dj, slot)` for the occupied cells within `reach` cells of `(ci, cj)`.
-    fn for_each_cell(&self, (ci, cj): (i64, i64), reach: i64, mut f: impl FnMut(i64, i64, usize)) {
-        for j in (cj - reach).max(0)..=(cj + reach).min(self.dims[1] as i64 - 1) {
-            for i in (ci - reach).max(0)..=(ci + reach).min(self.dims[0] as i64 - 1) {
-                if let Some(c) = self.slot(i, j) {
-                    f(i - ci, j - cj, c);
-                }
-            }
-        }
-    }
-
-    /// The weight in the cells whose centres are within `r` of the centre of `(x, y)`'s cell.
-    fn disc_weight(&self, x: f64, y: f64, r: f64) -> f64 {
-        let reach = (r / self.cell).floor() as i64;
-        let r2 = (r / self.cell).powi(2);
-        let mut w = 0.0;
-        self.for_each_cell(self.cell_of(x, y), reach, |di, dj, c| {
-            if ((di * di + dj * dj) as f64) <= r2 {
-                w += self.weight[c];
-            }
-        });
-        w
-    }
-
-    /// Calls `f(j)` for every particle within exactly `r` of `(x, y)`.
-    fn for_each_within(&self, p: &Particles, x: f64, y: f64, r: f64, mut f: impl FnMut(usize)) {
-        let reach = (r / self.cell).ceil() as i64 + 1;
-        self.for_each_cell(self.cell_of(x, y), reach, |_, _, c| {
-            for &m in &self.members[self.starts[c] as usize..self.starts[c + 1] as usize] {
-                let m = m as usize;
-                if (p.x[m] - x).powi(2) + (p.y[m] - y).powi(2) <= r * r {
-                    f(m);
-                }
-            }
-        });
-    }
-}
-
 /// The anchor estimate of the weighted particle set; `None` for an empty set.
 ///
 /// Anchors are scored by the weight (not the count, as in the paper: the two agree after
-/// resampling) in their discretized τ-disc; the winner's neighbourhood is then gathered exactly.
-/// At most `max_anchors` anchors are drawn, which departs from "1 %" only above 200 000 particles.
+/// resampling) in their discretized τ-disc; the winner's neighbourhood (the particles within
+/// exactly τ) is then gathered exactly. At most `max_anchors` anchors are drawn, which departs
+/// from "1 %" only above 200 000 particles.
 #[must_use]
 pub fn estimate_pose(
     p: &Particles,
@@ -207,7 +75,14 @@ pub fn estimate_pose(
     if p.is_empty() {
         return None;
     }
-    let grid = Grid::new(p, cfg.tau / CELLS_PER_TAU);
+    let best = choose_anchor(p, cfg, seed, step);
+    Some(gather_neighbourhood(p, best, cfg.tau))
+}
+
+/// The anchor (a particle index) whose discretized τ-disc holds the most weight, among
+/// `⌈anchor_fraction · J⌉` (at most `max_anchors`) drawn uniformly at random.
+fn choose_anchor(p: &Particles, cfg: &EstimateConfig, seed: u64, step: u64) -> usize {
+    let grid = CellWeights::new(p, cfg.tau / CELLS_PER_TAU);
     let anchors =
         ((p.len() as f64 * cfg.anchor_fraction).ceil() as usize).clamp(1, cfg.max_anchors);
     let mut rng = stream(seed, &[label::ESTIMATE, step]);
@@ -219,20 +94,99 @@ pub fn estimate_pose(
             (best, best_weight) = (a, w);
         }
     }
-    let mut members = Vec::new();
-    grid.for_each_within(p, p.x[best], p.y[best], cfg.tau, |m| members.push(m));
-    let total: f64 = members.iter().map(|&m| p.weight[m]).sum();
-    let (mx, my, theta) = if total > 0.0 {
+    best
+}
+
+/// The estimate from the particles within `tau` of particle `best`: their weighted mean, its
+/// covariance, and the share of the weight within `tau` of the mean.
+fn gather_neighbourhood(p: &Particles, best: usize, tau: f64) -> Estimate {
+    let anchor = p.pose(best);
+    let r2 = tau * tau;
+    let within = |x: f64, y: f64, c: &Se2| (x - c.x).powi(2) + (y - c.y).powi(2) <= r2;
+    // Pass 1: the weighted mean of the anchor's neighbourhood. Positions are summed as offsets
+    // from the anchor and headings as unit vectors rotated by −θ_anchor (the circular mean is
+    // rotation-equivariant), so the sums stay well conditioned and sin/cos see small angles.
+    let m = sum_over_chunks(p, |chunk| {
+        let mut acc = [0.0; 5];
+        for (x, y, t, w) in chunk.iter() {
+            if within(x, y, &anchor) {
+                let (s, c) = sin_cos_near_zero(wrap_difference(t - anchor.theta));
+                acc[0] += w;
+                acc[1] += w * (x - anchor.x);
+                acc[2] += w * (y - anchor.y);
+                acc[3] += w * s;
+                acc[4] += w * c;
+            }
+        }
+        acc
+    });
+    let total = m[0];
+    let mean = if total > 0.0 {
+        // `circular_mean`'s test for a vanishing resultant.
+        let theta = if (m[3] * m[3] + m[4] * m[4]).sqrt() <= 1e-12 * total {
+            anchor.theta
+        } else {
+            wrap_near(anchor.theta + m[3].atan2(m[4]))
+        };
+        Se2::new(anchor.x + m[1] / total, anchor.y + m[2] / total, theta)
+    } else {
+        anchor
+    };
+    // Pass 2: the covariance of the neighbourhood about its mean, the weight within τ of the
+    // mean, and the total weight.
+    let s = sum_over_chunks(p, |chunk| {
+        let mut acc = [0.0; 8];
+        for (x, y, t, w) in chunk.iter() {
+            if within(x, y, &anchor) {
+                let d = [x - mean.x, y - mean.y, wrap_difference(t - mean.theta)];
+                acc[0] += w * d[0] * d[0];
+                acc[1] += w * d[0] * d[1];
+                acc[2] += w * d[0] * d[2];
+                acc[3] += w * d[1] * d[1];
+                acc[4] += w * d[1] * d[2];
+                acc[5] += w * d[2] * d[2];
+            }
+            if within(x, y, &mean) {
+                acc[6] += w;
+            }
+            acc[7] += w;
+        }
+        acc
+    });
+    let covariance = if total > 0.0 {
+        let c = s.map(|v| v / total);
+        [c[0], c[1], c[2], c[1], c[3], c[4], c[2], c[4], c[5]]
+    } else {
+        [0.0; 9]
+    };
+    Estimate {
+        pose: mean,
+        covariance,
+        weight_near: if s[7] > 0.0 { s[6] / s[7] } else { 0.0 },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use objloc_core::angle::{angle_diff, circular_mean};
+
+    /// The neighbourhood gathered the straightforward way: members listed, then means, the
+    /// circular mean of `objloc_core` and the covariance as in the paper's definition.
+    fn reference(p: &Particles, best: usize, tau: f64) -> Estimate {
+        let (ax, ay) = (p.x[best], p.y[best]);
+        let near =
+            |x: f64, y: f64, cx: f64, cy: f64| (x - cx).powi(2) + (y - cy).powi(2) <= tau * tau;
+        let members: Vec<usize> = (0..p.len())
+            .filter(|&m| near(p.x[m], p.y[m], ax, ay))
+            .collect();
+        let total: f64 = members.iter().map(|&m| p.weight[m]).sum();
         let mx = members.iter().map(|&m| p.weight[m] * p.x[m]).sum::<f64>() / total;
         let my = members.iter().map(|&m| p.weight[m] * p.y[m]).sum::<f64>() / total;
         let ts: Vec<f64> = members.iter().map(|&m| p.theta[m]).collect();
         let ws: Vec<f64> = members.iter().map(|&m| p.weight[m]).collect();
-        (mx, my, circular_mean(&ts, &ws).unwrap_or(p.theta[best]))
-    } else {
-        (p.x[best], p.y[best], p.theta[best])
-    };
-    let mut cov = [0.0; 9];
-    if total > 0.0 {
+        let theta = circular_mean(&ts, &ws).unwrap_or(p.theta[best]);
+        let mut cov = [0.0; 9];
         for &m in &members {
             let d = [p.x[m] - mx, p.y[m] - my, angle_diff(p.theta[m], theta)];
             for r in 0..3 {
@@ -241,46 +195,84 @@ pub fn estimate_pose(
                 }
             }
         }
+        let close: f64 = (0..p.len())
+            .filter(|&m| near(p.x[m], p.y[m], mx, my))
+            .map(|m| p.weight[m])
+            .sum();
+        Estimate {
+            pose: Se2::new(mx, my, theta),
+            covariance: cov,
+            weight_near: close / p.weight.iter().sum::<f64>(),
+        }
     }
-    let mut near = 0.0;
-    grid.for_each_within(p, mx, my, cfg.tau, |m| near += p.weight[m]);
-    let all: f64 = p.weight.iter().sum();
-    Some(Estimate {
-        pose: Se2::new(mx, my, theta),
-        covariance: cov,
-        weight_near: if all > 0.0 { near / all } else { 0.0 },
-    })
-}
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+    /// A cloud of `n` particles: a tight cluster straddling θ = ±π far from the origin, a wider
+    /// one, and stragglers over a large area (which makes the grid sparse for small `n`).
+    fn cloud(n: usize, seed: u64) -> Particles {
+        let mut rng = stream(seed, &[]);
+        let mut p = Particles::with_len(n);
+        for j in 0..n {
+            let (u, v, t): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
+            let pose = match j % 10 {
+                0..=5 => Se2::new(
+                    1000.0 + 0.2 * (u - 0.5),
+                    -500.0 + 0.2 * (v - 0.5),
+                    std::f64::consts::PI + 0.3 * (t - 0.5),
+                ),
+                6..=8 => Se2::new(1001.0 + 2.0 * u, -500.0 + 2.0 * v, 1.0 + t),
+                _ => Se2::new(800.0 + 400.0 * u, -700.0 + 400.0 * v, 6.0 * t),
+            };
+            p.set_pose(j, pose);
+            p.weight[j] = 0.5 + rng.random::<f64>();
+        }
+        let total: f64 = p.weight.iter().sum();
+        p.weight.iter_mut().for_each(|w| *w /= total);
+        p
+    }
 
     #[test]
-    fn sparse_and_dense_grids_find_the_same_neighbours() {
-        // Two tight clusters 500 m apart force the sparse layout.
-        let mut p = Particles::with_len(400);
-        for j in 0..400 {
-            let f = j as f64;
-            let base = if j % 2 == 0 { 0.0 } else { 500.0 };
-            p.set_pose(
-                j,
-                Se2::new(
-                    base + 0.3 * (f * 0.37).sin(),
-                    base + 0.3 * (f * 0.71).cos(),
-                    0.0,
-                ),
+    fn the_streaming_neighbourhood_matches_the_reference() {
+        for (n, seed) in [(300, 1), (5_000, 2), (20_000, 3)] {
+            let p = cloud(n, seed);
+            let cfg = EstimateConfig::default();
+            let best = choose_anchor(&p, &cfg, seed, 0);
+            let (got, want) = (
+                gather_neighbourhood(&p, best, 0.3),
+                reference(&p, best, 0.3),
+            );
+            assert!(got.pose.distance(&want.pose) < 1e-9, "{got:?} vs {want:?}");
+            assert!(angle_diff(got.pose.theta, want.pose.theta).abs() < 1e-9);
+            for (a, b) in got.covariance.iter().zip(&want.covariance) {
+                assert!((a - b).abs() < 1e-12, "{got:?} vs {want:?}");
+            }
+            assert!((got.weight_near - want.weight_near).abs() < 1e-12);
+            // The winner is in the tight cluster, whose mean heading is π.
+            assert!(
+                angle_diff(got.pose.theta, std::f64::consts::PI).abs() < 0.05,
+                "{got:?}"
             );
         }
-        let g = Grid::new(&p, 0.075);
-        assert!(!g.sparse_keys.is_empty());
-        for j in 0..400 {
-            let mut got = 0;
-            g.for_each_within(&p, p.x[j], p.y[j], 0.3, |_| got += 1);
-            let want = (0..400)
-                .filter(|&m| (p.x[m] - p.x[j]).hypot(p.y[m] - p.y[j]) <= 0.3)
-                .count();
-            assert_eq!(got, want);
+    }
+
+    #[test]
+    fn the_estimate_does_not_depend_on_the_thread_count() {
+        let p = cloud(50_000, 4);
+        let run = |threads: usize| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap()
+                .install(|| estimate_pose(&p, &EstimateConfig::default(), 4, 9).unwrap())
+        };
+        let one = run(1);
+        for threads in [2, 3] {
+            let e = run(threads);
+            let bits = |e: &Estimate| {
+                let mut v = vec![e.pose.x, e.pose.y, e.pose.theta, e.weight_near];
+                v.extend(e.covariance);
+                v.iter().map(|x| x.to_bits()).collect::<Vec<_>>()
+            };
+            assert_eq!(bits(&one), bits(&e), "{threads} threads");
         }
     }
 

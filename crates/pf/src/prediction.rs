@@ -70,7 +70,7 @@ pub fn deviations(inc: &OdometryIncrement, noise: &OdometryNoise) -> [f64; 3] {
 
 /// [`wrap_pi`] for an angle a few turns from the range, by adding or removing whole turns.
 #[inline]
-fn wrap_near(a: f64) -> f64 {
+pub(crate) fn wrap_near(a: f64) -> f64 {
     if !(-4.0 * PI..=4.0 * PI).contains(&a) {
         return wrap_pi(a);
     }
