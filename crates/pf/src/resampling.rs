@@ -1,9 +1,11 @@
 //! Systematic (low-variance) resampling (Probabilistic Robotics, Table 4.4), gated by the
 //! effective sample size: resample only when `ESS < threshold · J`.
 
+use crate::global_initialization::CHUNK;
 use crate::particles::Particles;
 use objloc_core::rng::{label, stream};
 use rand::RngExt;
+use rayon::prelude::*;
 
 /// Draws `J` particles with one uniform offset `r ∈ [0, 1/J)` and the comb `r + m/J`: O(J), one
 /// random number, and the lowest variance of the standard schemes. The cumulative weights are
@@ -21,6 +23,10 @@ pub fn comb_offset(seed: u64, step: u64) -> f64 {
 
 /// Systematic resampling to `count` particles (teeth at `(u + m) · W / count`), which may
 /// differ from the current count (KLD-sampling); weights become uniform.
+///
+/// The comb is walked sequentially (its running sums decide which particle each tooth picks,
+/// and must be rounded the same way whatever the thread count); the copying, which moves most
+/// of the memory, is then done in parallel over fixed chunks of teeth.
 pub fn resample_systematic_count(particles: &mut Particles, count: usize, u: f64) {
     let n = particles.len();
     if n == 0 || count == 0 {
@@ -33,19 +39,30 @@ pub fn resample_systematic_count(particles: &mut Particles, count: usize, u: f64
     }
     let stride = total / count as f64;
     let mut target = u * stride;
-    let mut out = Particles::with_len(count);
+    let mut source = Vec::with_capacity(count);
     let (mut i, mut cumulative) = (0usize, particles.weight[0]);
-    for m in 0..count {
+    for _ in 0..count {
         while cumulative < target && i + 1 < n {
             i += 1;
             cumulative += particles.weight[i];
         }
-        out.x[m] = particles.x[i];
-        out.y[m] = particles.y[i];
-        out.theta[m] = particles.theta[i];
+        source.push(i);
         target += stride;
     }
-    *particles = out;
+    let gather = |from: &[f64]| {
+        let mut out = Vec::with_capacity(count);
+        source
+            .par_iter()
+            .with_min_len(CHUNK)
+            .map(|&i| from[i])
+            .collect_into_vec(&mut out);
+        out
+    };
+    particles.x = gather(&particles.x);
+    particles.y = gather(&particles.y);
+    particles.theta = gather(&particles.theta);
+    particles.weight.clear();
+    particles.weight.resize(count, 1.0 / count as f64);
 }
 
 /// Resamples when the effective sample size falls below `threshold · J`; returns whether it did.
@@ -84,6 +101,49 @@ mod tests {
                     "particle {j}: {copies} copies, expected about {}", expected[j]);
             }
             prop_assert!((p.weight.iter().sum::<f64>() - 1.0).abs() < 1e-9);
+        }
+    }
+
+    /// The comb walked and copied one particle at a time, as in Table 4.4 of Probabilistic
+    /// Robotics.
+    fn reference(p: &Particles, count: usize, u: f64) -> Particles {
+        let total: f64 = p.weight.iter().sum();
+        let stride = total / count as f64;
+        let mut target = u * stride;
+        let mut out = Particles::with_len(count);
+        let (mut i, mut cumulative) = (0usize, p.weight[0]);
+        for m in 0..count {
+            while cumulative < target && i + 1 < p.len() {
+                i += 1;
+                cumulative += p.weight[i];
+            }
+            out.set_pose(m, p.pose(i));
+            target += stride;
+        }
+        out
+    }
+
+    #[test]
+    fn parallel_copying_matches_the_sequential_comb_on_any_thread_count() {
+        let mut rng = stream(3, &[]);
+        let mut p = Particles::with_len(30_000);
+        for j in 0..p.len() {
+            let pose = objloc_core::Se2::new(rng.random(), rng.random(), rng.random());
+            p.set_pose(j, pose);
+            // Many zero weights: long runs the comb skips.
+            p.weight[j] = if j % 7 < 3 { 0.0 } else { rng.random() };
+        }
+        for count in [30_000, 12_345, 50_000] {
+            let want = reference(&p, count, 0.37);
+            for threads in [1, 2, 3] {
+                let mut got = p.clone();
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap()
+                    .install(|| resample_systematic_count(&mut got, count, 0.37));
+                assert_eq!(got, want, "{count} teeth on {threads} threads");
+            }
         }
     }
 
