@@ -82,6 +82,23 @@ impl Appearance {
 }
 
 impl Appearance {
+    /// True when observation `n` carries appearance evidence: its row is not flat. A view
+    /// without a descriptor (cut by the image border, too few pixels) gets a flat row, and
+    /// the update `position` has no rows at all.
+    #[must_use]
+    pub fn is_described(&self, n: usize) -> bool {
+        let row = match self {
+            Appearance::None => return false,
+            Appearance::Class { classes, log_p } => log_p.get(n * classes..(n + 1) * classes),
+            Appearance::View {
+                classes,
+                bins,
+                log_p,
+            } => log_p.get(n * classes * bins..(n + 1) * classes * bins),
+        };
+        row.is_some_and(|r| r.iter().any(|&v| v != r[0]))
+    }
+
     /// The appearance log-likelihood of observation `n` if it is clutter: the log of its mean
     /// likelihood over all classes (and views), i.e. "some object, unknown which".
     #[must_use]
@@ -138,6 +155,18 @@ pub fn log_position_likelihood(squared_distance: f64, sigma: f64) -> f64 {
 mod tests {
     use super::*;
     use std::f64::consts::{FRAC_PI_2, PI};
+
+    #[test]
+    fn only_rows_with_evidence_are_described() {
+        let app = Appearance::Class {
+            classes: 2,
+            log_p: vec![0.0, 0.0, -1.0, -3.0],
+        };
+        assert!(!app.is_described(0));
+        assert!(app.is_described(1));
+        assert!(!app.is_described(2), "a row past the table");
+        assert!(!Appearance::None.is_described(0));
+    }
 
     #[test]
     fn view_angle_points_from_the_object_to_the_robot() {

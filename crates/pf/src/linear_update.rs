@@ -22,6 +22,10 @@ pub(crate) struct FrameTables<'a> {
     appearance: &'a Appearance,
     cfg: &'a ObjectUpdateConfig,
     inv_2s2: f64,
+    /// With [`crate::object_update::PrecisePosition`]: `(share, 1/2σ²)` of each component,
+    /// the shares summing to 1 (the peak density is in `offset`), per row; `None` for the
+    /// rows that keep Eq. 4's single σ_T.
+    mixture: Vec<Option<[(f64, f64); 2]>>,
     gate2: f64,
     /// The squared gate on an object's centre: wider than `gate2` by the largest observation
     /// offset ([`crate::observation_offset`]), if the index has any.
@@ -56,11 +60,28 @@ impl<'a> FrameTables<'a> {
         index: &LandmarkIndex,
     ) -> Option<Self> {
         let s2 = cfg.sigma_position * cfg.sigma_position;
-        let log_norm = -(TAU * s2).ln();
+        // The position term's peak density `log p(0)`, by row.
+        let broad = (-(TAU * s2).ln(), None);
+        let precise = cfg.precise.map_or(broad, |p| {
+            let sp2 = p.sigma * p.sigma;
+            let (cp, cb) = (p.weight / (TAU * sp2), (1.0 - p.weight) / (TAU * s2));
+            let peak = cp + cb;
+            (
+                peak.ln(),
+                Some([(cp / peak, 0.5 / sp2), (cb / peak, 0.5 / s2)]),
+            )
+        });
+        let mut mixture = Vec::with_capacity(positions.len());
         let log_detect = cfg.clutter.map_or(0.0, |c| c.detection_probability.ln());
         let (mut offset, mut clutter) = (Vec::new(), Vec::new());
         let mut log_shift = 0.0;
         for n in 0..positions.len() {
+            let (log_norm, m) = if cfg.precise.is_some() && appearance.is_described(n) {
+                precise
+            } else {
+                broad
+            };
+            mixture.push(m);
             let base = log_norm + log_detect;
             let mut shift = base + max_appearance(appearance, n);
             let clutter_log = cfg.clutter.map(|c| {
@@ -84,11 +105,10 @@ impl<'a> FrameTables<'a> {
             appearance,
             cfg,
             inv_2s2: 1.0 / (2.0 * s2),
+            mixture,
             gate2: cfg.gate_radius() * cfg.gate_radius(),
             centre_gate2: (cfg.gate_radius()
-                + index
-                    .observation_offsets()
-                    .map_or(0.0, |o| o.max_norm()))
+                + index.observation_offsets().map_or(0.0, |o| o.max_norm()))
             .powi(2),
             needs_view: matches!(appearance, Appearance::View { .. })
                 || index.observation_offsets().is_some(),
@@ -176,7 +196,13 @@ impl<'a> FrameTables<'a> {
     /// The scaled `p(z_n | s, o_k)` for a hit at squared distance `d2` and view angle `view`.
     #[inline]
     fn entry(&self, n: usize, o: &Landmark, d2: f64, view: f64) -> f64 {
-        (self.offset[n] + self.appearance_log(n, o.class, view) - d2 * self.inv_2s2).exp()
+        let log_a = self.offset[n] + self.appearance_log(n, o.class, view);
+        match &self.mixture[n] {
+            None => (log_a - d2 * self.inv_2s2).exp(),
+            Some([(wp, ap), (wb, ab)]) => {
+                wp * (log_a - d2 * ap).exp() + wb * (log_a - d2 * ab).exp()
+            }
+        }
     }
 
     /// The general case: the matrix of scaled entries (plus the clutter columns) and its
@@ -287,7 +313,12 @@ mod tests {
         let mut compared = 0;
         let bins = 12;
         let offsets: Vec<[f64; 2]> = (0..index.classes.len() * bins)
-            .map(|_| [0.4 * rng.random::<f64>() - 0.3, 0.2 * rng.random::<f64>() - 0.1])
+            .map(|_| {
+                [
+                    0.4 * rng.random::<f64>() - 0.3,
+                    0.2 * rng.random::<f64>() - 0.1,
+                ]
+            })
             .collect();
         for (clutter, offsets) in [
             (None, None),
@@ -312,36 +343,46 @@ mod tests {
                     offsets.map(|offsets| crate::ObservationOffsets { bins, offsets }),
                 )
                 .unwrap();
-            let cfg = ObjectUpdateConfig {
-                clutter,
-                ..ObjectUpdateConfig::default()
-            };
-            for f in scene.frames.iter().step_by(8) {
-                for app in [&Appearance::None, &f.class, &f.view] {
-                    let tables = FrameTables::new(&f.positions, app, &cfg, &index).unwrap();
-                    let (mut s, mut r) = (Scratch::default(), LogScratch::default());
-                    for _ in 0..40 {
-                        let (x, y, t) = (
-                            f.pose.x + 0.3 * (rng.random::<f64>() - 0.5),
-                            f.pose.y + 0.3 * (rng.random::<f64>() - 0.5),
-                            f.pose.theta + 0.2 * (rng.random::<f64>() - 0.5),
-                        );
-                        let want = log_likelihood(x, y, t, &index, &f.positions, app, &cfg, &mut r);
-                        let got =
-                            tables.likelihood(x, y, t, &index, &mut s).ln() + tables.log_shift;
-                        if want.is_finite() {
-                            assert!(
-                                (got - want).abs() < 1e-3 * want.abs().max(1.0),
-                                "{got} vs {want}"
+            for precise in [
+                None,
+                Some(crate::object_update::PrecisePosition {
+                    sigma: 0.03,
+                    weight: 0.6,
+                }),
+            ] {
+                let cfg = ObjectUpdateConfig {
+                    clutter,
+                    precise,
+                    ..ObjectUpdateConfig::default()
+                };
+                for f in scene.frames.iter().step_by(8) {
+                    for app in [&Appearance::None, &f.class, &f.view] {
+                        let tables = FrameTables::new(&f.positions, app, &cfg, &index).unwrap();
+                        let (mut s, mut r) = (Scratch::default(), LogScratch::default());
+                        for _ in 0..40 {
+                            let (x, y, t) = (
+                                f.pose.x + 0.3 * (rng.random::<f64>() - 0.5),
+                                f.pose.y + 0.3 * (rng.random::<f64>() - 0.5),
+                                f.pose.theta + 0.2 * (rng.random::<f64>() - 0.5),
                             );
-                            compared += 1;
-                        } else {
-                            assert_eq!(got, f64::NEG_INFINITY);
+                            let want =
+                                log_likelihood(x, y, t, &index, &f.positions, app, &cfg, &mut r);
+                            let got =
+                                tables.likelihood(x, y, t, &index, &mut s).ln() + tables.log_shift;
+                            if want.is_finite() {
+                                assert!(
+                                    (got - want).abs() < 1e-3 * want.abs().max(1.0),
+                                    "{got} vs {want}"
+                                );
+                                compared += 1;
+                            } else {
+                                assert_eq!(got, f64::NEG_INFINITY);
+                            }
                         }
                     }
                 }
             }
         }
-        assert!(compared > 600, "{compared}");
+        assert!(compared > 1200, "{compared}");
     }
 }

@@ -36,6 +36,27 @@ pub struct ObjectUpdateConfig {
     pub association: Association,
     /// Optional clutter and missed-detection terms.
     pub clutter: Option<Clutter>,
+    /// Optional sharper component of Eq. 4 ([`PrecisePosition`]); `None` is Eq. 4 as printed.
+    pub precise: Option<PrecisePosition>,
+}
+
+/// Eq. 4 as a two-component mixture, `w·N(d; 0, σ_p² I) + (1 − w)·N(d; 0, σ_T² I)`, for the
+/// observations with appearance evidence ([`Appearance::is_described`]); the others keep
+/// Eq. 4's single σ_T.
+///
+/// Once the object models remove the visible-surface offset ([`crate::observation_offset`]),
+/// an unoccluded partial view places `T̃` within a few centimetres of where it is expected
+/// (1–12 cm RMS on the GLSOR-3D pairs, `examples/glsor3d_pairs_diagnose.rs`), far inside
+/// σ_T = 0.15 m, while occluded or image-cut views stray by more than σ_T. One Gaussian of σ_T
+/// throws the first kind's precision away (the estimate wanders along the poorly constrained
+/// direction of a two-object scene); one of σ_p alone makes the second kind fatal.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PrecisePosition {
+    /// σ_p (metres).
+    pub sigma: f64,
+    /// `w`, the weight of the precise component in `[0, 1]`.
+    pub weight: f64,
 }
 
 impl Default for ObjectUpdateConfig {
@@ -45,7 +66,27 @@ impl Default for ObjectUpdateConfig {
             gate_sigmas: 6.0,
             association: Association::Auto,
             clutter: None,
+            precise: None,
         }
+    }
+}
+
+/// `log p(d)` of the position term for a squared distance `d2`: Eq. 4, or its mixture with
+/// [`PrecisePosition`] for a `described` observation.
+#[must_use]
+pub fn log_position_term(d2: f64, cfg: &ObjectUpdateConfig, described: bool) -> f64 {
+    let broad = log_position_likelihood(d2, cfg.sigma_position);
+    match cfg.precise {
+        Some(p) if described => {
+            let a = p.weight.ln() + log_position_likelihood(d2, p.sigma);
+            let b = (1.0 - p.weight).ln() + broad;
+            let m = a.max(b);
+            if m == f64::NEG_INFINITY {
+                return m;
+            }
+            m + ((a - m).exp() + (b - m).exp()).ln()
+        }
+        _ => broad,
     }
 }
 
@@ -250,6 +291,7 @@ pub(crate) fn log_likelihood(
     let log_detect = cfg.clutter.map_or(0.0, |c| c.detection_probability.ln());
     for (n, p) in s.predicted.iter().enumerate() {
         let row = &mut s.log_a[n * cols..(n + 1) * cols];
+        let described = cfg.precise.is_some() && appearance.is_described(n);
         for (col, &k) in s.candidates.iter().enumerate() {
             let o = &index.landmarks[k];
             let view = || view_angle(x, y, o.x, o.y, o.theta);
@@ -263,7 +305,7 @@ pub(crate) fn log_likelihood(
             if d2 <= gate2 {
                 // Eq. 4 times the appearance term (Eq. 5 or Eq. 6–7).
                 let app = appearance.log_likelihood(n, o.class, view);
-                row[col] = log_position_likelihood(d2, cfg.sigma_position) + app + log_detect;
+                row[col] = log_position_term(d2, cfg, described) + app + log_detect;
             }
         }
         if let Some(c) = cfg.clutter {
