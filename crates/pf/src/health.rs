@@ -2,7 +2,7 @@
 //!
 //! A particle filter always returns *some* pose; after a kidnapping, a long stretch without
 //! objects, or a converge-to-the-wrong-mode in a symmetric map it returns a confident-looking
-//! wrong one. Four signs, each from the filter's own state, say the estimate should not be used:
+//! wrong one. Five signs, each from the filter's own state, say the estimate should not be used:
 //!
 //! | cause | sign |
 //! |---|---|
@@ -10,12 +10,19 @@
 //! | [`FailureCause::Surprised`] | the short-term average of the per-observation log evidence fell well below its long-term average (the quantity augmented MCL watches, Probabilistic Robotics Table 8.3, in the log domain) |
 //! | [`FailureCause::Dispersed`] | little weight within τ of the anchor estimate (Sec. V-A of GLSOR-3D) |
 //! | [`FailureCause::Uncertain`] | the estimate's covariance is wide, or the effective sample size collapsed |
+//! | [`FailureCause::Blind`] | for several frames the estimate put map objects in the sensor's view and none was observed ([`expected_view`]) |
 //!
 //! The log domain keeps the averages finite when a frame's evidence is `−∞` (floored), and
 //! compares frames with different numbers of observations through the per-observation mean.
+//! The first four judge what was observed; only the last judges what was not, so only it sees a
+//! filter lost where nothing is in view ([`HealthMonitor::assess_in_view`]).
+
+pub mod expected_view;
 
 use crate::anchor_estimate::Estimate;
+use crate::free_space::FreeSpace;
 use crate::object_update::UpdateOutcome;
+use expected_view::{ViewEvidenceConfig, count_expected_in_view};
 use serde::{Deserialize, Serialize};
 
 /// Thresholds of the failure flag.
@@ -38,6 +45,8 @@ pub struct HealthConfig {
     pub max_heading_std_deg: f64,
     /// Flag when the effective sample size after the update is below this share of J.
     pub min_ess_share: f64,
+    /// The negative evidence: the sensor's view and how many blind frames are tolerated.
+    pub view: ViewEvidenceConfig,
 }
 
 impl Default for HealthConfig {
@@ -51,6 +60,7 @@ impl Default for HealthConfig {
             max_position_std: 0.2,
             max_heading_std_deg: 10.0,
             min_ess_share: 0.002,
+            view: ViewEvidenceConfig::default(),
         }
     }
 }
@@ -67,6 +77,8 @@ pub enum FailureCause {
     Dispersed,
     /// The estimate's covariance is wide or the sample collapsed to a few particles.
     Uncertain,
+    /// Map objects the estimate puts in view went unobserved for several frames.
+    Blind,
 }
 
 /// The verdict at one step, with the readings it came from.
@@ -84,13 +96,19 @@ pub struct Health {
     pub heading_std_deg: f64,
     /// Effective sample size after the update as a share of J.
     pub ess_share: f64,
+    /// Map objects the estimate puts in the sensor's view at this step.
+    pub expected_in_view: usize,
+    /// Consecutive frames, up to this one, with objects expected and none observed.
+    pub blind_steps: usize,
 }
 
-/// The running averages behind [`FailureCause::Surprised`].
+/// The running averages behind [`FailureCause::Surprised`] and the blind-frame count behind
+/// [`FailureCause::Blind`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct HealthMonitor {
     cfg: HealthConfig,
     averages: Option<(f64, f64)>,
+    blind_steps: usize,
 }
 
 impl HealthMonitor {
@@ -100,11 +118,14 @@ impl HealthMonitor {
         HealthMonitor {
             cfg,
             averages: None,
+            blind_steps: 0,
         }
     }
 
-    /// Folds in one step and judges its estimate. `effective_sample_size` is after the update,
-    /// before resampling; frames without observations leave the likelihood averages unchanged.
+    /// Folds in one step and judges its estimate on what was observed only (no negative
+    /// evidence: [`Self::assess_in_view`] adds it). `effective_sample_size` is after the
+    /// update, before resampling; frames without observations leave the likelihood averages
+    /// unchanged.
     pub fn assess(
         &mut self,
         estimate: &Estimate,
@@ -113,6 +134,49 @@ impl HealthMonitor {
         particles: usize,
         observations: usize,
     ) -> Health {
+        self.assess_expecting(
+            estimate,
+            update,
+            effective_sample_size,
+            particles,
+            observations,
+            0,
+        )
+    }
+
+    /// [`Self::assess`] with the negative evidence: the objects of `free`'s map that the
+    /// estimate puts in the sensor's view ([`expected_view`]).
+    pub fn assess_in_view(
+        &mut self,
+        estimate: &Estimate,
+        update: &UpdateOutcome,
+        effective_sample_size: f64,
+        particles: usize,
+        observations: usize,
+        free: &FreeSpace,
+    ) -> Health {
+        let expected = count_expected_in_view(&estimate.pose, free, &self.cfg.view);
+        let (ess, n) = (effective_sample_size, particles);
+        self.assess_expecting(estimate, update, ess, n, observations, expected)
+    }
+
+    /// [`Self::assess`] given how many map objects the estimate puts in view. A frame with an
+    /// observation ends a blind stretch; one with nothing expected and nothing seen neither
+    /// lengthens nor ends it, since it neither contradicts nor confirms the estimate.
+    pub fn assess_expecting(
+        &mut self,
+        estimate: &Estimate,
+        update: &UpdateOutcome,
+        effective_sample_size: f64,
+        particles: usize,
+        observations: usize,
+        expected_in_view: usize,
+    ) -> Health {
+        if observations > 0 {
+            self.blind_steps = 0;
+        } else if expected_in_view > 0 {
+            self.blind_steps += 1;
+        }
         let c = &self.cfg;
         if observations > 0 {
             let per_obs = update.log_evidence / observations as f64;
@@ -143,6 +207,8 @@ impl HealthMonitor {
             || !(ess_share >= c.min_ess_share)
         {
             Some(FailureCause::Uncertain)
+        } else if c.view.max_blind_steps > 0 && self.blind_steps >= c.view.max_blind_steps {
+            Some(FailureCause::Blind)
         } else {
             None
         };
@@ -153,6 +219,8 @@ impl HealthMonitor {
             position_std,
             heading_std_deg,
             ess_share,
+            expected_in_view,
+            blind_steps: self.blind_steps,
         }
     }
 }
@@ -199,6 +267,70 @@ mod tests {
             last = m.assess(&estimate(0.9, 0.003), &outcome(2.0), 500.0, 1000, 2);
         }
         assert!(!last.failure, "{last:?}");
+    }
+
+    #[test]
+    fn map_objects_in_view_that_stay_unobserved_raise_the_flag() {
+        use objloc_core::object_map::{Bounds, MapObject, ObjectMap};
+        // One object 2 m straight ahead of the estimate (identity pose): it should be seen.
+        let map = ObjectMap {
+            version: 1,
+            bounds: Bounds {
+                min: [-5.0, -5.0],
+                max: [5.0, 5.0],
+            },
+            free_space: None,
+            objects: vec![MapObject {
+                id: 1,
+                class: "chair".into(),
+                x: 2.0,
+                y: 0.0,
+                theta: 0.0,
+                radius: None,
+            }],
+        };
+        let free = FreeSpace::new(&map);
+        let good = estimate(0.9, 0.003);
+        let blind =
+            |m: &mut HealthMonitor| m.assess_in_view(&good, &outcome(0.0), 500.0, 1000, 0, &free);
+        let mut m = HealthMonitor::new(HealthConfig::default());
+        for _ in 0..10 {
+            assert!(
+                !m.assess_in_view(&good, &outcome(1.0), 500.0, 1000, 1, &free)
+                    .failure
+            );
+        }
+        let steps = HealthConfig::default().view.max_blind_steps;
+        for k in 1..steps {
+            let h = blind(&mut m);
+            assert_eq!(
+                (h.failure, h.expected_in_view, h.blind_steps),
+                (false, 1, k),
+                "{h:?}"
+            );
+        }
+        let h = blind(&mut m);
+        assert_eq!(h.cause, Some(FailureCause::Blind), "{h:?}");
+        // An observation ends the blind stretch.
+        let h = m.assess_in_view(&good, &outcome(1.0), 500.0, 1000, 1, &free);
+        assert!(!h.failure && h.blind_steps == 0, "{h:?}");
+        // Without negative evidence the same blind frames pass, and so they do with nothing in
+        // view of the estimate (turned around).
+        let mut m = HealthMonitor::new(HealthConfig::default());
+        let back = Estimate {
+            pose: Se2::new(0.0, 0.0, std::f64::consts::PI),
+            ..good
+        };
+        for _ in 0..20 {
+            assert!(!m.assess(&good, &outcome(0.0), 500.0, 1000, 0).failure);
+            let h = m.assess_in_view(&back, &outcome(0.0), 500.0, 1000, 0, &free);
+            assert!(!h.failure && h.expected_in_view == 0, "{h:?}");
+        }
+        // max_blind_steps = 0 turns it off.
+        let mut cfg = HealthConfig::default();
+        cfg.view.max_blind_steps = 0;
+        let mut m = HealthMonitor::new(cfg);
+        assert!((0..20).all(|_| !blind(&mut m).failure));
     }
 
     #[test]
