@@ -135,6 +135,16 @@ pub fn run_kidnap(
     filter: FilterConfig,
     cfg: &KidnapConfig,
 ) -> Result<KidnapResult, KidnapError> {
+    run_kidnap_with(world, filter, cfg, &objloc_core::progress::Silent)
+}
+
+/// [`run_kidnap`], telling `progress` as each trial is done.
+pub fn run_kidnap_with(
+    world: &World,
+    filter: FilterConfig,
+    cfg: &KidnapConfig,
+    progress: &dyn objloc_core::progress::Progress,
+) -> Result<KidnapResult, KidnapError> {
     let mut looped = world.clone();
     looped.path.waypoints = world.path.waypoints.repeat(cfg.laps.max(1));
     let fc = FilterConfig {
@@ -142,11 +152,14 @@ pub fn run_kidnap(
         odometry: world.odometry,
         ..filter
     };
+    progress.start(cfg.trials, "kidnap trials");
     let runs = (0..cfg.trials)
         .map(|t| {
             let mut rng = stream(cfg.seed, &[label::EXPERIMENT, t as u64]);
             let ds = objloc_sim::simulate(&looped, rng.random())?;
-            run_trial(&ds, fc, cfg, &mut rng)
+            let trial = run_trial(&ds, fc, cfg, &mut rng);
+            progress.advance(1);
+            trial
         })
         .collect::<Result<Vec<_>, _>>()?;
     Ok(summarize(cfg, runs))

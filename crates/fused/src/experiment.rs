@@ -183,6 +183,14 @@ pub fn build_models(
 
 /// Runs the protocol.
 pub fn run_experiment(cfg: &ExperimentConfig) -> Result<ExperimentOutput, FusedError> {
+    run_experiment_with(cfg, &objloc_core::progress::Silent)
+}
+
+/// [`run_experiment`], telling `progress` as each (path, seed, mode) run is done.
+pub fn run_experiment_with(
+    cfg: &ExperimentConfig,
+    progress: &dyn objloc_core::progress::Progress,
+) -> Result<ExperimentOutput, FusedError> {
     let spec = willow_rooms(&cfg.data_dir);
     if !spec.map_yaml.is_file() || !spec.meshes_dir.is_dir() {
         return Err(FusedError::MissingData(format!(
@@ -204,6 +212,10 @@ pub fn run_experiment(cfg: &ExperimentConfig) -> Result<ExperimentOutput, FusedE
         LikelihoodFieldConfig::default(),
         BeamModelConfig::default(),
     )?;
+    progress.start(
+        cfg.paths.len() * cfg.seeds.len() * Mode::ALL.len(),
+        "runs (path × seed × mode)",
+    );
     let mut runs = Vec::new();
     for &k in &cfg.paths {
         for &seed in &cfg.seeds {
@@ -236,6 +248,7 @@ pub fn run_experiment(cfg: &ExperimentConfig) -> Result<ExperimentOutput, FusedE
                     steps: steps.len(),
                     final_hypotheses: steps.last().map_or(0, |s| s.hypotheses.clusters.len()),
                 });
+                progress.advance(1);
             }
         }
     }

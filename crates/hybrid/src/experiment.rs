@@ -11,7 +11,7 @@
 
 use crate::environments::{Environment, World, world};
 use crate::experiment_trials::trial_observation;
-use crate::experiment_trials::{TrialRecord, run_trials};
+use crate::experiment_trials::{TrialRecord, run_trials_with};
 use crate::features::{FeatureConfig, FeatureObject, sample_feature_objects, wall_clutter};
 use crate::figures;
 use crate::localize::localize;
@@ -156,6 +156,15 @@ pub fn run_experiment(env: Environment, dynamic: bool, quick: bool, seed: u64) -
 /// Builds the map of `cfg.env` and localizes from `cfg.positions` random test positions.
 #[must_use]
 pub fn run_experiment_with(cfg: &ExperimentConfig) -> (ExperimentResult, ExperimentArtifacts) {
+    run_experiment_with_progress(cfg, &objloc_core::progress::Silent)
+}
+
+/// [`run_experiment_with`], telling `progress` as each test position is localized.
+#[must_use]
+pub fn run_experiment_with_progress(
+    cfg: &ExperimentConfig,
+    progress: &dyn objloc_core::progress::Progress,
+) -> (ExperimentResult, ExperimentArtifacts) {
     let w = world(cfg.env);
     let mut objects =
         sample_feature_objects(&w.scene, &w.landmarks, &FeatureConfig::default(), cfg.seed);
@@ -186,7 +195,7 @@ pub fn run_experiment_with(cfg: &ExperimentConfig) -> (ExperimentResult, Experim
         min_inlier_share: cfg.min_inlier_share,
         ..LocalizeConfig::with_preset(cfg.ssm)
     };
-    let records = run_trials(&w, &map, &objects, &loc, &build, cfg);
+    let records = run_trials_with(&w, &map, &objects, &loc, &build, cfg, progress);
     let result = summarize(cfg, records, alignment);
     (
         result,

@@ -181,12 +181,36 @@ pub fn run_trials(
     build: &BuildConfig,
     cfg: &ExperimentConfig,
 ) -> Vec<TrialRecord> {
+    run_trials_with(
+        w,
+        map,
+        objects,
+        loc,
+        build,
+        cfg,
+        &objloc_core::progress::Silent,
+    )
+}
+
+/// [`run_trials`], telling `progress` as each test position is done.
+#[must_use]
+pub fn run_trials_with(
+    w: &World,
+    map: &HybridMap,
+    objects: &[FeatureObject],
+    loc: &LocalizeConfig,
+    build: &BuildConfig,
+    cfg: &ExperimentConfig,
+    progress: &dyn objloc_core::progress::Progress,
+) -> Vec<TrialRecord> {
+    progress.start(cfg.positions, "test positions");
     (0..cfg.positions)
         .map(|t| {
             let (truth, obs, trial_seed) = trial_observation(w, objects, build, cfg, t);
             let t0 = Instant::now();
             let out = localize(map, &obs, loc, trial_seed);
             let ms = t0.elapsed().as_secs_f64() * 1e3;
+            progress.advance(1);
             match out {
                 Ok(r) => {
                     let node_pose = w.node_poses[r.node];

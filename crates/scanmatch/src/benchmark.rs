@@ -158,12 +158,25 @@ pub fn generate_trials(log: &str, poses: &[Se2], config: &Table4Config) -> Vec<T
 /// Runs the paper's Table 4 protocol on `config.trials` random pairs of one log.
 #[must_use]
 pub fn run_table4(log: &str, scans: &[Scan], poses: &[Se2], config: &Table4Config) -> Vec<Row> {
-    run_trials(
+    run_table4_with(log, scans, poses, config, &objloc_core::progress::Silent)
+}
+
+/// [`run_table4`], telling `progress` as each (method, trial) alignment is done.
+#[must_use]
+pub fn run_table4_with(
+    log: &str,
+    scans: &[Scan],
+    poses: &[Se2],
+    config: &Table4Config,
+    progress: &dyn objloc_core::progress::Progress,
+) -> Vec<Row> {
+    run_trials_with(
         log,
         scans,
         &generate_trials(log, poses, config),
         &config.methods,
         config.seed,
+        progress,
     )
 }
 
@@ -177,14 +190,45 @@ pub fn run_trials(
     methods: &[Method],
     seed: u64,
 ) -> Vec<Row> {
+    run_trials_with(
+        log,
+        scans,
+        trials,
+        methods,
+        seed,
+        &objloc_core::progress::Silent,
+    )
+}
+
+/// [`run_trials`], telling `progress` as each (method, trial) alignment is done.
+#[must_use]
+pub fn run_trials_with(
+    log: &str,
+    scans: &[Scan],
+    trials: &[Trial],
+    methods: &[Method],
+    seed: u64,
+    progress: &dyn objloc_core::progress::Progress,
+) -> Vec<Row> {
+    let valid = trials
+        .iter()
+        .filter(|t| t.i < scans.len() && t.j < scans.len());
+    progress.start(methods.len() * valid.count(), "alignments (method × trial)");
     methods
         .iter()
-        .map(|m| run_method(log, scans, trials, *m, seed))
+        .map(|m| run_method(log, scans, trials, *m, seed, progress))
         .collect()
 }
 
 /// One method over all trials.
-fn run_method(log: &str, scans: &[Scan], trials: &[Trial], method: Method, seed: u64) -> Row {
+fn run_method(
+    log: &str,
+    scans: &[Scan],
+    trials: &[Trial],
+    method: Method,
+    seed: u64,
+    progress: &dyn objloc_core::progress::Progress,
+) -> Row {
     let matcher = method.matcher();
     let (mut errors, mut seconds) = (Vec::new(), 0.0);
     for t in trials
@@ -201,6 +245,7 @@ fn run_method(log: &str, scans: &[Scan], trials: &[Trial], method: Method, seed:
         let result = matcher.align(&scans[t.i], &scans[t.j], start, &mut rng);
         seconds += clock.elapsed().as_secs_f64();
         errors.push(t.reference.between(&result.pose));
+        progress.advance(1);
     }
     summarize(log, &method.name(), &errors, seconds)
 }

@@ -1,7 +1,7 @@
 //! `objloc experiment fused`: objects only, scan only and both in one filter, in rooms of the
 //! real Willow Garage floor plan furnished with real meshes.
 
-use objloc_fused::experiment::{ExperimentConfig, run_experiment};
+use objloc_fused::experiment::{ExperimentConfig, run_experiment_with};
 use objloc_fused::{ExperimentOutput, ScanModel};
 use std::path::PathBuf;
 
@@ -66,7 +66,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     if a.scan_gate == "always" {
         cfg.localizer.gate = objloc_fused::ScanGate::Always;
     }
-    let out = run_experiment(&cfg)?;
+    let out = run_experiment_with(&cfg, &super::progress::Bar::new())?;
     objloc_core::error::write_atomic(
         &a.out.join("runs.json"),
         serde_json::to_string_pretty(&out)?.as_bytes(),

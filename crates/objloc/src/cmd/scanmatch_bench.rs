@@ -1,6 +1,8 @@
 //! `objloc scanmatch-bench`: the hybrid-map paper's Table 4 protocol on pairs of real scans.
 
-use objloc_scanmatch::benchmark::{Method, Row, Table4Config, run_table4, run_trials, scans_of};
+use objloc_scanmatch::benchmark::{
+    Method, Row, Table4Config, run_table4_with, run_trials_with, scans_of,
+};
 use objloc_scanmatch::trials::load_trials;
 use objloc_scanmatch::{CarmenOptions, read_carmen};
 use std::path::{Path, PathBuf};
@@ -94,6 +96,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         return Err(objloc_core::FormatError::file(&a.log, problem).into());
     }
     let name = log_name(&a.log);
+    let bar = super::progress::Bar::new();
     let rows: Vec<Row> = match &a.trials_csv {
         Some(csv) => {
             let trials: Vec<_> = load_trials(csv)?
@@ -103,7 +106,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             if trials.is_empty() {
                 anyhow::bail!("{}: no trials for log `{name}`", csv.display());
             }
-            run_trials(&name, &scans, &trials, &methods, a.seed)
+            run_trials_with(&name, &scans, &trials, &methods, a.seed, &bar)
         }
         None => {
             let cfg = Table4Config {
@@ -114,9 +117,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                 seed: a.seed,
                 ..Table4Config::default()
             };
-            run_table4(&name, &scans, &poses, &cfg)
+            run_table4_with(&name, &scans, &poses, &cfg, &bar)
         }
     };
+    drop(bar);
     if a.json {
         return super::print_json(&rows);
     }
