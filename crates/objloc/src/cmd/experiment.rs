@@ -148,7 +148,8 @@ fn hybrid(a: &HybridArgs) -> anyhow::Result<()> {
     };
     let mut cfg = objloc_hybrid::ExperimentConfig::new(env, a.dynamic, a.quick, a.seed);
     cfg.ssm = a.ssm;
-    let (result, artifacts) = objloc_hybrid::run_experiment_with(&cfg);
+    let (result, artifacts) =
+        objloc_hybrid::experiment::run_experiment_with_progress(&cfg, &super::progress::Bar::new());
     let dir = a.out.join(format!(
         "{}-{}",
         a.env,
