@@ -13,6 +13,44 @@
 //!
 //! The scan updates themselves (likelihood field, beam model) and the clustering live in
 //! objloc-pf (`scan_likelihood_field`, `scan_beam_model`, `hypotheses`).
+//!
+//! # Example
+//!
+//! ```
+//! use objloc_core::Se2;
+//! use objloc_core::occupancy_grid::{Cell, OccupancyGrid};
+//! use objloc_fused::scan_refinement::ScanMap;
+//! use objloc_pf::scan_beams::BeamScan;
+//! use objloc_pf::scan_distance_field::DistanceField;
+//! use objloc_scanmatch::IcpConfig;
+//!
+//! // An L-shaped 8 × 6 m room at 5 cm: walls around it and a block cut from one corner.
+//! let (w, h) = (160, 120);
+//! let wall = |i: usize, j: usize| i < 2 || j < 2 || i >= w - 2 || j >= h - 2 || (i >= 100 && j >= 70);
+//! let grid = OccupancyGrid {
+//!     width: w,
+//!     height: h,
+//!     resolution: 0.05,
+//!     origin: [0.0, 0.0, 0.0],
+//!     cells: (0..w * h)
+//!         .map(|k| if wall(k % w, k / w) { Cell::Occupied } else { Cell::Free })
+//!         .collect(),
+//! };
+//! let map = ScanMap::new(&grid, Default::default(), Default::default()).unwrap();
+//! // The 360-bin horizontal scan the robot takes at `truth`.
+//! let truth = Se2::new(2.0, 2.0, 0.4);
+//! let field = DistanceField::from_occupancy(&grid, 2.0).unwrap();
+//! let ranges = (0..360)
+//!     .map(|b| Some(field.cast_ray(truth.x, truth.y, truth.theta + f64::from(b).to_radians(), 10.0)))
+//!     .collect();
+//! let scan = BeamScan::full_circle(ranges);
+//! // A hypothesis the objects proposed, 0.25 m and 6° off: the scan refines it.
+//! let proposed = truth * Se2::new(0.2, -0.15, 6f64.to_radians());
+//! let refined = map.match_scan(&scan, proposed, &IcpConfig::local()).unwrap();
+//! assert!(refined.distance(&truth) < 0.05, "{refined:?}");
+//! assert!(refined.heading_error(&truth).to_degrees() < 1.0);
+//! assert!(map.score(&scan, refined) > map.score(&scan, proposed));
+//! ```
 
 pub mod experiment;
 pub mod floor_plan;

@@ -13,6 +13,30 @@
 //! - Experiments (Sec. 5): [`environments`] (home, office), [`experiment`] and
 //!   [`experiment_trials`]
 //!   ([`run_experiment`]), [`figures`] (Fig. 13, 16, 20 as PNG) on [`raster`].
+//!
+//! # Example
+//!
+//! ```
+//! use objloc_core::Se2;
+//! use objloc_hybrid::features::{FeatureConfig, sample_feature_objects, wall_clutter};
+//! use objloc_hybrid::{BuildConfig, LocalizeConfig, SsmPreset, build_hybrid_map, localize, observe};
+//! use objloc_render::world::builtin_room;
+//!
+//! // A furnished room, its objects' feature points, and a map of two nodes joined by an arc.
+//! let scene = builtin_room();
+//! let mut objects = sample_feature_objects(&scene, &[], &FeatureConfig::default(), 3);
+//! objects.push(wall_clutter(&scene, 80, 3));
+//! let nodes = [Se2::new(-1.3, 0.6, 0.0), Se2::new(1.5, 0.6, 0.3)];
+//! let cfg = BuildConfig { arcs: Some(vec![(0, 1)]), ..BuildConfig::default() };
+//! let map = build_hybrid_map(&scene, &nodes, &objects, &cfg, 3);
+//! // Global localization: recognition → candidate nodes → SVD coarse pose → SSM fine pose.
+//! let robot = Se2::new(-1.0, 0.1, 2.0);
+//! let seen = observe(&scene, &objects, robot, &cfg.sensor, 17);
+//! let r = localize(&map, &seen, &LocalizeConfig::with_preset(SsmPreset::Fast), 17).unwrap();
+//! assert_eq!(r.node, 0);
+//! assert!(r.pose_in_world.distance(&robot) < 0.1, "{:?}", r.pose_in_world);
+//! assert!(r.pose_in_world.heading_error(&robot).to_degrees() < 2.0);
+//! ```
 
 pub mod candidate_nodes;
 pub mod coarse_pose;

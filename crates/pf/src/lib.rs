@@ -20,6 +20,42 @@
 //!
 //! Every random draw comes from [`objloc_core::rng::stream`], one stream per fixed-size chunk of
 //! particles, so a seed gives the same particles bit for bit on any number of threads.
+//!
+//! # Example
+//!
+//! ```
+//! use objloc_core::Se2;
+//! use objloc_core::object_map::{Bounds, MapObject, ObjectMap};
+//! use objloc_pf::{Appearance, FilterConfig, ParticleFilter};
+//!
+//! // A 6 × 5 m room with four objects in no symmetric arrangement.
+//! let object = |id, x, y| MapObject { id, class: "chair".into(), x, y, theta: 0.0, radius: None };
+//! let map = ObjectMap {
+//!     version: 1,
+//!     bounds: Bounds { min: [0.0, 0.0], max: [6.0, 5.0] },
+//!     free_space: None,
+//!     objects: vec![object(1, 0.8, 1.0), object(2, 5.2, 0.7), object(3, 4.1, 4.2), object(4, 1.6, 3.5)],
+//! };
+//! // A uniform start: the filter has no idea where the robot is.
+//! let cfg = FilterConfig { particles: 1000, ..FilterConfig::default() };
+//! let mut pf = ParticleFilter::new(&map, cfg, 7).unwrap();
+//! let first = pf.particles().x.clone();
+//! let mut last = None;
+//! for t in 0..30 {
+//!     // The robot drives a circle (exact odometry here) and sees every object's position in
+//!     // its own frame: the position-only update of Sec. III-A.
+//!     let a = 0.1 * t as f64;
+//!     let truth = Se2::new(3.0 + a.cos(), 2.5 + a.sin(), a + std::f64::consts::FRAC_PI_2);
+//!     let seen: Vec<[f64; 2]> =
+//!         map.objects.iter().map(|o| truth.inverse().transform_point([o.x, o.y])).collect();
+//!     last = Some((pf.step(truth, &seen, &Appearance::None), truth));
+//! }
+//! let (report, truth) = last.unwrap();
+//! assert!(report.estimate.pose.distance(&truth) < 0.3, "{report:?}");
+//! assert!(report.estimate.pose.heading_error(&truth).to_degrees() < 10.0);
+//! // The same seed starts from the same particles, bit for bit.
+//! assert_eq!(ParticleFilter::new(&map, cfg, 7).unwrap().particles().x, first);
+//! ```
 
 pub mod anchor_estimate;
 pub mod assignment_permanent;

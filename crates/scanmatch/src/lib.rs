@@ -12,6 +12,44 @@
 //!
 //! Pose convention: an alignment returns the current scan's frame expressed in the reference
 //! frame, i.e. the motion mapping current points into the reference frame.
+//!
+//! # Example
+//!
+//! ```
+//! use objloc_core::Se2;
+//! use objloc_core::rng::stream;
+//! use objloc_scanmatch::Scan;
+//! use objloc_scanmatch::benchmark::Method;
+//!
+//! // Points every 5 cm along the walls of an irregular room; `phase` shifts the samples, so
+//! // the two scans never hit the walls at the same places (as two real scans do not).
+//! let corners: [[f64; 2]; 6] = [[-3.0, -2.0], [4.0, -2.0], [4.0, 1.0], [2.5, 2.5], [-3.0, 2.5], [-3.0, 0.5]];
+//! let walls = |phase: f64| -> Vec<[f64; 2]> {
+//!     (0..corners.len())
+//!         .flat_map(|k| {
+//!             let (a, b) = (corners[k], corners[(k + 1) % corners.len()]);
+//!             let n = ((b[0] - a[0]).hypot(b[1] - a[1]) / 0.05) as usize;
+//!             (0..n).map(move |i| {
+//!                 let s = (i as f64 + phase) / n as f64;
+//!                 [a[0] + s * (b[0] - a[0]), a[1] + s * (b[1] - a[1])]
+//!             })
+//!         })
+//!         .collect()
+//! };
+//! // The robot moved by `truth`: the same walls, seen from there.
+//! let truth = Se2::new(0.3, -0.2, 0.15);
+//! let seen: Vec<[f64; 2]> = walls(0.5).iter().map(|p| truth.inverse().transform_point(*p)).collect();
+//! let (reference, current) = (Scan::new(walls(0.0)), Scan::new(seen));
+//! // Point-to-line ICP from a start 0.25 m and 8° off (current frame in the reference frame),
+//! // and the paper's stochastic scan matching (tuned) from Table 4's corner, 0.46 m and 40° off.
+//! let near = truth * Se2::new(0.2, -0.15, 8f64.to_radians());
+//! let far = truth * Se2::new(0.35, -0.3, 40f64.to_radians());
+//! for (method, start) in [(Method::IcpPointToLine, near), (Method::SsmTuned, far)] {
+//!     let r = method.matcher().align(&reference, &current, start, &mut stream(1, &[1]));
+//!     let e = truth.between(&r.pose);
+//!     assert!(e.x.hypot(e.y) < 0.02 && e.theta.abs().to_degrees() < 0.5, "{r:?}");
+//! }
+//! ```
 
 pub mod benchmark;
 pub mod carmen;
