@@ -1,11 +1,9 @@
 //! Systematic (low-variance) resampling (Probabilistic Robotics, Table 4.4), gated by the
 //! effective sample size: resample only when `ESS < threshold · J`.
 
-use crate::global_initialization::CHUNK;
 use crate::particles::Particles;
 use objloc_core::rng::{label, stream};
 use rand::RngExt;
-use rayon::prelude::*;
 
 /// Draws `J` particles with one uniform offset `r ∈ [0, 1/J)` and the comb `r + m/J`: O(J), one
 /// random number, and the lowest variance of the standard schemes. The cumulative weights are
@@ -24,9 +22,11 @@ pub fn comb_offset(seed: u64, step: u64) -> f64 {
 /// Systematic resampling to `count` particles (teeth at `(u + m) · W / count`), which may
 /// differ from the current count (KLD-sampling); weights become uniform.
 ///
-/// The comb is walked sequentially (its running sums decide which particle each tooth picks,
-/// and must be rounded the same way whatever the thread count); the copying, which moves most
-/// of the memory, is then done in parallel over fixed chunks of teeth.
+/// One sequential walk: the comb's running sums must be rounded the same way whatever the
+/// thread count, and splitting the copying over threads (resuming from comb states saved at
+/// chunk boundaries) measured slower on the loaded two-core machine while saving at most
+/// ~20 % idle. The copy writes through iterators (no bounds checks) and the weights are
+/// refilled in place.
 pub fn resample_systematic_count(particles: &mut Particles, count: usize, u: f64) {
     let n = particles.len();
     if n == 0 || count == 0 {
@@ -38,29 +38,18 @@ pub fn resample_systematic_count(particles: &mut Particles, count: usize, u: f64
         return;
     }
     let stride = total / count as f64;
-    let mut target = u * stride;
-    let mut source = Vec::with_capacity(count);
-    let (mut i, mut cumulative) = (0usize, particles.weight[0]);
-    for _ in 0..count {
+    let (mut x, mut y, mut theta) = (vec![0.0; count], vec![0.0; count], vec![0.0; count]);
+    let p = &*particles;
+    let (mut i, mut cumulative, mut target) = (0usize, p.weight[0], u * stride);
+    for ((x, y), t) in x.iter_mut().zip(&mut y).zip(&mut theta) {
         while cumulative < target && i + 1 < n {
             i += 1;
-            cumulative += particles.weight[i];
+            cumulative += p.weight[i];
         }
-        source.push(i);
+        (*x, *y, *t) = (p.x[i], p.y[i], p.theta[i]);
         target += stride;
     }
-    let gather = |from: &[f64]| {
-        let mut out = Vec::with_capacity(count);
-        source
-            .par_iter()
-            .with_min_len(CHUNK)
-            .map(|&i| from[i])
-            .collect_into_vec(&mut out);
-        out
-    };
-    particles.x = gather(&particles.x);
-    particles.y = gather(&particles.y);
-    particles.theta = gather(&particles.theta);
+    (particles.x, particles.y, particles.theta) = (x, y, theta);
     particles.weight.clear();
     particles.weight.resize(count, 1.0 / count as f64);
 }
@@ -124,7 +113,7 @@ mod tests {
     }
 
     #[test]
-    fn parallel_copying_matches_the_sequential_comb_on_any_thread_count() {
+    fn resampling_matches_the_one_at_a_time_comb_on_any_thread_count() {
         let mut rng = stream(3, &[]);
         let mut p = Particles::with_len(30_000);
         for j in 0..p.len() {
