@@ -1,6 +1,7 @@
 //! Each stage of a filter step on its own, on the converged particles of the synthetic scene:
-//! prediction, the three update models (position, class, glsor3d), systematic resampling and
-//! the anchor estimate, swept over particles (10³–10⁶), map objects (5–5 000) and observations
+//! prediction, the three update models (position, class, glsor3d), systematic resampling, the
+//! effective sample size and the anchor estimate (on the converged and on a uniform cloud),
+//! swept over particles (10³–10⁶), map objects (5–5 000) and observations
 //! per frame (1–10). Run: `cargo bench -p objloc-pf --bench stages`.
 
 use criterion::{BatchSize, BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -76,6 +77,17 @@ fn stages(c: &mut Criterion) {
         });
         g.bench_function(id("estimate"), |b| {
             b.iter(|| anchor_estimate::estimate_pose(black_box(&p0), &cfg.estimate, 1, 1))
+        });
+        // The estimate's other extreme: the uniform cloud of global localization, spread over
+        // the whole map (a sparse grid for few particles, a large dense one for many).
+        let spread = ParticleFilter::new(&scene.map, cfg, 2).expect("free space");
+        g.bench_function(id("estimate_uniform"), |b| {
+            b.iter(|| {
+                anchor_estimate::estimate_pose(black_box(spread.particles()), &cfg.estimate, 1, 1)
+            })
+        });
+        g.bench_function(id("effective_sample_size"), |b| {
+            b.iter(|| black_box(&p0).effective_sample_size())
         });
     }
     g.measurement_time(Duration::from_secs(1));

@@ -15,6 +15,7 @@
 
 use crate::particles::Particles;
 use crate::resampling::resample_systematic_count;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// Settings of KLD-sampling.
@@ -97,7 +98,8 @@ pub fn occupied_bins(particles: &Particles, cfg: &KldConfig, u: f64) -> usize {
             next += stride * (((cumulative - next) / stride).floor() + 1.0);
         }
     }
-    bins.sort_unstable();
+    // The sorted keys are unique, so a parallel sort gives the same count on any thread count.
+    bins.par_sort_unstable();
     bins.dedup();
     bins.len().max(1)
 }
