@@ -6,6 +6,7 @@
 //! the estimate (position term and appearance term apart).
 //!
 //! `cargo run --release -p objloc-glsor3d --example glsor3d_pairs_diagnose -- pair 5`
+//! (`GLSOR_MODEL=1`: the offsets in the measurement model; `GLSOR_TRACE_ALL=1`: every run's steps)
 
 use objloc_core::Se2;
 use objloc_glsor3d::appearance::dataset_appearance_with;
@@ -72,13 +73,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
                 let fc = filter_config(&cfg, &w);
                 let mut pf = ParticleFilter::new(&ds.map, fc, seed)?;
-                let index = LandmarkIndex::new(&ds.map, fc.update.gate_radius());
+                let mut index = LandmarkIndex::new(&ds.map, fc.update.gate_radius());
+                // GLSOR_MODEL: the offsets in the measurement model instead of moving T̃.
+                let model = std::env::var_os("GLSOR_MODEL").is_some();
+                if let (true, Some(b)) = (model, &offsets) {
+                    let table = b.observation_offsets(&index.classes);
+                    pf.set_observation_offsets(Some(table.clone()))?;
+                    index.set_observation_offsets(Some(table))?;
+                }
                 let mut trace = Vec::new();
-                let (mut bias, mut nb) = ([0.0, 0.0], 0usize);
+                let (mut bias, mut nb, mut sq) = ([0.0, 0.0], 0usize, 0.0);
+                let (mut sq_cut, mut nd) = (0.0, 0usize);
                 let mut last = Se2::new(0.0, 0.0, 0.0);
                 for (t, f) in ds.frames.iter().enumerate() {
                     let mut pos: Vec<[f64; 2]> = f.objects.iter().map(|o| o.position).collect();
-                    if let Some(b) = &offsets {
+                    if let (false, Some(b)) = (model, &offsets) {
                         let gate = fc.update.gate_radius();
                         b.correct_by_belief(&mut pos, pf.particles(), pf.index(), &tables[t], gate);
                     }
@@ -89,9 +98,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                             // Radial (along the ray) and lateral bias of T̃.
                             let r = rel[0].hypot(rel[1]);
                             let u = [rel[0] / r, rel[1] / r];
+                            // Against the measurement model's expected position, if any.
+                            let k = ds.map.objects.iter().position(|q| q.id == m.id).unwrap();
+                            let v = objloc_pf::landmark_likelihood::view_angle(
+                                truth[t].x, truth[t].y, m.x, m.y, m.theta,
+                            );
+                            let rel = truth[t]
+                                .inverse()
+                                .transform_point(index.predicted_position(k, v));
                             let d = [position[0] - rel[0], position[1] - rel[1]];
                             bias[0] += d[0] * u[0] + d[1] * u[1];
                             bias[1] += (-d[0] * u[1] + d[1] * u[0]).abs();
+                            let e2 = d[0] * d[0] + d[1] * d[1];
+                            if o.descriptor.is_some() {
+                                sq += e2;
+                                nd += 1;
+                            } else {
+                                sq_cut += e2;
+                            }
                             nb += 1;
                         }
                     }
@@ -135,12 +159,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 );
                 let (e, h) = (last.distance(&end), last.heading_error(&end).to_degrees());
                 println!(
-                    "{} path {p} seed {seed}: final {e:.3} m {h:.1}° | to twin {:.2} m {:.0}° | T̃ bias radial {:+.3} lateral {:.3} m",
+                    "{} path {p} seed {seed}: final {e:.3} m {h:.1}° | to twin {:.2} m {:.0}° | T̃ bias radial {:+.3} lateral {:.3} m rms {:.3} m ({nd} with a descriptor), {:.3} m ({} without)",
                     layout.name,
                     last.distance(&twin),
                     last.heading_error(&twin).to_degrees(),
                     bias[0] / nb.max(1) as f64,
-                    bias[1] / nb.max(1) as f64
+                    bias[1] / nb.max(1) as f64,
+                    (sq / nd.max(1) as f64).sqrt(),
+                    (sq_cut / (nb - nd).max(1) as f64).sqrt(),
+                    nb - nd
                 );
                 if e > 0.3 || h > 10.0 || std::env::var_os("GLSOR_TRACE_ALL").is_some() {
                     trace.iter().for_each(|l| println!("{l}"));

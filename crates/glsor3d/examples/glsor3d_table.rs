@@ -1,6 +1,8 @@
 //! Tables I and II of the GLSOR-3D protocol with settings from the environment, for measuring
 //! one change at a time without the CLI: `GLSOR_FULL` (five seeds per path), `GLSOR_BLUR`
-//! (σ of the view blur, degrees), `GLSOR_POSITIONS` (`raw`, `appearance`, `belief`; default the converged-belief correction), `GLSOR_OUTLIER` (ε),
+//! (σ of the view blur, degrees), `GLSOR_POSITIONS` (`raw`, `appearance`, `belief`, `converged`; default the
+//! measurement-model offsets), `GLSOR_UPDATES` (comma-separated update models, e.g. `glsor3d`), `GLSOR_OUTLIER` (ε), `GLSOR_PRECISE`
+//! (weight of Eq. 4's precise component; 0 for σ_T alone), `GLSOR_SIGMA_P` (its σ, metres), `GLSOR_SEEDS` (a range `a-b` of seeds),
 //! `GLSOR_NO_RECOVERY` (augmented MCL off), `GLSOR_TAU` (anchor radius, metres).
 //!
 //! `GLSOR_BLUR=10 cargo run --release -p objloc-glsor3d --example glsor3d_table`
@@ -21,6 +23,17 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     if let Some(b) = env("GLSOR_BLUR") {
         cfg.appearance.view_blur_deg = b;
     }
+    if let Some(w) = env("GLSOR_PRECISE") {
+        cfg.precise_weight = (w > 0.0).then_some(w);
+    }
+    if let Some(sigma) = env("GLSOR_SIGMA_P") {
+        cfg.precise_sigma = Some(sigma);
+    }
+    if let Ok(r) = std::env::var("GLSOR_SEEDS") {
+        // `a-b`: held-out seeds, e.g. `6-10`.
+        let (a, b) = r.split_once('-').ok_or("GLSOR_SEEDS is a range a-b")?;
+        cfg.seeds = (a.parse()?..=b.parse()?).collect();
+    }
     if let Some(e) = env("GLSOR_OUTLIER") {
         cfg.appearance.outlier = e;
     }
@@ -28,7 +41,11 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         Ok("raw") => cfg.position_correction = PositionCorrection::None,
         Ok("appearance") => cfg.position_correction = PositionCorrection::Appearance,
         Ok("belief") => cfg.position_correction = PositionCorrection::Belief,
+        Ok("converged") => cfg.position_correction = PositionCorrection::ConvergedBelief,
         _ => {}
+    }
+    if let Ok(u) = std::env::var("GLSOR_UPDATES") {
+        cfg.updates = u.split(',').map(str::parse).collect::<Result<_, _>>()?;
     }
     if std::env::var_os("GLSOR_NO_RECOVERY").is_some() {
         cfg.recovery = false;
@@ -37,10 +54,36 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         cfg.tau = t;
     }
     let library = build_models(&cfg)?;
+    if cfg.precise_weight.is_some() {
+        let b = objloc_glsor3d::experiment::calibrate_position_bias(&cfg.sensor)?;
+        eprintln!("calibrated σ_p: {:.3} m", b.residual_rms);
+    }
     let out = run_experiment(&library, &cfg)?;
     println!("{}", objloc_glsor3d::experiment::Row::HEADER);
     for r in &out.rows {
         println!("{r}");
+    }
+    // The failed runs (final error over 0.3 m or 10°), with their error per step.
+    for r in out
+        .runs
+        .iter()
+        .filter(|r| r.position_m > 0.3 || r.heading_deg > 10.0)
+    {
+        let steps: Vec<String> = r
+            .per_step_position_m
+            .iter()
+            .map(|e| format!("{e:.2}"))
+            .collect();
+        println!(
+            "failed: {} path {} seed {} {:?}: {:.2} m {:.0}° | {}",
+            r.layout,
+            r.path,
+            r.seed,
+            r.update,
+            r.position_m,
+            r.heading_deg,
+            steps.join(" ")
+        );
     }
     Ok(())
 }

@@ -13,6 +13,7 @@ use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
 use objloc_core::tum::StampedPose;
 use objloc_eval::summary::stats;
 use objloc_eval::{SuccessBounds, trajectory_errors};
+use objloc_pf::object_update::PrecisePosition;
 use objloc_pf::{FilterConfig, UpdateModel};
 use objloc_pvhk::ModelLibrary;
 use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
@@ -170,6 +171,14 @@ pub struct ExperimentConfig {
     /// How the bias of `T̃` is removed, with offsets calibrated on the object models
     /// ([`crate::position_bias`]).
     pub position_correction: PositionCorrection,
+    /// With [`PositionCorrection::Model`]: the weight `w` of Eq. 4's precise component, whose
+    /// σ_p is the calibration's residual ([`objloc_pf::object_update::PrecisePosition`]);
+    /// `None` keeps Eq. 4's single σ_T.
+    pub precise_weight: Option<f64>,
+    /// σ_p of that component (metres) if set (the protocol: 0.03, twice the calibration rings'
+    /// 1.5 cm residual, as views in situ are partly occluded); otherwise the residual, at least
+    /// [`MIN_PRECISE_SIGMA`].
+    pub precise_sigma: Option<f64>,
     /// Augmented-MCL recovery (observation-seeded injections) on.
     pub recovery: bool,
     /// τ of the anchor estimate (metres; GLSOR-3D Sec. V-A: 0.30).
@@ -202,8 +211,13 @@ impl ExperimentConfig {
                 UpdateModel::Glsor3d,
             ],
             sets: vec![ObjectSet::Single, ObjectSet::Pairs, ObjectSet::All],
-            appearance: Calibration::default(),
-            position_correction: PositionCorrection::ConvergedBelief,
+            appearance: Calibration {
+                outlier: 0.3,
+                view_blur_deg: 0.0,
+            },
+            position_correction: PositionCorrection::Model,
+            precise_weight: Some(0.2),
+            precise_sigma: Some(0.03),
             recovery: true,
             tau: 0.3,
         }
@@ -351,6 +365,9 @@ pub fn filter_config(cfg: &ExperimentConfig, w: &World) -> FilterConfig {
     fc
 }
 
+/// The smallest σ_p the experiment uses (metres): below the sensor's depth noise at range.
+pub const MIN_PRECISE_SIGMA: f64 = 0.02;
+
 /// Seed of the position-bias calibration rings (apart from every test seed).
 pub const CALIBRATION_SEED: u64 = 1_000_003;
 
@@ -421,7 +438,17 @@ pub fn run_experiment_with(
                         continue; // Table II: a single object's position cannot fix a pose.
                     }
                     let tables = dataset_appearance_with(&ds, library, update, &cfg.appearance)?;
-                    let fc = filter_config(cfg, &w);
+                    let mut fc = filter_config(cfg, &w);
+                    if let (Some(b), Some(weight), PositionCorrection::Model) =
+                        (&bias, cfg.precise_weight, cfg.position_correction)
+                    {
+                        fc.update.precise = Some(PrecisePosition {
+                            sigma: cfg
+                                .precise_sigma
+                                .unwrap_or(b.residual_rms.max(MIN_PRECISE_SIGMA)),
+                            weight,
+                        });
+                    }
                     let capture = layout.set == ObjectSet::All && p == 0 && seed == cfg.seeds[0];
                     let reports = run_corrected(
                         &ds,

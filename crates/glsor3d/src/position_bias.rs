@@ -14,13 +14,21 @@
 //! observed `T̃` by the offset expected under the observation's appearance evidence,
 //! `E[offset | d] = Σ_{c,v} p(c, v | d)·offset_c(v)` (the `glsor3d` tables of
 //! [`crate::appearance`]), or the mean offset over the map's classes without a descriptor.
+//!
+//! The experiment's default, [`PositionCorrection::Model`], moves nothing: the calibrated
+//! offsets go into the filter's measurement model ([`objloc_pf::observation_offset`]), where
+//! each particle expects each object at its centre plus the offset for its own view angle.
+//! Moving `T̃` under the belief (`ConvergedBelief`, the previous default) let a wrong early
+//! mode pull the correction towards itself (all objects: 0.303 m against 0.089 m without).
 
 use crate::simulate3d::{DepthSimConfig, simulate_depth};
 use objloc_core::dataset::Dataset;
 use objloc_pf::global_initialization::InitError;
 use objloc_pf::landmark_index::LandmarkIndex;
 use objloc_pf::landmark_likelihood::view_angle;
-use objloc_pf::{Appearance, FilterConfig, ParticleFilter, Particles, StepReport};
+use objloc_pf::{
+    Appearance, FilterConfig, ObservationOffsets, ParticleFilter, Particles, StepReport,
+};
 use objloc_sim::World;
 use objloc_sim::scene3d::SceneError;
 use serde::Serialize;
@@ -40,6 +48,26 @@ pub enum PositionCorrection {
     /// previous estimate), by the appearance alone before: a belief still split between modes
     /// would pull each observation towards the offset of the wrong mode's object.
     ConvergedBelief,
+    /// In the measurement model: each particle expects each object at its centre plus the
+    /// offset for its own view angle ([`objloc_pf::observation_offset`]); `T̃` is left as seen.
+    Model,
+}
+
+impl std::str::FromStr for PositionCorrection {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "none" => Ok(PositionCorrection::None),
+            "appearance" => Ok(PositionCorrection::Appearance),
+            "belief" => Ok(PositionCorrection::Belief),
+            "converged-belief" => Ok(PositionCorrection::ConvergedBelief),
+            "model" => Ok(PositionCorrection::Model),
+            _ => Err(format!(
+                "unknown position correction `{s}`, expected none, appearance, belief, \
+                 converged-belief or model"
+            )),
+        }
+    }
 }
 
 /// Runs a filter through `ds` as [`objloc_pf::run_dataset`] does, removing the bias of each
@@ -61,6 +89,12 @@ pub fn run_corrected(
     }
     let ds = owned.as_ref().unwrap_or(ds);
     let mut pf = ParticleFilter::new(&ds.map, cfg, seed)?;
+    if let Some((b, PositionCorrection::Model)) = correction {
+        // The table is built for the filter's own classes, so its shape always fits.
+        let table = b.observation_offsets(&pf.index().classes);
+        pf.set_observation_offsets(Some(table))
+            .expect("an offset table built for the filter's classes");
+    }
     let mut reports: Vec<StepReport> = Vec::with_capacity(ds.len());
     let gate = cfg.update.gate_radius();
     for (t, frame) in ds.frames.iter().enumerate() {
@@ -96,6 +130,11 @@ pub struct PositionBias {
     pub classes: Vec<String>,
     /// `[radial, lateral]` (metres), row-major `classes × OFFSET_BINS`.
     pub offsets: Vec<[f64; 2]>,
+    /// The same offsets in the object's frame (metres), for the measurement model.
+    pub object_frame: Vec<[f64; 2]>,
+    /// RMS distance (metres) of the calibration views' `T̃` from their bin's offset: how
+    /// precisely an unoccluded view places an object once its offset is removed.
+    pub residual_rms: f64,
 }
 
 impl PositionBias {
@@ -108,10 +147,14 @@ impl PositionBias {
         world_of: impl Fn(&str) -> World,
     ) -> Result<Self, SceneError> {
         let mut offsets = Vec::with_capacity(classes.len() * OFFSET_BINS);
+        let mut object_frame = Vec::with_capacity(classes.len() * OFFSET_BINS);
+        let (mut squares, mut count) = (0.0, 0usize);
         for class in classes {
+            let mut seen_in_bins: Vec<(usize, [f64; 2])> = Vec::new();
             let w = world_of(class);
             let ds = simulate_depth(&w, sensor, seed)?;
             let mut sum = vec![[0.0, 0.0, 0.0]; OFFSET_BINS];
+            let mut sum_object = vec![[0.0, 0.0, 0.0]; OFFSET_BINS];
             for (f, gt) in ds
                 .frames
                 .iter()
@@ -133,13 +176,28 @@ impl PositionBias {
                         [o.position[0] - centre[0], o.position[1] - centre[1]],
                     );
                     sum[b] = [sum[b][0] + d[0], sum[b][1] + d[1], sum[b][2] + 1.0];
+                    let seen = gt.pose.transform_point(o.position);
+                    let (sn, cs) = m.theta.sin_cos();
+                    let g = [seen[0] - m.x, seen[1] - m.y];
+                    let e = [cs * g[0] + sn * g[1], -sn * g[0] + cs * g[1]];
+                    let acc = &mut sum_object[b];
+                    *acc = [acc[0] + e[0], acc[1] + e[1], acc[2] + 1.0];
+                    seen_in_bins.push((b, e));
                 }
             }
             offsets.extend(fill_bins(&sum));
+            let means = fill_bins(&sum_object);
+            for (b, e) in &seen_in_bins {
+                squares += (e[0] - means[*b][0]).powi(2) + (e[1] - means[*b][1]).powi(2);
+                count += 1;
+            }
+            object_frame.extend(means);
         }
         Ok(PositionBias {
             classes: classes.iter().map(|c| (*c).to_string()).collect(),
             offsets,
+            object_frame,
+            residual_rms: (squares / count.max(1) as f64).sqrt(),
         })
     }
 
@@ -147,6 +205,24 @@ impl PositionBias {
     #[must_use]
     pub fn offset(&self, class: usize, v: f64) -> [f64; 2] {
         self.offsets[class * OFFSET_BINS + bin_of(v)]
+    }
+
+    /// The object-frame table for a filter whose classes are `map_classes` (in its order);
+    /// classes without a calibration expect their objects at the centre.
+    #[must_use]
+    pub fn observation_offsets(&self, map_classes: &[String]) -> ObservationOffsets {
+        let mut offsets = Vec::with_capacity(map_classes.len() * OFFSET_BINS);
+        for c in self.known(map_classes) {
+            match c {
+                Some(c) => offsets
+                    .extend_from_slice(&self.object_frame[c * OFFSET_BINS..(c + 1) * OFFSET_BINS]),
+                None => offsets.extend([[0.0, 0.0]; OFFSET_BINS]),
+            }
+        }
+        ObservationOffsets {
+            bins: OFFSET_BINS,
+            offsets,
+        }
     }
 
     /// Removes the expected offset from every observation of `ds`; `tables[t]` are frame `t`'s
@@ -326,6 +402,24 @@ mod tests {
     }
 
     #[test]
+    fn the_measurement_model_table_follows_the_filter_classes() {
+        let bias = PositionBias {
+            classes: vec!["sofa".into()],
+            offsets: vec![[-0.25, 0.0]; OFFSET_BINS],
+            object_frame: (0..OFFSET_BINS).map(|b| [b as f64, -1.0]).collect(),
+            residual_rms: 0.01,
+        };
+        let t = bias.observation_offsets(&["chair".to_string(), "sofa".to_string()]);
+        assert_eq!(t.bins, OFFSET_BINS);
+        assert_eq!(t.offsets.len(), 2 * OFFSET_BINS);
+        assert!(t.offsets[..OFFSET_BINS].iter().all(|o| *o == [0.0, 0.0]));
+        assert_eq!(t.offsets[OFFSET_BINS + 3], [3.0, -1.0]);
+        assert_eq!(t.validate(2), Ok(()));
+        assert_eq!("model".parse(), Ok(PositionCorrection::Model));
+        assert!("sideways".parse::<PositionCorrection>().is_err());
+    }
+
+    #[test]
     fn empty_bins_take_the_nearest_measured_one() {
         let mut sum = vec![[0.0, 0.0, 0.0]; 6];
         sum[1] = [0.4, 0.2, 2.0];
@@ -341,6 +435,8 @@ mod tests {
         let bias = PositionBias {
             classes: vec!["a".into()],
             offsets: vec![[-0.25, 0.0]; OFFSET_BINS],
+            object_frame: vec![[0.0, 0.0]; OFFSET_BINS],
+            residual_rms: 0.0,
         };
         let mut positions = [[1.75, 0.0], [0.0, -1.0]];
         bias.correct_frame(&mut positions, &Appearance::None, &["a".to_string()]);

@@ -76,15 +76,30 @@ pub struct Glsor3dArgs {
     /// Particles J.
     #[arg(long, default_value_t = 2000)]
     pub particles: usize,
-    /// ε: mix each appearance likelihood with its mean, (1 − ε)·p + ε·mean (0 = Eq. 7 as is).
-    #[arg(long, default_value_t = 0.0)]
-    pub appearance_outlier: f64,
+    /// ε: mix each appearance likelihood with its mean, (1 − ε)·p + ε·mean (0 = Eq. 7 as is);
+    /// default the protocol's 0.3.
+    #[arg(long)]
+    pub appearance_outlier: Option<f64>,
     /// σ (degrees) of the blur of p(d | c, v) over the view angle (0 = Eq. 7 as is).
     #[arg(long, default_value_t = 0.0)]
     pub view_blur_deg: f64,
-    /// Use T̃ as the partial views give it, without removing its calibrated bias.
+    /// Use T̃ as the partial views give it, without removing its calibrated bias
+    /// (the same as `--position-correction none`).
     #[arg(long)]
     pub raw_positions: bool,
+    /// How the visible-surface bias of T̃ is handled: `model` (each particle expects the
+    /// object's calibrated offset for its own view angle), `converged-belief`, `belief`,
+    /// `appearance` (T̃ moved before the update) or `none`.
+    #[arg(long, default_value = "model")]
+    pub position_correction: objloc_glsor3d::position_bias::PositionCorrection,
+    /// With `--position-correction model`: the weight of Eq. 4's precise component for
+    /// described views (0 = Eq. 4's single σ_T); default the protocol's.
+    #[arg(long)]
+    pub precise_weight: Option<f64>,
+    /// σ_p (metres) of that component; default the protocol's 0.03 (twice the calibration
+    /// rings' residual: in situ, views are partly occluded).
+    #[arg(long)]
+    pub precise_sigma: Option<f64>,
     /// Print the table rows as JSON.
     #[arg(long)]
     pub json: bool,
@@ -110,8 +125,13 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
         ExperimentConfig::full()
     };
     cfg.particles = a.particles;
-    cfg.appearance.outlier = a.appearance_outlier;
+    cfg.appearance.outlier = a.appearance_outlier.unwrap_or(cfg.appearance.outlier);
     cfg.appearance.view_blur_deg = a.view_blur_deg;
+    cfg.position_correction = a.position_correction;
+    if let Some(w) = a.precise_weight {
+        cfg.precise_weight = (w > 0.0).then_some(w);
+    }
+    cfg.precise_sigma = a.precise_sigma.or(cfg.precise_sigma);
     if a.raw_positions {
         cfg.position_correction = objloc_glsor3d::position_bias::PositionCorrection::None;
     }
