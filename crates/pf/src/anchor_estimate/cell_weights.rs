@@ -128,9 +128,11 @@ impl CellWeights {
     }
 }
 
-/// The bounding box `(lo, hi)` of the finite particle coordinates, chunk by chunk.
+/// The bounding box `(lo, hi)` of the finite particle coordinates, chunk by chunk. NaN
+/// coordinates are skipped by the comparisons; ±∞ ones (which would blow the grid up) send
+/// the box to a slow path that skips them too, so such a particle is clamped into an edge cell.
 fn bounding_box(p: &Particles) -> ([f64; 2], [f64; 2]) {
-    let (lo, hi) =
+    let box_of = |extent: fn(&[f64]) -> (f64, f64)| {
         p.x.par_chunks(CHUNK)
             .zip(p.y.par_chunks(CHUNK))
             .map(|(xs, ys)| {
@@ -146,38 +148,43 @@ fn bounding_box(p: &Particles) -> ([f64; 2], [f64; 2]) {
                         [b[0].max(d[0]), b[1].max(d[1])],
                     )
                 },
-            );
-    // No finite coordinate at all: a one-cell grid at the origin.
-    if lo[0] > hi[0] || lo[1] > hi[1] {
-        return ([0.0; 2], [0.0; 2]);
+            )
+    };
+    let finite = |(lo, hi): &([f64; 2], [f64; 2])| lo.iter().chain(hi).all(|v| v.is_finite());
+    let mut b = box_of(extent);
+    if !finite(&b) {
+        b = box_of(finite_extent);
     }
-    (lo, hi)
+    if finite(&b) { b } else { ([0.0; 2], [0.0; 2]) }
 }
 
-/// `(min, max)` of the finite values of `v` (±∞ and NaN are skipped, so an absurd particle
-/// cannot blow the grid up; it is clamped into an edge cell), in four lanes of comparisons and
-/// selections that vectorize.
+/// `(min, max)` of `v` ignoring NaN, in four lanes of comparisons and selections that compile
+/// to packed min/max instructions.
 fn extent(v: &[f64]) -> (f64, f64) {
     let (mut lo, mut hi) = ([f64::INFINITY; 4], [f64::NEG_INFINITY; 4]);
     let mut lanes = v.chunks_exact(4);
     for q in lanes.by_ref() {
         for k in 0..4 {
-            // False for ±∞ and NaN; `&`, not `&&`: no branch, so the lanes vectorize.
-            let finite = q[k].abs() <= f64::MAX;
-            lo[k] = if finite & (q[k] < lo[k]) { q[k] } else { lo[k] };
-            hi[k] = if finite & (q[k] > hi[k]) { q[k] } else { hi[k] };
+            lo[k] = if q[k] < lo[k] { q[k] } else { lo[k] };
+            hi[k] = if q[k] > hi[k] { q[k] } else { hi[k] };
         }
     }
     for &x in lanes.remainder() {
-        if x.abs() <= f64::MAX {
-            lo[0] = lo[0].min(x);
-            hi[0] = hi[0].max(x);
-        }
+        (lo[0], hi[0]) = (lo[0].min(x), hi[0].max(x));
     }
     (
         lo.iter().copied().fold(f64::INFINITY, f64::min),
         hi.iter().copied().fold(f64::NEG_INFINITY, f64::max),
     )
+}
+
+/// `(min, max)` of the finite values of `v`.
+fn finite_extent(v: &[f64]) -> (f64, f64) {
+    v.iter()
+        .filter(|x| x.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+            (lo.min(x), hi.max(x))
+        })
 }
 
 /// `out[j] = f(x_j, y_j)`, in parallel over fixed chunks.
@@ -208,6 +215,22 @@ mod tests {
             })
             .map(|m| p.weight[m])
             .sum()
+    }
+
+    #[test]
+    fn infinite_and_nan_coordinates_land_in_edge_cells() {
+        let mut p = Particles::with_len(5);
+        for (j, x) in [0.0, 1.0, f64::INFINITY, f64::NAN, f64::NEG_INFINITY]
+            .into_iter()
+            .enumerate()
+        {
+            p.set_pose(j, Se2::new(x, 0.5, 0.0));
+        }
+        assert_eq!(bounding_box(&p), ([0.0, 0.5], [1.0, 0.5]));
+        let g = CellWeights::new(&p, 0.075);
+        assert_eq!(g.dims, [14, 1]);
+        // Every particle's weight is in some cell.
+        assert!((g.weight.iter().sum::<f64>() - 1.0).abs() < 1e-12);
     }
 
     #[test]

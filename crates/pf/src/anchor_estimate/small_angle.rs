@@ -27,29 +27,33 @@ const COS_RATIO: [f64; 8] = [
     1.0 / 240.0,
 ];
 
-/// `(sin d, cos d)` for `d ∈ (−π, π]`: by their Taylor series when `|d| ≤ π/4`, through `d¹¹`
-/// and `d¹²` up to `|d| = 1/4` and through `d¹⁷` and `d¹⁶` beyond (the first omitted terms are
-/// below 1e-17 of the result, under a tenth of an ulp), else by libm. A converged cloud's
-/// headings lie within a few degrees of the anchor's, so the short polynomial serves nearly
-/// every particle, at a fraction of the cost of `sin_cos`; the results agree with libm's to an
-/// ulp or two.
+/// `(sin d, cos d)` for `d ∈ (−π, π]`: by their Taylor series when `|d| ≤ π/4`, else by libm.
+/// Up to `|d| = 1/4` the series stop at `d¹¹` and `d¹²` and are evaluated by Estrin's scheme
+/// (short dependency chains); beyond, at `d¹⁷` and `d¹⁶` by Horner's. The first omitted terms
+/// are below 1e-17 of the result, under a tenth of an ulp. A converged cloud's headings lie
+/// within a few degrees of the anchor's, so the short polynomials serve nearly every particle,
+/// at a fraction of the cost of `sin_cos`; the results agree with libm's to an ulp or two.
 #[inline]
 pub(super) fn sin_cos_near_zero(d: f64) -> (f64, f64) {
-    let terms = if d.abs() <= 0.25 {
-        (5, 6)
-    } else if d.abs() <= FRAC_PI_4 {
-        (8, 8)
-    } else {
+    let u = d * d;
+    if d.abs() <= 0.25 {
+        let (u2, u4) = (u * u, u * u * (u * u));
+        let s = (1.0 - u * SIN_RATIO[0])
+            + u2 * (1.0 / 120.0 - u * (1.0 / 5040.0))
+            + u4 * (1.0 / 362_880.0 - u * (1.0 / 39_916_800.0));
+        let c = (1.0 - u * COS_RATIO[0])
+            + u2 * (1.0 / 24.0 - u * (1.0 / 720.0))
+            + u4 * ((1.0 / 40_320.0 - u * (1.0 / 3_628_800.0)) + u2 * (1.0 / 479_001_600.0));
+        return (d * s, c);
+    }
+    if d.abs() > FRAC_PI_4 {
         return d.sin_cos();
-    };
-    let d2 = d * d;
+    }
     // 1 − d²/(2·3)·(1 − d²/(4·5)·(1 − …)), nested from the highest term down.
     let (mut s, mut c) = (1.0, 1.0);
-    for k in (0..terms.0).rev() {
-        s = 1.0 - d2 * SIN_RATIO[k] * s;
-    }
-    for k in (0..terms.1).rev() {
-        c = 1.0 - d2 * COS_RATIO[k] * c;
+    for k in (0..8).rev() {
+        s = 1.0 - u * SIN_RATIO[k] * s;
+        c = 1.0 - u * COS_RATIO[k] * c;
     }
     (d * s, c)
 }
