@@ -1,28 +1,42 @@
-//! `objloc segment`: a depth frame without labels into object partial views (floor and walls
-//! removed, Euclidean clusters), scored against labels when given; or the evaluation of the
-//! segmentation on rendered frames of a world.
+//! `objloc segment`: a depth frame (or every frame of a frames dataset) without labels into
+//! object partial views (floor and walls removed, Euclidean clusters), scored against labels
+//! when given, optionally written as PLY point clouds; or the evaluation of the segmentation on
+//! rendered frames of a world.
 
 use super::simulate::load_world;
+use objloc_core::dataset::Dataset;
 use objloc_glsor3d::DepthSimConfig;
-use objloc_glsor3d::partial_view::{FrameCamera, PositionEstimator};
-use objloc_glsor3d::segmentation::{SegmentationConfig, segment_frame};
+use objloc_glsor3d::frame_observations::frame_camera;
+use objloc_glsor3d::partial_view::{FrameCamera, PartialView, PositionEstimator, robot_points};
+use objloc_glsor3d::segmentation::{Segmentation, SegmentationConfig, segment_frame};
 use objloc_glsor3d::segmentation_eval::{ESTIMATORS, evaluate_segmentation};
 use objloc_glsor3d::segmentation_score::score_frame;
 use objloc_mesh::CameraIntrinsics;
+use objloc_mesh::ply::write_point_cloud_ply;
 use objloc_mesh::png16::{read_depth_png, read_label_png, write_label_png};
 use objloc_render::DepthCamera;
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 /// Segment a depth frame into object partial views, or evaluate segmentation on a world.
 ///
 /// Example: `objloc segment --depth depth.png --labels labels.png --height 0.8 --json`
+/// Example: `objloc segment --dataset ds --ply views` (every frame; one PLY per partial view)
 /// Example: `objloc segment --evaluate --frames 40 --height 1.2 --tilt 0.35 --json`
 #[derive(clap::Args)]
 pub struct Args {
     /// Depth PNG (16-bit, TUM: metres × 5000, 0 = no data).
-    #[arg(long, required_unless_present = "evaluate")]
+    #[arg(long, required_unless_present_any = ["evaluate", "dataset"], conflicts_with = "dataset")]
     pub depth: Option<PathBuf>,
+    /// A frames dataset (`simulate --depth-camera --frames`): segment every frame, with the
+    /// camera of its dataset.json (which replaces --height, --tilt and --intrinsics).
+    #[arg(long, conflicts_with_all = ["evaluate", "labels", "segments_out", "intrinsics"])]
+    pub dataset: Option<PathBuf>,
+    /// Write each partial view's 3-D points as a binary PLY point cloud
+    /// `DIR/<frame>_segment<NNN>.ply` (`<frame>`: the depth PNG's file stem; robot frame, x
+    /// forward, y left, z up, metres; channels `u`, `v`: the pixel).
+    #[arg(long, value_name = "DIR", conflicts_with = "evaluate")]
+    pub ply: Option<PathBuf>,
     /// Ground-truth instance-label PNG of the same frame, to score against.
     #[arg(long, conflicts_with = "evaluate")]
     pub labels: Option<PathBuf>,
@@ -90,6 +104,65 @@ struct ViewReport {
     range: f64,
     lateral_extent: f64,
     touches_border: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    ply: Option<PathBuf>,
+}
+
+/// The views of `seg` as reported, each written as `dir/<stem>_segment<NNN>.ply` when `ply`
+/// names a directory.
+fn report_views(
+    seg: &Segmentation,
+    camera: &FrameCamera,
+    stem: &str,
+    ply: Option<&Path>,
+) -> anyhow::Result<Vec<ViewReport>> {
+    seg.views
+        .iter()
+        .map(|v| {
+            let file = ply
+                .map(|dir| write_view_ply(dir, stem, v, camera))
+                .transpose()?;
+            Ok(ViewReport {
+                segment: v.instance,
+                pixels: v.pixels,
+                position: v.position,
+                range: v.range,
+                lateral_extent: v.lateral_extent,
+                touches_border: v.touches_border,
+                ply: file,
+            })
+        })
+        .collect()
+}
+
+/// Writes the view's points (robot frame) with their pixel as `u`, `v`; atomic, like every
+/// file the CLI writes, so a viewer never opens half a cloud.
+fn write_view_ply(
+    dir: &Path,
+    stem: &str,
+    view: &PartialView,
+    camera: &FrameCamera,
+) -> anyhow::Result<PathBuf> {
+    std::fs::create_dir_all(dir)?;
+    let width = view.depth.width as usize;
+    let (mut points, mut u, mut v) = (Vec::new(), Vec::new(), Vec::new());
+    for (i, p) in robot_points(&view.depth, camera).into_iter().enumerate() {
+        if let Some(p) = p {
+            points.push(p);
+            u.push((i % width) as f64);
+            v.push((i / width) as f64);
+        }
+    }
+    let path = dir.join(format!("{stem}_segment{:03}.ply", view.instance));
+    write_point_cloud_ply(&path, &points, &[("u", &u), ("v", &v)])?;
+    Ok(path)
+}
+
+/// The file stem of a depth PNG, which names its views' PLY files.
+fn frame_stem(depth: &Path) -> String {
+    depth
+        .file_stem()
+        .map_or_else(|| "frame".into(), |s| s.to_string_lossy().into_owned())
 }
 
 /// Runs the subcommand.
@@ -104,6 +177,14 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
     if a.evaluate {
         return evaluate(a);
+    }
+    let cfg = SegmentationConfig {
+        min_points: a.min_pixels,
+        estimator,
+        ..SegmentationConfig::default()
+    };
+    if let Some(dir) = &a.dataset {
+        return segment_dataset(a, dir, &cfg);
     }
     let path = a
         .depth
@@ -136,11 +217,6 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         intrinsics,
         robot_from_camera: mount.robot_from_camera(),
     };
-    let cfg = SegmentationConfig {
-        min_points: a.min_pixels,
-        estimator,
-        ..SegmentationConfig::default()
-    };
     let seg = segment_frame(&depth, &camera, &cfg)?;
     if let Some(out) = &a.segments_out {
         write_label_png(out, &seg.segments)?;
@@ -155,18 +231,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         }
         None => None,
     };
-    let views: Vec<ViewReport> = seg
-        .views
-        .iter()
-        .map(|v| ViewReport {
-            segment: v.instance,
-            pixels: v.pixels,
-            position: v.position,
-            range: v.range,
-            lateral_extent: v.lateral_extent,
-            touches_border: v.touches_border,
-        })
-        .collect();
+    let views = report_views(&seg, &camera, &frame_stem(path), a.ply.as_deref())?;
     if a.json {
         super::print_json(&serde_json::json!({
             "floor": seg.floor,
@@ -203,6 +268,50 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                 s.under_segmented
             );
         }
+    }
+    Ok(())
+}
+
+/// Every frame of a frames dataset, with its camera.
+fn segment_dataset(a: &Args, dir: &Path, cfg: &SegmentationConfig) -> anyhow::Result<()> {
+    let (_, frames) = Dataset::load_with_frames(dir)?;
+    let Some(frames) = frames else {
+        anyhow::bail!(
+            "{}: has no depth frames, expected a frames dataset (simulate --depth-camera --frames)",
+            dir.display()
+        );
+    };
+    let camera = frame_camera(&frames.camera);
+    let k = camera.intrinsics;
+    let bar = super::progress::bar(frames.files.len(), "frames");
+    let mut report = Vec::with_capacity(frames.files.len());
+    for files in &frames.files {
+        let path = dir.join(&files.depth);
+        let depth = read_depth_png(&path)?;
+        if (depth.width, depth.height) != (k.width, k.height) {
+            let problem = format!(
+                "is {}×{} pixels but camera.intrinsics are for {}×{}",
+                depth.width, depth.height, k.width, k.height
+            );
+            return Err(objloc_core::FormatError::file(&path, problem).into());
+        }
+        let seg = segment_frame(&depth, &camera, cfg)
+            .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        let views = report_views(&seg, &camera, &frame_stem(&path), a.ply.as_deref())?;
+        report.push(serde_json::json!({ "depth": files.depth, "views": views }));
+        bar.inc(1);
+    }
+    bar.finish_and_clear();
+    if a.json {
+        return super::print_json(&serde_json::json!({ "frames": report }));
+    }
+    let views: usize = report
+        .iter()
+        .map(|f| f["views"].as_array().map_or(0, Vec::len))
+        .sum();
+    println!("{} frames, {views} partial views", report.len());
+    if let Some(p) = &a.ply {
+        println!("point clouds in {}", p.display());
     }
     Ok(())
 }
