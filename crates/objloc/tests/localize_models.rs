@@ -1,0 +1,80 @@
+//! `objloc localize --models DIR` reads what `objloc model build` writes: models of the small
+//! world's three classes, then global localization with the glsor3d update (Eq. 6–7) on a
+//! depth-camera dataset of that world, which must end within GLSOR-3D's success bounds
+//! (0.3 m, 10°). Checked by hand that the bound can fail: the same library with its classes
+//! permuted (sofa → chair_a → trash_square → sofa) ends 3.35 m and 127° off, and a library of
+//! other classes is refused ("map class `chair_a` has no object model in the library").
+
+#[allow(dead_code)] // Only objloc_ok() is used here.
+mod common;
+mod small_world;
+
+use std::path::Path;
+
+/// Final position (m) and heading (°) error of `localize --models models` on `dir/ds`.
+fn final_error(dir: &Path, models: &str) -> (f64, f64) {
+    let p = |s: &str| dir.join(s).display().to_string();
+    common::objloc_ok(&[
+        "localize",
+        "--dataset",
+        &p("ds"),
+        "--update",
+        "glsor3d",
+        "--models",
+        models,
+        "--particles",
+        "1500",
+        "--seed",
+        "1",
+        "--out",
+        &p("est.tum"),
+        "--quiet",
+    ]);
+    let eval = common::objloc_ok(&[
+        "eval",
+        "--gt",
+        &p("ds/groundtruth.tum"),
+        "--est",
+        &p("est.tum"),
+        "--json",
+    ]);
+    let e: serde_json::Value = serde_json::from_slice(&eval).unwrap();
+    (
+        e["final_position_error_m"].as_f64().unwrap(),
+        e["final_heading_error_deg"].as_f64().unwrap(),
+    )
+}
+
+#[test]
+fn localize_with_models_from_model_build_converges() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |s: &str| dir.path().join(s).display().to_string();
+    let world = small_world::write_world(dir.path()).display().to_string();
+    common::objloc_ok(&[
+        "simulate",
+        "--world",
+        &world,
+        "--depth-camera",
+        "--seed",
+        "3",
+        "--out",
+        &p("ds"),
+        "--quiet",
+    ]);
+    common::objloc_ok(&[
+        "model",
+        "build",
+        "--builtin",
+        small_world::CLASSES,
+        "--step",
+        "30",
+        "--out",
+        &p("models"),
+        "--quiet",
+    ]);
+    let (position, heading) = final_error(dir.path(), &p("models"));
+    assert!(
+        position.is_finite() && heading.is_finite() && position < 0.3 && heading < 10.0,
+        "final error {position:.3} m, {heading:.1}°"
+    );
+}
