@@ -62,7 +62,10 @@ impl LandmarkIndex {
                 radius: o.radius.unwrap_or(0.0),
             })
             .collect();
-        let heading = landmarks.iter().map(|l| (l.theta.cos(), l.theta.sin())).collect();
+        let heading = landmarks
+            .iter()
+            .map(|l| (l.theta.cos(), l.theta.sin()))
+            .collect();
         LandmarkIndex {
             grid: Grid::new(&landmarks, radius),
             landmarks,
@@ -126,10 +129,7 @@ impl LandmarkIndex {
                 continue;
             }
             let row = (j * w) as usize;
-            let (a, b) = (
-                g.starts[row + i0 as usize],
-                g.starts[row + i1 as usize + 1],
-            );
+            let (a, b) = (g.starts[row + i0 as usize], g.starts[row + i1 as usize + 1]);
             for &k in &g.members[a as usize..b as usize] {
                 f(k as usize);
             }

@@ -149,6 +149,9 @@ pub fn update_weights(
     apply_log_likelihoods(particles, &log_l)
 }
 
+/// Particles per parallel task of the likelihood pass.
+const LIKELIHOOD_CHUNK: usize = 512;
+
 /// Below this, the best particle's scaled likelihood is too close to underflow for the linear
 /// path to weigh the others faithfully; the log-domain path takes over.
 const LINEAR_FLOOR: f64 = 1e-250;
@@ -160,14 +163,16 @@ fn update_linear(
     tables: &FrameTables<'_>,
 ) -> Option<UpdateOutcome> {
     let mut lin = vec![0.0; particles.len()];
+    // Likelihoods draw nothing at random, so smaller chunks than the weights' keep the same
+    // bits while letting a 2 000-particle filter use both cores.
     let best = lin
-        .par_chunks_mut(CHUNK)
+        .par_chunks_mut(LIKELIHOOD_CHUNK)
         .enumerate()
         .map(|(c, out)| {
             let mut scratch = LinearScratch::default();
             let mut best = 0.0f64;
             for (i, l) in out.iter_mut().enumerate() {
-                let j = c * CHUNK + i;
+                let j = c * LIKELIHOOD_CHUNK + i;
                 let v = tables.likelihood(
                     particles.x[j],
                     particles.y[j],

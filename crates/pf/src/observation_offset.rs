@@ -143,7 +143,10 @@ mod tests {
         assert!((mid[0] - 1.0).abs() < 1e-12 && (mid[1] - 0.5).abs() < 1e-12);
         // Across the wrap, between the last bin and the first.
         let wrap = t.offset(0, 0.0);
-        assert!((wrap[0]).abs() < 1e-12 && (wrap[1] - 0.5).abs() < 1e-12, "{wrap:?}");
+        assert!(
+            (wrap[0]).abs() < 1e-12 && (wrap[1] - 0.5).abs() < 1e-12,
+            "{wrap:?}"
+        );
         assert_eq!(t.offset(0, -TAU + centre(2.0)), t.offsets[2]);
     }
 
@@ -155,7 +158,10 @@ mod tests {
         };
         let h = std::f64::consts::FRAC_PI_2;
         let p = t.predicted_position(1.0, 2.0, (h.cos(), h.sin()), 0, 1.0);
-        assert!((p[0] - 1.0).abs() < 1e-12 && (p[1] - 1.8).abs() < 1e-12, "{p:?}");
+        assert!(
+            (p[0] - 1.0).abs() < 1e-12 && (p[1] - 1.8).abs() < 1e-12,
+            "{p:?}"
+        );
         assert!((t.max_norm() - 0.2).abs() < 1e-12);
     }
 
