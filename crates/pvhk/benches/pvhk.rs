@@ -3,6 +3,7 @@
 //! Run: `cargo bench -p objloc-pvhk --bench pvhk`.
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use objloc_pvhk::distance::{MhdScratch, mhd_values_with};
 use objloc_pvhk::synthetic::{SyntheticCamera, SyntheticObject};
 use objloc_pvhk::{DistanceConfig, ModelLibrary, PvhkConfig, build_model, compute_descriptor};
 use std::hint::black_box;
@@ -85,6 +86,25 @@ fn library(c: &mut Criterion) {
     let mut g = c.benchmark_group("library");
     g.bench_function("one_descriptor_vs_5x360_views", |b| {
         b.iter(|| lib.likelihoods(black_box(&query)).unwrap())
+    });
+    // The same ρ one stored view at a time (the reference path the interleaved scan equals).
+    let mut scratch = MhdScratch::default();
+    g.bench_function("one_descriptor_vs_5x360_views_pairwise", |b| {
+        b.iter(|| {
+            lib.models()
+                .iter()
+                .flat_map(|m| m.views.iter().map(move |v| (m, v)))
+                .map(|(m, v)| {
+                    mhd_values_with(
+                        black_box(&query.values),
+                        &v.descriptor.values,
+                        &m.distance,
+                        f64::INFINITY,
+                        &mut scratch,
+                    )
+                })
+                .sum::<f64>()
+        })
     });
     let table = lib.likelihoods(&query).unwrap();
     g.bench_function("lookup_2000_particles", |b| {

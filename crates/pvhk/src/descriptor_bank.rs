@@ -1,14 +1,17 @@
 //! Many descriptors of one length L in one contiguous buffer, compared against a query in a
 //! single cache-friendly pass (the per-observation cost of the soft classifier).
 
-use crate::distance::{DistanceConfig, MhdScratch, mhd_values, mhd_values_with};
+use crate::bank_scan::InterleavedBank;
+use crate::distance::{DistanceConfig, mhd_values};
 use crate::{Pvhk, PvhkError};
 
-/// Descriptors stored row after row.
+/// Descriptors stored row after row, and interleaved for the library scan
+/// ([`crate::bank_scan`]).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct DescriptorBank {
     len: usize,
     values: Vec<f64>,
+    interleaved: InterleavedBank,
 }
 
 impl DescriptorBank {
@@ -18,6 +21,7 @@ impl DescriptorBank {
         Self {
             len,
             values: Vec::new(),
+            interleaved: InterleavedBank::new(len),
         }
     }
 
@@ -30,6 +34,7 @@ impl DescriptorBank {
             });
         }
         self.values.extend_from_slice(&d.values);
+        self.interleaved.push(&d.values);
         Ok(())
     }
 
@@ -55,7 +60,8 @@ impl DescriptorBank {
         &self.values[k * self.len..(k + 1) * self.len]
     }
 
-    /// ρ(query, row k) for every row, into `out` (cleared first).
+    /// ρ(query, row k) for every row, into `out` (cleared first): bit for bit
+    /// `mhd_values(query, row k, cfg, ∞)`, computed [`crate::bank_scan::LANES`] rows at a time.
     pub fn distances(
         &self,
         query: &Pvhk,
@@ -64,10 +70,7 @@ impl DescriptorBank {
     ) -> Result<(), PvhkError> {
         self.check(query)?;
         out.clear();
-        let mut scratch = MhdScratch::default();
-        out.extend((0..self.count()).map(|k| {
-            mhd_values_with(&query.values, self.row(k), cfg, f64::INFINITY, &mut scratch)
-        }));
+        self.interleaved.distances(&query.values, cfg, out);
         Ok(())
     }
 

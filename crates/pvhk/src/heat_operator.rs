@@ -1,16 +1,21 @@
 //! The implicit-Euler heat operator `A = M + Δt·L` of [`crate::heat`], factorised once by
-//! faer's sparse Cholesky (AMD ordering, single-threaded, `Par::Seq`), solved many times.
+//! faer's sparse Cholesky (single-threaded, `Par::Seq`), solved many times. The elimination
+//! order is faer's AMD, or for large views the grid nested dissection that
+//! [`LaplaceBeltrami::elimination_order`] carries (then supernodal).
 
 use crate::{LaplaceBeltrami, PvhkError};
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::perm::PermRef;
+use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::linalg::cholesky::{
-    LltRef, SymbolicCholesky, SymmetricOrdering, factorize_symbolic_cholesky,
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymmetricOrdering,
+    factorize_symbolic_cholesky,
 };
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::{Conj, MatMut, Par, Side};
 
-/// `A = M + Δt·L` factorised once (sparse Cholesky, AMD ordering, single-threaded); the symbolic
-/// analysis is kept so that another Δt on the same mesh refactorises numerically only.
+/// `A = M + Δt·L` factorised once (sparse Cholesky, single-threaded); the symbolic analysis is
+/// kept so that another Δt on the same mesh refactorises numerically only.
 pub struct HeatOperator<'a> {
     ops: &'a LaplaceBeltrami,
     upper: SparseColMat<usize, f64>,
@@ -24,11 +29,32 @@ impl<'a> HeatOperator<'a> {
     /// Analyses and factorises `M + dt·L`.
     pub fn new(ops: &'a LaplaceBeltrami, dt: f64) -> Result<Self, PvhkError> {
         let upper = upper_heat_matrix(ops, dt)?;
+        let n = ops.mass.len();
+        let inverse = ops.elimination_order.as_ref().map(|fwd| {
+            let mut inv = vec![0; n];
+            for (k, &i) in fwd.iter().enumerate() {
+                inv[i] = k;
+            }
+            inv
+        });
+        // Nested dissection leaves large dense separators at the end of the order: there the
+        // supernodal factorisation (dense blocks) is faster, 15 against 41 ms CPU on a
+        // 20 567-vertex view (simplicial with AMD), although each solve is ~0.4 ms slower.
+        let (ordering, supernodal) = match (&ops.elimination_order, &inverse) {
+            (Some(fwd), Some(inv)) => (
+                SymmetricOrdering::Custom(PermRef::new_checked(fwd, inv, n)),
+                SupernodalThreshold::FORCE_SUPERNODAL,
+            ),
+            _ => (SymmetricOrdering::Amd, SupernodalThreshold::AUTO),
+        };
         let symbolic = factorize_symbolic_cholesky(
             upper.symbolic(),
             Side::Upper,
-            SymmetricOrdering::Amd,
-            Default::default(),
+            ordering,
+            CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: supernodal,
+                ..Default::default()
+            },
         )
         .map_err(|e| PvhkError::Factorization(format!("{e:?}")))?;
         let req = StackReq::any_of(&[

@@ -30,11 +30,21 @@ pub struct LaplaceBeltrami {
     pub stiffness: SparseColMat<usize, f64>,
     /// The diagonal of the lumped mass matrix `M` (m²).
     pub mass: Vec<f64>,
+    /// The elimination order for factorising `M + Δt·L`: nested dissection of the pixel grid
+    /// ([`crate::grid_ordering`]) for large views, `None` for faer's approximate minimum degree.
+    pub elimination_order: Option<Vec<usize>>,
 }
 
 /// Cotangents smaller than this relative area (|e₁×e₂| / (|e₁|²+|e₂|²)) are treated as a
 /// degenerate triangle and skipped, so a sliver never injects an infinite weight.
 const DEGENERATE: f64 = 1e-12;
+
+/// From this many vertices on, the heat operator is factorised in nested-dissection order
+/// (full-resolution views; 640×480 → 20 567 vertices: 52 against 72 ms CPU per descriptor on a
+/// loaded machine). Below it, i.e. on the default path decimated to ≤ 6000 vertices, AMD is
+/// kept, so that descriptors, and the models built from them, stay the same to the last bit
+/// (nested dissection would take 12.5 → 10.5 ms there, with other rounding).
+pub const NESTED_DISSECTION_MIN_VERTICES: usize = 10_000;
 
 impl LaplaceBeltrami {
     /// Assembles `L` (cotangent weights) and `M` (lumped as `lumping` says).
@@ -70,9 +80,19 @@ impl LaplaceBeltrami {
             lump_mass(v, t, &cots, lumping, &mut mass);
         }
         let symbolic = SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx);
+        let elimination_order = (n >= NESTED_DISSECTION_MIN_VERTICES).then(|| {
+            let s = mesh.stride.max(1) as f64;
+            let cells: Vec<[i64; 2]> = mesh
+                .pixels
+                .iter()
+                .map(|p| [(p[0] / s).round() as i64, (p[1] / s).round() as i64])
+                .collect();
+            crate::grid_ordering::nested_dissection(&cells)
+        });
         Ok(Self {
             stiffness: SparseColMat::new(symbolic, values),
             mass,
+            elimination_order,
         })
     }
 

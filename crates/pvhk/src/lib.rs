@@ -32,6 +32,7 @@
 //! assert!(rho(&a, &b, &dist) < rho(&a, &c, &dist));
 //! ```
 
+pub mod bank_scan;
 pub mod boundary;
 pub mod cloud;
 pub mod cloud_io;
@@ -40,8 +41,10 @@ pub mod descriptor_bank;
 pub mod distance;
 pub mod error;
 pub mod figure;
+pub mod grid_ordering;
 pub mod heat;
 pub mod heat_operator;
+pub mod lane_ops;
 pub mod laplacian;
 pub mod model_builder;
 pub mod object_model;
