@@ -8,6 +8,7 @@
 use std::path::Path;
 
 /// The fuzz targets, one per parser.
+#[allow(dead_code)] // The corpus replay test walks them all; each fuzz target names its own.
 pub const TARGETS: &[&str] = &[
     "ply",
     "obj",
