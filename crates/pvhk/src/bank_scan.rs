@@ -24,7 +24,7 @@
 
 use crate::distance::{DistanceConfig, MhdVariant};
 pub use crate::lane_ops::{LANES, Lanes};
-use crate::lane_ops::{LaneOps, Portable};
+use crate::lane_ops::{LaneOps, Portable, UnitScale};
 use faer::traits::pulp::{Simd, WithSimd};
 
 /// Descriptors of length `len` interleaved in blocks of [`LANES`]; the last block is padded
@@ -145,16 +145,34 @@ impl<O: LaneOps> Scan<'_, O> {
             out.extend(std::iter::repeat_n(0.0, bank.count));
             return;
         }
-        let mut scratch = BlockScratch::default();
-        for (b, block) in bank.samples.chunks_exact(l).enumerate() {
-            let (ab, ba) = block_means(ops, query, block, cfg, &mut scratch);
-            let n = (bank.count - b * LANES).min(LANES);
-            for t in 0..n {
-                out.push(match cfg.variant {
-                    MhdVariant::MaxOfMeans => ab[t].max(ba[t]),
-                    MhdVariant::MinOfMeans => ab[t].min(ba[t]),
-                });
-            }
+        // The default value scale 1 skips a multiplication per cell (exactly: ys2 = 1).
+        if cfg.value_scale * cfg.value_scale == 1.0 {
+            scan_blocks(UnitScale(ops), bank, query, cfg, out);
+        } else {
+            scan_blocks(ops, bank, query, cfg, out);
+        }
+    }
+}
+
+/// ρ of `query` against every block of `bank`, appended to `out`.
+#[inline(always)]
+fn scan_blocks<O: LaneOps>(
+    ops: O,
+    bank: &InterleavedBank,
+    query: &[f64],
+    cfg: &DistanceConfig,
+    out: &mut Vec<f64>,
+) {
+    let l = bank.len;
+    let mut scratch = BlockScratch::default();
+    for (b, block) in bank.samples.chunks_exact(l).enumerate() {
+        let (ab, ba) = block_means(ops, query, block, cfg, &mut scratch);
+        let n = (bank.count - b * LANES).min(LANES);
+        for t in 0..n {
+            out.push(match cfg.variant {
+                MhdVariant::MaxOfMeans => ab[t].max(ba[t]),
+                MhdVariant::MinOfMeans => ab[t].min(ba[t]),
+            });
         }
     }
 }

@@ -15,6 +15,9 @@ pub const LANES: usize = 8;
 pub trait LaneOps: Copy {
     /// The cells `g + ys2·(x − y_t)·(x − y_t)` of one point `x` against the lanes `y`.
     fn cells(self, g: f64, ys2: f64, x: f64, y: Lanes) -> Lanes;
+    /// The cells for `ys2 = 1`, `g + (x − y_t)·(x − y_t)`: the same bits as [`Self::cells`]
+    /// (multiplying by 1 is exact), one multiplication fewer.
+    fn unit_cells(self, g: f64, x: f64, y: Lanes) -> Lanes;
     /// Lane-wise `if d < r { d } else { r }` (x86 `minpd d, r`).
     fn min(self, r: Lanes, d: Lanes) -> Lanes;
     /// Whether some lane of `best` exceeds `g`.
@@ -31,6 +34,11 @@ impl LaneOps for Portable {
     #[inline(always)]
     fn cells(self, g: f64, ys2: f64, x: f64, y: Lanes) -> Lanes {
         y.map(|y| g + ys2 * (x - y) * (x - y))
+    }
+
+    #[inline(always)]
+    fn unit_cells(self, g: f64, x: f64, y: Lanes) -> Lanes {
+        y.map(|y| g + (x - y) * (x - y))
     }
 
     #[inline(always)]
@@ -54,6 +62,37 @@ impl LaneOps for Portable {
             o[t] = s[t] + r[t].sqrt();
         }
         o
+    }
+}
+
+/// `ops` with the value scale known to be 1 (`ys2 = 1`): [`LaneOps::unit_cells`] for cells.
+#[derive(Debug, Clone, Copy)]
+pub struct UnitScale<O>(pub O);
+
+impl<O: LaneOps> LaneOps for UnitScale<O> {
+    #[inline(always)]
+    fn cells(self, g: f64, _ys2: f64, x: f64, y: Lanes) -> Lanes {
+        self.0.unit_cells(g, x, y)
+    }
+
+    #[inline(always)]
+    fn unit_cells(self, g: f64, x: f64, y: Lanes) -> Lanes {
+        self.0.unit_cells(g, x, y)
+    }
+
+    #[inline(always)]
+    fn min(self, r: Lanes, d: Lanes) -> Lanes {
+        self.0.min(r, d)
+    }
+
+    #[inline(always)]
+    fn any_above(self, best: Lanes, g: f64) -> bool {
+        self.0.any_above(best, g)
+    }
+
+    #[inline(always)]
+    fn add_sqrt(self, s: Lanes, r: Lanes) -> Lanes {
+        self.0.add_sqrt(s, r)
     }
 }
 
@@ -81,6 +120,18 @@ mod avx2 {
             for q in &mut y {
                 let e = s.sub_f64x4(x, *q);
                 *q = s.add_f64x4(g, s.mul_f64x4(s.mul_f64x4(ys2, e), e));
+            }
+            cast(y)
+        }
+
+        #[inline(always)]
+        fn unit_cells(self, g: f64, x: f64, y: Lanes) -> Lanes {
+            let s = self.0;
+            let mut y: Quads = cast(y);
+            let (x, g) = (s.splat_f64x4(x), s.splat_f64x4(g));
+            for q in &mut y {
+                let e = s.sub_f64x4(x, *q);
+                *q = s.add_f64x4(g, s.mul_f64x4(e, e));
             }
             cast(y)
         }

@@ -12,16 +12,16 @@ use objloc_pvhk::{DescriptorBank, Pvhk, PvhkConfig, compute_descriptor};
 use proptest::prelude::*;
 
 fn config() -> impl Strategy<Value = DistanceConfig> {
-    (any::<bool>(), any::<bool>(), 0.2..3.0f64).prop_map(|(min, cyclic, value_scale)| {
-        DistanceConfig {
-            variant: if min {
-                MhdVariant::MinOfMeans
-            } else {
-                MhdVariant::MaxOfMeans
-            },
-            value_scale,
-            cyclic,
-        }
+    // Scale 1 exactly takes the scan's one-multiplication-fewer cells.
+    let scale = prop_oneof![Just(1.0), 0.2..3.0f64];
+    (any::<bool>(), any::<bool>(), scale).prop_map(|(min, cyclic, value_scale)| DistanceConfig {
+        variant: if min {
+            MhdVariant::MinOfMeans
+        } else {
+            MhdVariant::MaxOfMeans
+        },
+        value_scale,
+        cyclic,
     })
 }
 
