@@ -30,7 +30,9 @@ pub struct ViewEvidenceConfig {
     /// (metres): an object may stand against a wall, just outside the free-space polygon.
     pub sight_tolerance: f64,
     /// Flag after this many consecutive frames with objects expected and none observed; 0
-    /// turns the negative evidence off. More than one, so a missed detection is forgiven.
+    /// turns the negative evidence off. 2 forgives one missed detection: in the kidnap
+    /// experiment with detection probability 0.8, 1 flagged 8.5 % of the localized steps
+    /// and 2 flagged 1.4 % (0.8 % without negative evidence).
     pub max_blind_steps: usize,
 }
 
