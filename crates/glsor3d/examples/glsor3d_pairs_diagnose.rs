@@ -9,7 +9,7 @@
 //! (`GLSOR_MODEL=1`: the offsets in the measurement model; `GLSOR_TRACE_ALL=1`: every run's steps)
 
 use objloc_core::Se2;
-use objloc_glsor3d::appearance::dataset_appearance_with;
+use objloc_glsor3d::appearance::dataset_appearance_banded;
 use objloc_glsor3d::experiment::{
     ExperimentConfig, build_models, calibrate_position_bias, filter_config, layouts, world,
 };
@@ -49,8 +49,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                     .iter()
                     .map(|g| g.pose)
                     .collect();
-                let tables =
-                    dataset_appearance_with(&ds, &library, UpdateModel::Glsor3d, &cfg.appearance)?;
+                let tables = dataset_appearance_banded(
+                    &ds,
+                    &library,
+                    UpdateModel::Glsor3d,
+                    &cfg.appearance,
+                )?;
                 let mut ds = ds;
                 if oracle {
                     // The ceiling: T̃ replaced by the true centre (what a bias-free sensor gives).

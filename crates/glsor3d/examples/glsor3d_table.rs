@@ -3,6 +3,7 @@
 //! (σ of the view blur, degrees), `GLSOR_POSITIONS` (`raw`, `appearance`, `belief`, `converged`; default the
 //! measurement-model offsets), `GLSOR_UPDATES` (comma-separated update models, e.g. `glsor3d`), `GLSOR_OUTLIER` (ε), `GLSOR_PRECISE`
 //! (weight of Eq. 4's precise component; 0 for σ_T alone), `GLSOR_SIGMA_P` (its σ, metres), `GLSOR_SEEDS` (a range `a-b` of seeds),
+//! `GLSOR_BANDS` (camera ranges of the model bands),
 //! `GLSOR_NO_RECOVERY` (augmented MCL off), `GLSOR_TAU` (anchor radius, metres).
 //!
 //! `GLSOR_BLUR=10 cargo run --release -p objloc-glsor3d --example glsor3d_table`
@@ -28,6 +29,10 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     }
     if let Some(sigma) = env("GLSOR_SIGMA_P") {
         cfg.precise_sigma = Some(sigma);
+    }
+    if let Ok(b) = std::env::var("GLSOR_BANDS") {
+        // Comma-separated camera ranges of the model bands, e.g. `1.0,1.6,2.1,2.7`.
+        cfg.band_ranges_m = b.split(',').map(str::parse).collect::<Result<_, _>>()?;
     }
     if let Ok(r) = std::env::var("GLSOR_SEEDS") {
         // `a-b`: held-out seeds, e.g. `6-10`.

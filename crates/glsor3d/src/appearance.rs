@@ -10,7 +10,8 @@
 //! An observation without a descriptor gets a flat row: it informs only through its position.
 
 use objloc_pf::{Appearance, UpdateModel};
-use objloc_pvhk::{ModelLibrary, Pvhk, PvhkError};
+use objloc_pvhk::{LikelihoodTable, ModelLibrary, Pvhk, PvhkError};
+use objloc_recognition::BandedLibrary;
 
 /// View-angle bins of the `glsor3d` table.
 pub const VIEW_BINS: usize = 360;
@@ -54,26 +55,38 @@ pub fn frame_appearance(
     descriptors: &[Option<&Pvhk>],
     update: UpdateModel,
 ) -> Result<Appearance, AppearanceError> {
+    let tables = descriptors
+        .iter()
+        .map(|d| d.map(|d| library.likelihoods(d)).transpose())
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(appearance_from_tables(models, &tables, update))
+}
+
+/// The appearance tables of one frame from each observation's Eq. 7 table (`None`: no
+/// descriptor, a flat row).
+fn appearance_from_tables(
+    models: &[usize],
+    tables: &[Option<LikelihoodTable>],
+    update: UpdateModel,
+) -> Appearance {
     let classes = models.len();
     match update {
-        UpdateModel::Position => Ok(Appearance::None),
+        UpdateModel::Position => Appearance::None,
         UpdateModel::Class => {
-            let mut log_p = vec![0.0; descriptors.len() * classes];
-            for (n, d) in descriptors.iter().enumerate() {
-                if let Some(d) = d {
-                    let table = library.likelihoods(d)?;
+            let mut log_p = vec![0.0; tables.len() * classes];
+            for (n, table) in tables.iter().enumerate() {
+                if let Some(table) = table {
                     for (c, &k) in models.iter().enumerate() {
                         log_p[n * classes + c] = table.best_log_likelihood(k);
                     }
                 }
             }
-            Ok(Appearance::Class { classes, log_p })
+            Appearance::Class { classes, log_p }
         }
         UpdateModel::Glsor3d => {
-            let mut log_p = vec![0.0; descriptors.len() * classes * VIEW_BINS];
-            for (n, d) in descriptors.iter().enumerate() {
-                if let Some(d) = d {
-                    let table = library.likelihoods(d)?;
+            let mut log_p = vec![0.0; tables.len() * classes * VIEW_BINS];
+            for (n, table) in tables.iter().enumerate() {
+                if let Some(table) = table {
                     for (c, &k) in models.iter().enumerate() {
                         let row = &mut log_p
                             [(n * classes + c) * VIEW_BINS..(n * classes + c + 1) * VIEW_BINS];
@@ -86,11 +99,11 @@ pub fn frame_appearance(
                     }
                 }
             }
-            Ok(Appearance::View {
+            Appearance::View {
                 classes,
                 bins: VIEW_BINS,
                 log_p,
-            })
+            }
         }
     }
 }
@@ -140,18 +153,66 @@ pub fn dataset_appearance_with(
     update: UpdateModel,
     cal: &Calibration,
 ) -> Result<Vec<Appearance>, AppearanceError> {
+    dataset_appearance_by_range(ds, &[(f64::NAN, library)], update, cal)
+}
+
+/// [`dataset_appearance_with`] for a library of range bands: each observation is compared
+/// with the band whose camera range is nearest its own range `|T̃|` (by ratio). Models built
+/// at 2 m describe a chair seen from 1 m poorly: the view fills more of the image and shows
+/// more of the seat, and the view angle it is mistaken for misleads Eq. 6–7.
+pub fn dataset_appearance_banded(
+    ds: &objloc_core::dataset::Dataset,
+    library: &BandedLibrary,
+    update: UpdateModel,
+    cal: &Calibration,
+) -> Result<Vec<Appearance>, AppearanceError> {
+    let bands: Vec<(f64, &ModelLibrary)> = library
+        .bands()
+        .iter()
+        .map(|b| (b.range_m, &b.library))
+        .collect();
+    dataset_appearance_by_range(ds, &bands, update, cal)
+}
+
+/// The band of `bands` (`(camera range, models)`) nearest `range` by ratio; the first when the
+/// ranges are unknown.
+fn nearest_band(bands: &[(f64, &ModelLibrary)], range: f64) -> usize {
+    let gap = |r: f64| {
+        if r > 0.0 && range > 0.0 {
+            (range / r).ln().abs()
+        } else {
+            f64::INFINITY
+        }
+    };
+    (0..bands.len())
+        .min_by(|&a, &b| gap(bands[a].0).total_cmp(&gap(bands[b].0)))
+        .unwrap_or(0)
+}
+
+fn dataset_appearance_by_range(
+    ds: &objloc_core::dataset::Dataset,
+    bands: &[(f64, &ModelLibrary)],
+    update: UpdateModel,
+    cal: &Calibration,
+) -> Result<Vec<Appearance>, AppearanceError> {
     let index = objloc_pf::landmark_index::LandmarkIndex::new(&ds.map, 1.0);
-    let models = class_models(library, &index.classes)?;
+    // Bands share their classes and order ([`BandedLibrary`]), so one index serves all.
+    let models = class_models(bands[0].1, &index.classes)?;
     ds.frames
         .iter()
         .map(|f| {
-            let d: Vec<Option<Pvhk>> = f
+            let tables = f
                 .objects
                 .iter()
-                .map(|o| o.descriptor.clone().map(|values| Pvhk { values }))
-                .collect();
-            let refs: Vec<Option<&Pvhk>> = d.iter().map(Option::as_ref).collect();
-            let mut app = frame_appearance(library, &models, &refs, update)?;
+                .map(|o| {
+                    let Some(values) = o.descriptor.clone() else {
+                        return Ok(None);
+                    };
+                    let band = nearest_band(bands, o.position[0].hypot(o.position[1]));
+                    bands[band].1.likelihoods(&Pvhk { values }).map(Some)
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let mut app = appearance_from_tables(&models, &tables, update);
             blur_views(&mut app, cal.view_blur_deg);
             robustify(&mut app, cal.outlier);
             Ok(app)

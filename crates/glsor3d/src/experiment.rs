@@ -6,7 +6,7 @@
 //! and a robot. Each path circles the objects at about 2 m with the camera pointed at them, as
 //! the paper's hand-held Kinect was. Errors are taken at the last step of each path.
 
-use crate::appearance::{Calibration, dataset_appearance_with};
+use crate::appearance::{Calibration, dataset_appearance_banded};
 use crate::position_bias::{PositionBias, PositionCorrection, run_corrected};
 use crate::simulate3d::{DepthSimConfig, simulate_depth};
 use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
@@ -15,8 +15,7 @@ use objloc_eval::summary::stats;
 use objloc_eval::{SuccessBounds, trajectory_errors};
 use objloc_pf::object_update::PrecisePosition;
 use objloc_pf::{FilterConfig, UpdateModel};
-use objloc_pvhk::ModelLibrary;
-use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
+use objloc_recognition::{BandedLibrary, ModelBuildConfig, ObjectSource, build_library};
 use objloc_sim::World;
 use objloc_sim::scene3d::SceneError;
 use objloc_sim::world::{PathSpec, SensorSettings};
@@ -179,6 +178,8 @@ pub struct ExperimentConfig {
     /// 1.5 cm residual, as views in situ are partly occluded); otherwise the residual, at least
     /// [`MIN_PRECISE_SIGMA`].
     pub precise_sigma: Option<f64>,
+    /// Camera ranges (metres) of the object models' bands.
+    pub band_ranges_m: Vec<f64>,
     /// Augmented-MCL recovery (observation-seeded injections) on.
     pub recovery: bool,
     /// τ of the anchor estimate (metres; GLSOR-3D Sec. V-A: 0.30).
@@ -218,6 +219,7 @@ impl ExperimentConfig {
             position_correction: PositionCorrection::Model,
             precise_weight: Some(0.2),
             precise_sigma: Some(0.03),
+            band_ranges_m: vec![1.6],
             recovery: true,
             tau: 0.3,
         }
@@ -331,11 +333,12 @@ pub struct Snapshot {
 }
 
 /// The object models of the protocol's five classes, built as the experiment's camera sees
-/// them (resolution, height, PVHK parameters), in one range band: the filter compares every
-/// descriptor with one model per class.
+/// them (resolution, height, PVHK parameters), one band per range of `cfg.band_ranges_m`
+/// (each observation is compared with the band nearest its range; one band: every descriptor
+/// against one model per class).
 pub fn build_models(
     cfg: &ExperimentConfig,
-) -> Result<ModelLibrary, objloc_recognition::RecognitionError> {
+) -> Result<BandedLibrary, objloc_recognition::RecognitionError> {
     let sources = CLASSES
         .iter()
         .map(|c| ObjectSource::builtin(c))
@@ -344,9 +347,8 @@ pub fn build_models(
     build.sensor.resolution_scale = cfg.sensor.resolution_scale;
     build.height_m = cfg.sensor.camera_height;
     build.pvhk = cfg.sensor.pvhk.clone();
-    Ok(build_library(&sources, &build)?.library.bands()[0]
-        .library
-        .clone())
+    build.band_ranges_m.clone_from(&cfg.band_ranges_m);
+    Ok(build_library(&sources, &build)?.library)
 }
 
 /// The filter of one run: J particles, the world's odometry noise, recovery and τ as `cfg`
@@ -405,7 +407,7 @@ type ExperimentError = Box<dyn std::error::Error + Send + Sync>;
 
 /// Runs the protocol with the object models `library`.
 pub fn run_experiment(
-    library: &ModelLibrary,
+    library: &BandedLibrary,
     cfg: &ExperimentConfig,
 ) -> Result<ExperimentOutput, ExperimentError> {
     run_experiment_with(library, cfg, &objloc_core::progress::Silent)
@@ -413,7 +415,7 @@ pub fn run_experiment(
 
 /// [`run_experiment`], telling `progress` as each (map, path, seed) is done with every update.
 pub fn run_experiment_with(
-    library: &ModelLibrary,
+    library: &BandedLibrary,
     cfg: &ExperimentConfig,
     progress: &dyn objloc_core::progress::Progress,
 ) -> Result<ExperimentOutput, ExperimentError> {
@@ -437,7 +439,7 @@ pub fn run_experiment_with(
                     if update == UpdateModel::Position && layout.set == ObjectSet::Single {
                         continue; // Table II: a single object's position cannot fix a pose.
                     }
-                    let tables = dataset_appearance_with(&ds, library, update, &cfg.appearance)?;
+                    let tables = dataset_appearance_banded(&ds, library, update, &cfg.appearance)?;
                     let mut fc = filter_config(cfg, &w);
                     if let (Some(b), Some(weight), PositionCorrection::Model) =
                         (&bias, cfg.precise_weight, cfg.position_correction)

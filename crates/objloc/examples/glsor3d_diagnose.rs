@@ -54,7 +54,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         .iter()
                         .find(|m| Some(m.id) == truth.object_id)
                         .unwrap();
-                    let table = library.likelihoods(&Pvhk {
+                    let table = library.bands()[0].library.likelihoods(&Pvhk {
                         values: values.clone(),
                     })?;
                     let post = table.class_posterior(None);
