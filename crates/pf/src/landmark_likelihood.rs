@@ -82,21 +82,27 @@ impl Appearance {
 }
 
 impl Appearance {
-    /// True when observation `n` carries appearance evidence: its row is not flat. A view
-    /// without a descriptor (cut by the image border, too few pixels) gets a flat row, and
-    /// the update `position` has no rows at all.
+    /// Observation `n`'s row of the table (every class, and every view bin for `glsor3d`);
+    /// `None` without appearance or past the table's end.
     #[must_use]
-    pub fn is_described(&self, n: usize) -> bool {
-        let row = match self {
-            Appearance::None => return false,
+    pub fn row(&self, n: usize) -> Option<&[f64]> {
+        match self {
+            Appearance::None => None,
             Appearance::Class { classes, log_p } => log_p.get(n * classes..(n + 1) * classes),
             Appearance::View {
                 classes,
                 bins,
                 log_p,
             } => log_p.get(n * classes * bins..(n + 1) * classes * bins),
-        };
-        row.is_some_and(|r| r.iter().any(|&v| v != r[0]))
+        }
+    }
+
+    /// True when observation `n` carries appearance evidence: its row is not flat. A view
+    /// without a descriptor (cut by the image border, too few pixels) gets a flat row, and
+    /// the update `position` has no rows at all.
+    #[must_use]
+    pub fn is_described(&self, n: usize) -> bool {
+        self.row(n).is_some_and(|r| r.iter().any(|&v| v != r[0]))
     }
 
     /// The appearance log-likelihood of observation `n` if it is clutter: the log of its mean
@@ -105,12 +111,7 @@ impl Appearance {
     pub fn clutter_log_likelihood(&self, n: usize) -> f64 {
         let row = match self {
             Appearance::None => return 0.0,
-            Appearance::Class { classes, log_p } => &log_p[n * classes..(n + 1) * classes],
-            Appearance::View {
-                classes,
-                bins,
-                log_p,
-            } => &log_p[n * classes * bins..(n + 1) * classes * bins],
+            _ => self.row(n).unwrap_or_default(),
         };
         let m = row.iter().copied().fold(f64::NEG_INFINITY, f64::max);
         if m == f64::NEG_INFINITY {

@@ -262,12 +262,7 @@ fn shares_objects(hits: &[(usize, usize, f64, f64)]) -> bool {
 fn max_appearance(appearance: &Appearance, n: usize) -> f64 {
     let row = match appearance {
         Appearance::None => return 0.0,
-        Appearance::Class { classes, log_p } => log_p.get(n * classes..(n + 1) * classes),
-        Appearance::View {
-            classes,
-            bins,
-            log_p,
-        } => log_p.get(n * classes * bins..(n + 1) * classes * bins),
+        _ => appearance.row(n),
     };
     // NaN propagates through the fold as "not finite", sending the frame to the log path.
     row.map_or(f64::NAN, |r| {
