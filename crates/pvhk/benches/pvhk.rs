@@ -1,6 +1,18 @@
 //! Speed targets of issue #4: one descriptor from a ~20 000-vertex partial view (< 15 ms), and
 //! one descriptor against a 5 classes × 360 views library (< 2 ms). Single-threaded.
 //! Run: `cargo bench -p objloc-pvhk --bench pvhk`.
+//!
+//! **The 20 000-vertex target is met by the default decimation only.** At full resolution
+//! (20 567 vertices) the CPU time per descriptor, measured on the loaded 2-core machine, went
+//! 72 → 52 ms with the grid nested-dissection order (factorisation 41 → 15 ms). What remains:
+//! meshing 6.5, boundary 0.8, Laplacian 3 + ordering 1.5, factorisation 15, and the 11
+//! implicit-Euler solves the stopping rule needs at Δt = 0.01·area, 2 ms each: the solves alone
+//! exceed 15 ms. Fewer, longer steps change the descriptor (and every stored model). The
+//! decimated default (stride 2, ~5 100 vertices: 9.4 ms quiet, 12.5 ms CPU loaded) costs no
+//! class accuracy: `recognition_eval --set builtin --scale 1.0 --views 60 --no-lambda --bands
+//! 2.1 --ranges 1.8,2.4` gave 0.898 decimated against 0.860 at full resolution (7 classes,
+//! 420 views), median view error 6.8° / 4.8° (2.8° / 3.0° modulo symmetry).
+//! `pairwise` is the reference path the library scan must equal bit for bit.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use objloc_pvhk::distance::{MhdScratch, mhd_values_with};
