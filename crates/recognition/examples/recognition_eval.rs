@@ -16,6 +16,8 @@
 //!   --no-pool                   λ per class (default: one λ per band, the classes' mean)
 //!   --no-refine                 view angle = best stored view (no parabola refinement)
 //!   --no-lambda                 skip the λ comparison
+//!   --full-resolution           no decimation of the partial views (PVHK's default caps them
+//!                               at about 6000 mesh vertices)
 
 use objloc_recognition::{
     BandSelection, EvalConfig, ModelBuildConfig, ObjectSource, PROTOTYPE_MESHES, SensorConfig,
@@ -38,6 +40,7 @@ struct Args {
     selection: Option<BandSelection>,
     pool: bool,
     refine: bool,
+    full_resolution: bool,
 }
 
 fn parse() -> Args {
@@ -55,6 +58,7 @@ fn parse() -> Args {
         selection: None,
         pool: true,
         refine: true,
+        full_resolution: false,
     };
     let argv: Vec<String> = std::env::args().skip(1).collect();
     let pair = |s: &str| -> [f64; 2] {
@@ -83,10 +87,11 @@ fn parse() -> Args {
             }
             "--selection" if val == "all" => a.selection = Some(BandSelection::AllBands),
             "--selection" => a.selection = Some(BandSelection::NearestDepth),
-            flag @ ("--no-lambda" | "--no-pool" | "--no-refine") => {
+            flag @ ("--no-lambda" | "--no-pool" | "--no-refine" | "--full-resolution") => {
                 match flag {
                     "--no-lambda" => a.lambda = false,
                     "--no-pool" => a.pool = false,
+                    "--full-resolution" => a.full_resolution = true,
                     _ => a.refine = false,
                 }
                 i += 1;
@@ -109,13 +114,16 @@ fn main() {
         resolution_scale: args.scale,
         ..SensorConfig::default()
     };
-    let build = ModelBuildConfig {
+    let mut build = ModelBuildConfig {
         step_deg: args.step,
         height_m: args.height,
         pool_lambda: args.pool,
         sensor,
         ..ModelBuildConfig::default()
     };
+    if args.full_resolution {
+        build.pvhk.mesh.max_vertices = None;
+    }
     let build = ModelBuildConfig {
         band_ranges_m: args.bands.clone().unwrap_or(build.band_ranges_m.clone()),
         band_selection: args.selection.unwrap_or(build.band_selection),
