@@ -193,12 +193,13 @@ impl ParticleFilter {
         let effective_sample_size = self.particles.effective_sample_size();
         let estimate = estimate_pose(&self.particles, &self.cfg.estimate, self.seed, t)
             .expect("the filter always has particles");
-        let health = self.health.assess(
+        let health = self.health.assess_in_view(
             &estimate,
             &update,
             effective_sample_size,
             self.particles.len(),
             positions.len(),
+            &self.free,
         );
         let resampled = match &self.cfg.kld {
             Some(kld) => resample_kld(&mut self.particles, kld, self.seed, t) > 0,

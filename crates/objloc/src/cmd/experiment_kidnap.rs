@@ -37,13 +37,15 @@ pub fn run(a: &KidnapArgs) -> anyhow::Result<()> {
         KidnapConfig::full(a.seed)
     };
     cfg.particles = a.particles;
-    let filter = FilterConfig {
+    let mut filter = FilterConfig {
         update: objloc_pf::ObjectUpdateConfig {
             sigma_position: world.sensor.sigma_position,
             ..Default::default()
         },
         ..FilterConfig::default()
     };
+    // The failure flag's negative evidence judges what should be in view by this world's sensor.
+    filter.health.view.sensor = world.sensor.spec();
     let result = run_kidnap_with(&world, filter, &cfg, &super::progress::Bar::new())?;
     if a.json {
         return super::print_json(&result);

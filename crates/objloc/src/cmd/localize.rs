@@ -184,6 +184,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         ..FilterConfig::default()
     };
     cfg.update.sigma_position = a.sigma.unwrap_or(ds.meta.sensor.sigma_position);
+    cfg.health.view.sensor = ds.meta.sensor;
     cfg.update.association = a.association;
     let models = a
         .models
