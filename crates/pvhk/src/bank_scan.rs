@@ -10,10 +10,11 @@
 //! over the open points only, diagonal by diagonal, until every lane of every point is settled:
 //! the exact stopping criterion of the pairwise sweep, taken over the lanes.
 //!
-//! On the 5 classes × 360 views library of the benches this took the scan from 4.0 to about
-//! 1.9 ms (best of 200, on a loaded machine: `examples/` timings and `cargo bench -p objloc-pvhk
-//! --bench pvhk -- library`). Measured while tuning: 8 lanes beat 4 (2.3 ms) and equalled 16;
-//! leaving the dense sweep at 6/16 of the points open beat 1/16 … 16/16 (2.1 … 3.2 ms).
+//! On the 5 classes × 360 views library of the benches: 1.81 ms against 3.92 ms for the pairwise
+//! path (criterion medians, `cargo bench -p objloc-pvhk --bench pvhk -- library`, machine loaded,
+//! 1-minute load 2.7 on 2 cores). Measured while tuning: 8 lanes beat 4 (2.3 ms best of 200) and
+//! equalled 16; leaving the dense sweep at 6/16 of the points open beat 1/16 … 16/16
+//! (2.1 … 3.2 ms); explicit AVX2 instead of auto-vectorised arrays, 3.8 → 2.4 ms.
 //!
 //! **Why the figures are identical.** Every cell is computed by the same expression,
 //! `g + ys2·(a_i − b_j)·(a_i − b_j)` with `g = (k·Δx)²`; a minimum over a set of cells does not
@@ -216,8 +217,12 @@ fn block_means<O: LaneOps>(
     let mut k = 1;
     while k <= reach {
         let g = gaps[k];
-        // Counting costs about one diagonal: do it every other one.
-        if k % 2 == 1 && count_open(ops, row, g) + count_open(ops, col, g) <= l * DENSE_SHARE / 8 {
+        // Counting costs about one diagonal: do it every other one, from the diagonal where
+        // enough points usually settled for it to pay (1 and 3 kept the dense sweep anyway).
+        if k % 2 == 1
+            && k >= FIRST_COUNT
+            && count_open(ops, row, g) + count_open(ops, col, g) <= l * DENSE_SHARE / 8
+        {
             break;
         }
         let d = Diagonal { ops, g, ys2 };
@@ -245,6 +250,9 @@ fn block_means<O: LaneOps>(
 
 /// The dense sweep stops once at most `DENSE_SHARE / 8` of the 2L rows and columns are open.
 const DENSE_SHARE: usize = 6;
+
+/// The first diagonal at which the open points are counted.
+const FIRST_COUNT: usize = 5;
 
 /// `(1/L) Σ_i √best_i` per lane, summed in the order of the pairwise path.
 #[inline(always)]
