@@ -33,6 +33,7 @@
 //! ```
 
 pub mod bank_scan;
+mod bank_tail;
 pub mod boundary;
 pub mod cloud;
 pub mod cloud_io;
