@@ -3,32 +3,12 @@
 //! give every particle zero likelihood. The filter must stay finite and normalized, never
 //! collapse to nonsense, and raise its failure flag where the estimate cannot be trusted.
 
-use objloc_core::Se2;
-use objloc_core::object_map::{Bounds, MapObject, ObjectMap};
-use objloc_pf::{Appearance, FailureCause, FilterConfig, ParticleFilter, StepReport};
+mod common;
 
-fn map(objects: &[(f64, f64)], w: f64, h: f64) -> ObjectMap {
-    ObjectMap {
-        version: 1,
-        bounds: Bounds {
-            min: [0.0, 0.0],
-            max: [w, h],
-        },
-        free_space: None,
-        objects: objects
-            .iter()
-            .enumerate()
-            .map(|(i, &(x, y))| MapObject {
-                id: i as u32 + 1,
-                class: "chair".into(),
-                x,
-                y,
-                theta: 0.0,
-                radius: None,
-            })
-            .collect(),
-    }
-}
+use common::{loop_pose, map, observe_within};
+use objloc_core::Se2;
+use objloc_core::object_map::ObjectMap;
+use objloc_pf::{Appearance, FailureCause, FilterConfig, ParticleFilter, StepReport};
 
 /// An asymmetric room: four objects at no symmetric arrangement.
 fn asymmetric() -> ObjectMap {
@@ -37,22 +17,12 @@ fn asymmetric() -> ObjectMap {
 
 /// The robot's true pose at step `t`: a loop around `centre`, facing along the path.
 fn truth(t: usize, centre: [f64; 2], r: f64) -> Se2 {
-    let a = 0.12 * t as f64;
-    Se2::new(
-        centre[0] + r * a.cos(),
-        centre[1] + r * a.sin(),
-        a + std::f64::consts::FRAC_PI_2,
-    )
+    loop_pose(t, centre, r)
 }
 
 /// Noise-free observations: every map object within 4 m, in the robot's frame.
 fn observe(m: &ObjectMap, pose: &Se2) -> Vec<[f64; 2]> {
-    let inv = pose.inverse();
-    m.objects
-        .iter()
-        .map(|o| inv.transform_point([o.x, o.y]))
-        .filter(|p| p[0].hypot(p[1]) < 4.0)
-        .collect()
+    observe_within(m, pose, 4.0)
 }
 
 fn filter(m: &ObjectMap, seed: u64) -> ParticleFilter {

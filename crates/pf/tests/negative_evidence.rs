@@ -3,56 +3,28 @@
 //! still faces the objects and nothing is observed: no observation is surprising, so only the
 //! missing detections ([`HealthMonitor::assess_in_view`]) can tell that the estimate is wrong.
 
+mod common;
+
+use common::{loop_pose, map, observe_within};
 use objloc_core::Se2;
-use objloc_core::object_map::{Bounds, MapObject, ObjectMap};
+use objloc_core::object_map::ObjectMap;
 use objloc_pf::free_space::FreeSpace;
 use objloc_pf::health::HealthMonitor;
 use objloc_pf::{Appearance, FailureCause, FilterConfig, HealthConfig, ParticleFilter};
 
 /// A 16 × 6 m corridor with four objects in its left half, none in the right.
 fn corridor() -> ObjectMap {
-    let object = |id, x, y| MapObject {
-        id,
-        class: "chair".into(),
-        x,
-        y,
-        theta: 0.0,
-        radius: None,
-    };
-    ObjectMap {
-        version: 1,
-        bounds: Bounds {
-            min: [0.0, 0.0],
-            max: [16.0, 6.0],
-        },
-        free_space: None,
-        objects: vec![
-            object(1, 1.0, 1.2),
-            object(2, 6.5, 1.0),
-            object(3, 5.0, 4.8),
-            object(4, 2.2, 4.0),
-        ],
-    }
+    map(&[(1.0, 1.2), (6.5, 1.0), (5.0, 4.8), (2.2, 4.0)], 16.0, 6.0)
 }
 
 /// A loop around (4, 3) in the left half, facing along the path.
 fn on_loop(t: usize) -> Se2 {
-    let a = 0.12 * t as f64;
-    Se2::new(
-        4.0 + 1.5 * a.cos(),
-        3.0 + 1.5 * a.sin(),
-        a + std::f64::consts::FRAC_PI_2,
-    )
+    loop_pose(t, [4.0, 3.0], 1.5)
 }
 
 /// A 360° sensor reaching 4.5 m, noise-free: the map objects in range, in the robot frame.
 fn observe(m: &ObjectMap, pose: &Se2) -> Vec<[f64; 2]> {
-    let inv = pose.inverse();
-    m.objects
-        .iter()
-        .map(|o| inv.transform_point([o.x, o.y]))
-        .filter(|p| p[0].hypot(p[1]) <= 4.5)
-        .collect()
+    observe_within(m, pose, 4.5 + 1e-9)
 }
 
 #[test]
