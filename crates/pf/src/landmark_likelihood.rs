@@ -64,6 +64,7 @@ pub enum Appearance {
 impl Appearance {
     /// The appearance log-likelihood of observation `n` against an object of class `class`
     /// seen from view angle `view` (radians, any range).
+    #[inline]
     #[must_use]
     pub fn log_likelihood(&self, n: usize, class: usize, view: impl FnOnce() -> f64) -> f64 {
         match self {
@@ -121,12 +122,20 @@ impl Appearance {
     }
 }
 
-/// Linear interpolation in a table of `row.len()` values equally spaced over `[0, 2π)`.
+/// Linear interpolation in a table of `row.len()` values equally spaced over `[0, 2π)`; the
+/// per-particle fast path (`linear_update`) calls it with `angle` already in range, which
+/// skips the wrap.
+#[inline]
 #[must_use]
 pub fn interpolate_circular(row: &[f64], angle: f64) -> f64 {
     let b = row.len();
-    let f = wrap_2pi(angle) / std::f64::consts::TAU * b as f64;
-    let i = (f.floor() as usize).min(b - 1);
+    let angle = if (0.0..std::f64::consts::TAU).contains(&angle) {
+        angle
+    } else {
+        wrap_2pi(angle)
+    };
+    let f = angle * (b as f64 / std::f64::consts::TAU);
+    let i = (f as usize).min(b - 1);
     let t = f - i as f64;
     let (a, c) = (row[i], row[(i + 1) % b]);
     if t == 0.0 { a } else { a + t * (c - a) }

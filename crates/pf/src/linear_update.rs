@@ -196,7 +196,7 @@ impl<'a> FrameTables<'a> {
     /// The scaled `p(z_n | s, o_k)` for a hit at squared distance `d2` and view angle `view`.
     #[inline]
     fn entry(&self, n: usize, o: &Landmark, d2: f64, view: f64) -> f64 {
-        let log_a = self.offset[n] + self.appearance_log(n, o.class, view);
+        let log_a = self.offset[n] + self.appearance.log_likelihood(n, o.class, || view);
         match &self.mixture[n] {
             None => (log_a - d2 * self.inv_2s2).exp(),
             Some([(wp, ap), (wb, ab)]) => {
@@ -226,28 +226,6 @@ impl<'a> FrameTables<'a> {
             s.a[n * cols + s.cols.len() + n] = c;
         }
         joint_likelihood(&s.a, rows, cols, self.cfg.association, &mut s.dp)
-    }
-
-    /// `log p(d_n | c, v)`, linearly interpolated between view bins as
-    /// [`Appearance::log_likelihood`] does; `view` is already in `[0, 2π)`.
-    #[inline]
-    fn appearance_log(&self, n: usize, class: usize, view: f64) -> f64 {
-        match self.appearance {
-            Appearance::None => 0.0,
-            Appearance::Class { classes, log_p } => log_p[n * classes + class],
-            Appearance::View {
-                classes,
-                bins,
-                log_p,
-            } => {
-                let row = &log_p[(n * classes + class) * bins..(n * classes + class + 1) * bins];
-                let f = view * (*bins as f64 / TAU);
-                let i = (f as usize).min(bins - 1);
-                let t = f - i as f64;
-                let (a, c) = (row[i], row[(i + 1) % bins]);
-                if t == 0.0 { a } else { a + t * (c - a) }
-            }
-        }
     }
 }
 
