@@ -58,15 +58,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let mut ds = ds;
                 if oracle {
                     // The ceiling: T̃ replaced by the true centre (what a bias-free sensor gives).
-                    let gt: Vec<Se2> = ds
-                        .ground_truth
-                        .as_ref()
-                        .unwrap()
-                        .iter()
-                        .map(|g| g.pose)
-                        .collect();
                     let map = ds.map.clone();
-                    for (f, g) in ds.frames.iter_mut().zip(&gt) {
+                    for (f, g) in ds.frames.iter_mut().zip(&truth) {
                         for o in &mut f.objects {
                             let id = o.truth.as_ref().and_then(|x| x.object_id);
                             if let Some(m) = map.objects.iter().find(|m| Some(m.id) == id) {

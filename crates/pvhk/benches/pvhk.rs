@@ -16,8 +16,8 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use objloc_pvhk::distance::{MhdScratch, mhd_values_with};
-use objloc_pvhk::synthetic::{SyntheticCamera, SyntheticObject};
-use objloc_pvhk::{DistanceConfig, ModelLibrary, PvhkConfig, build_model, compute_descriptor};
+use objloc_pvhk::synthetic::{SyntheticCamera, SyntheticObject, benchmark_library};
+use objloc_pvhk::{PvhkConfig, compute_descriptor};
 use std::hint::black_box;
 
 fn descriptor(c: &mut Criterion) {
@@ -53,48 +53,7 @@ fn descriptor(c: &mut Criterion) {
 }
 
 fn library(c: &mut Criterion) {
-    // 5 classes × 360 views (1°), rendered at 160×120 to keep the setup short.
-    let cam = SyntheticCamera {
-        width: 160,
-        height: 120,
-        focal: 131.25,
-        ..SyntheticCamera::default()
-    };
-    let cfg = PvhkConfig::default();
-    let objects = [
-        ("chair", 1, SyntheticObject::chair()),
-        ("table", 2, SyntheticObject::table()),
-        ("box", 2, SyntheticObject::cuboid(0.8, 0.4, 0.5)),
-        ("night_stand", 4, SyntheticObject::cuboid(0.45, 0.45, 0.6)),
-        ("trash", 0, SyntheticObject::cylinder(0.15, 0.6)),
-    ];
-    let models = objects
-        .iter()
-        .map(|(name, order, obj)| {
-            // Stored over the full circle whatever the symmetry, as a worst case of 360 views each.
-            let views: Vec<(f64, _)> = (0..360)
-                .map(|k| {
-                    (
-                        (k as f64).to_radians(),
-                        cam.render(obj, (k as f64).to_radians()),
-                    )
-                })
-                .collect();
-            let mut m = build_model(name, 1, &views, &cfg, &DistanceConfig::default()).unwrap();
-            m.symmetry_order = if *order == 0 { 0 } else { 1 };
-            m
-        })
-        .collect();
-    let lib = ModelLibrary::new(models).unwrap();
-    let query = compute_descriptor(
-        &SyntheticCamera {
-            distance: 1.8,
-            ..cam
-        }
-        .render(&SyntheticObject::chair(), 1.1),
-        &cfg,
-    )
-    .unwrap();
+    let (lib, query) = benchmark_library(&PvhkConfig::default()).unwrap();
     let mut g = c.benchmark_group("library");
     g.bench_function("one_descriptor_vs_5x360_views", |b| {
         b.iter(|| lib.likelihoods(black_box(&query)).unwrap())

@@ -247,3 +247,47 @@ fn unit(a: [f64; 3]) -> [f64; 3] {
     let n = norm(a).max(1e-300);
     [a[0] / n, a[1] / n, a[2] / n]
 }
+
+/// The library scan's benchmark case (issue #4 item 7): five synthetic classes (a chair, a
+/// table, two boxes, a rotationally symmetric trash can) each stored over the full circle at
+/// 1° — 5 × 360 views, rendered at 160×120 to keep the setup short — and a query view of the
+/// chair from 1.8 m at 1.1 rad. Shared by `cargo bench -p objloc-pvhk` and `objloc bench`.
+pub fn benchmark_library(
+    cfg: &crate::PvhkConfig,
+) -> Result<(crate::ModelLibrary, crate::Pvhk), crate::PvhkError> {
+    let cam = SyntheticCamera {
+        width: 160,
+        height: 120,
+        focal: 131.25,
+        ..SyntheticCamera::default()
+    };
+    let objects = [
+        ("chair", 1, SyntheticObject::chair()),
+        ("table", 2, SyntheticObject::table()),
+        ("box", 2, SyntheticObject::cuboid(0.8, 0.4, 0.5)),
+        ("night_stand", 4, SyntheticObject::cuboid(0.45, 0.45, 0.6)),
+        ("trash", 0, SyntheticObject::cylinder(0.15, 0.6)),
+    ];
+    let models = objects
+        .iter()
+        .map(|(name, order, obj)| {
+            // Stored over the full circle whatever the symmetry, as a worst case of 360 views each.
+            let views: Vec<(f64, _)> = (0..360)
+                .map(|k| {
+                    let v = f64::from(k).to_radians();
+                    (v, cam.render(obj, v))
+                })
+                .collect();
+            let mut m =
+                crate::build_model(name, 1, &views, cfg, &crate::DistanceConfig::default())?;
+            m.symmetry_order = if *order == 0 { 0 } else { 1 };
+            Ok(m)
+        })
+        .collect::<Result<Vec<_>, crate::PvhkError>>()?;
+    let query_cam = SyntheticCamera {
+        distance: 1.8,
+        ..cam
+    };
+    let query = crate::compute_descriptor(&query_cam.render(&SyntheticObject::chair(), 1.1), cfg)?;
+    Ok((crate::ModelLibrary::new(models)?, query))
+}

@@ -5,8 +5,8 @@ use objloc_core::Se2;
 use objloc_core::rng::stream;
 use objloc_pf::synthetic_scene::build_scene;
 use objloc_pf::{FilterConfig, ParticleFilter};
-use objloc_pvhk::synthetic::{SyntheticCamera, SyntheticObject};
-use objloc_pvhk::{DistanceConfig, ModelLibrary, PvhkConfig, build_model, compute_descriptor};
+use objloc_pvhk::synthetic::{SyntheticCamera, SyntheticObject, benchmark_library};
+use objloc_pvhk::{PvhkConfig, compute_descriptor};
 use objloc_render::world::{builtin_room, room_viewpoint};
 use objloc_render::{DepthCamera, NoiseModel, ScanConfig, render_frame, render_scan};
 use objloc_scanmatch::Scan;
@@ -169,44 +169,10 @@ fn descriptor_ms(decimated: bool, reps: usize) -> anyhow::Result<f64> {
     }))
 }
 
-/// A library of five synthetic objects × 360 one-degree views, rendered at 160×120.
+/// One descriptor against five synthetic classes × 360 one-degree views
+/// ([`objloc_pvhk::synthetic::benchmark_library`], the criterion bench's case).
 fn library_scan_ms(reps: usize) -> anyhow::Result<f64> {
-    let cam = SyntheticCamera {
-        width: 160,
-        height: 120,
-        focal: 131.25,
-        ..SyntheticCamera::default()
-    };
-    let cfg = PvhkConfig::default();
-    let objects = [
-        ("chair", SyntheticObject::chair()),
-        ("table", SyntheticObject::table()),
-        ("box", SyntheticObject::cuboid(0.8, 0.4, 0.5)),
-        ("night_stand", SyntheticObject::cuboid(0.45, 0.45, 0.6)),
-        ("trash", SyntheticObject::cylinder(0.15, 0.6)),
-    ];
-    let mut models = Vec::new();
-    for (name, obj) in &objects {
-        let views: Vec<(f64, _)> = (0..360)
-            .map(|k| {
-                let v = f64::from(k).to_radians();
-                (v, cam.render(obj, v))
-            })
-            .collect();
-        models.push(build_model(
-            name,
-            1,
-            &views,
-            &cfg,
-            &DistanceConfig::default(),
-        )?);
-    }
-    let lib = ModelLibrary::new(models)?;
-    let query_cam = SyntheticCamera {
-        distance: 1.8,
-        ..cam
-    };
-    let query = compute_descriptor(&query_cam.render(&SyntheticObject::chair(), 1.1), &cfg)?;
+    let (lib, query) = benchmark_library(&PvhkConfig::default())?;
     Ok(median_ms(reps, || {
         black_box(lib.likelihoods(black_box(&query)).ok());
     }))
