@@ -67,27 +67,25 @@ pub fn mean_resultant_length(angles: &[f64], weights: &[f64]) -> f64 {
 /// `atan2(y, x)` by a degree-11 odd minimax polynomial for atan on `[0, 1]` plus octant
 /// reflections; absolute error below 2e-5 rad, ample for 1° bins and Eq. 6's view angle, and
 /// several times faster than libm's in the particle and scan-matching inner loops.
+///
+/// Written without branches (every reflection is a select), so that loops calling it
+/// vectorize; `(0, 0)` gives 0.
 #[inline]
 #[must_use]
 pub fn fast_atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
-    let (lo, hi) = if ax < ay { (ax, ay) } else { (ay, ax) };
-    if hi == 0.0 {
-        return 0.0;
-    }
+    let steep = ax < ay;
+    let (lo, hi) = (if steep { ax } else { ay }, if steep { ay } else { ax });
     let a = lo / hi;
     let s = a * a;
     let mut r = a
         * (0.999_977_26
             + s * (-0.332_623_47
                 + s * (0.193_543_46 + s * (-0.116_432_87 + s * (0.052_653_32 - s * 0.011_721_2)))));
-    if ay > ax {
-        r = FRAC_PI_2 - r;
-    }
-    if x < 0.0 {
-        r = PI - r;
-    }
-    if y < 0.0 { -r } else { r }
+    r = if steep { FRAC_PI_2 - r } else { r };
+    r = if x < 0.0 { PI - r } else { r };
+    r = if y < 0.0 { -r } else { r };
+    if hi == 0.0 { 0.0 } else { r }
 }
 
 #[cfg(test)]

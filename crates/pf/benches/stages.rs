@@ -20,8 +20,9 @@ fn converged(scene: &Scene, particles: usize) -> ParticleFilter {
         ..FilterConfig::default()
     };
     let mut pf = ParticleFilter::new(&scene.map, cfg, 1).expect("free space");
-    let warmup = if particles > 100_000 { 4 } else { 12 };
-    for f in scene.frames.iter().take(warmup) {
+    // As many frames as the step benchmark warms up: fewer leave a million particles spread
+    // over the map, where most die at the first observation and the update looks cheap.
+    for f in scene.frames.iter().take(20) {
         pf.step(f.pose, &f.positions, &f.view);
     }
     pf
@@ -42,10 +43,10 @@ fn stages(c: &mut Criterion) {
         timed(&mut g, particles);
         let pf = converged(&scene, particles);
         let cfg = *pf.config();
-        let f = &scene.frames[12];
+        let f = &scene.frames[20];
         let p0 = pf.particles().clone();
         let id = |s: &str| BenchmarkId::new(s, format!("{particles}p_1000o_3obs"));
-        let (from, to) = (scene.frames[11].pose, f.pose);
+        let (from, to) = (scene.frames[19].pose, f.pose);
         g.bench_function(id("predict"), |b| {
             b.iter_batched_ref(
                 || p0.clone(),
@@ -94,7 +95,7 @@ fn stages(c: &mut Criterion) {
     let update = |g: &mut Group<'_>, objects: usize, obs: usize| {
         let scene = build_scene(objects, obs, 7);
         let pf = converged(&scene, 2_000);
-        let f = &scene.frames[12];
+        let f = &scene.frames[20];
         let p0: Particles = pf.particles().clone();
         let cfg = *pf.config();
         g.bench_function(

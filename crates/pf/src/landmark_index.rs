@@ -114,24 +114,47 @@ impl LandmarkIndex {
     /// and possibly a few beyond it (callers check the distance).
     #[inline]
     pub fn for_each_near(&self, x: f64, y: f64, mut f: impl FnMut(usize)) {
+        if let Some((ci, cj)) = self.cell_of(x, y) {
+            self.for_each_in_cells([ci - 1, ci + 1], [cj - 1, cj + 1], |k, _| f(k));
+        }
+    }
+
+    /// The grid cell `(i, j)` of `(x, y)`, which may lie outside the grid, or `None` for
+    /// coordinates too far or not finite (which [`Self::for_each_near`] gives no objects).
+    /// An object is near a point when its cell is within one of the point's in `i` and in `j`.
+    #[inline]
+    pub(crate) fn cell_of(&self, x: f64, y: f64) -> Option<(i64, i64)> {
         let g = &self.grid;
         let fi = (x - g.origin[0]) * g.inv_cell;
         let fj = (y - g.origin[1]) * g.inv_cell;
-        if !(fi.abs() < 1e15 && fj.abs() < 1e15) {
-            return;
-        }
-        let (ci, cj) = (floor_i64(fi), floor_i64(fj));
-        let (w, h) = (g.dims[0] as i64, g.dims[1] as i64);
-        for j in (cj - 1).max(0)..=(cj + 1).min(h - 1) {
-            let i0 = (ci - 1).max(0);
-            let i1 = (ci + 1).min(w - 1);
-            if i0 > i1 {
-                continue;
-            }
+        (fi.abs() < 1e15 && fj.abs() < 1e15).then(|| (floor_i64(fi), floor_i64(fj)))
+    }
+
+    /// The grid's size in cells, `(columns i, rows j)`.
+    pub(crate) fn grid_dims(&self) -> (i64, i64) {
+        (self.grid.dims[0] as i64, self.grid.dims[1] as i64)
+    }
+
+    /// Calls `f(k, (i, j))` for every object in the cells `i ∈ [i0, i1]`, `j ∈ [j0, j1]` (clipped
+    /// to the grid), in one fixed order over all objects (row `j`, then column `i`, then map
+    /// order), so that any set of cells lists its objects in the same relative order.
+    #[inline]
+    pub(crate) fn for_each_in_cells(
+        &self,
+        [i0, i1]: [i64; 2],
+        [j0, j1]: [i64; 2],
+        mut f: impl FnMut(usize, (i64, i64)),
+    ) {
+        let g = &self.grid;
+        let (w, h) = self.grid_dims();
+        let (i0, i1) = (i0.max(0), i1.min(w - 1));
+        for j in j0.max(0)..=j1.min(h - 1) {
             let row = (j * w) as usize;
-            let (a, b) = (g.starts[row + i0 as usize], g.starts[row + i1 as usize + 1]);
-            for &k in &g.members[a as usize..b as usize] {
-                f(k as usize);
+            for i in i0..=i1 {
+                let (a, b) = (g.starts[row + i as usize], g.starts[row + i as usize + 1]);
+                for &k in &g.members[a as usize..b as usize] {
+                    f(k as usize, (i, j));
+                }
             }
         }
     }

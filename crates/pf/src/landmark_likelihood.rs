@@ -6,8 +6,9 @@
 //! models (descriptor against every class and stored view); here they are tables, so the
 //! per-particle cost is a lookup.
 
-use objloc_core::angle::wrap_2pi;
+use objloc_core::angle::{fast_atan2, wrap_2pi};
 use serde::{Deserialize, Serialize};
+use std::f64::consts::{PI, TAU};
 
 /// Which update of GLSOR-3D weighs the particles.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -137,7 +138,7 @@ pub fn interpolate_circular(row: &[f64], angle: f64) -> f64 {
     let f = angle * (b as f64 / std::f64::consts::TAU);
     let i = (f as usize).min(b - 1);
     let t = f - i as f64;
-    let (a, c) = (row[i], row[(i + 1) % b]);
+    let (a, c) = (row[i], row[if i + 1 == b { 0 } else { i + 1 }]);
     if t == 0.0 { a } else { a + t * (c - a) }
 }
 
@@ -152,6 +153,23 @@ pub fn view_angle(
     object_theta: f64,
 ) -> f64 {
     wrap_2pi((robot_y - object_y).atan2(robot_x - object_x) - object_theta)
+}
+
+/// [`view_angle`] with [`fast_atan2`] (error below 2e-5 rad, far under the 1° bins), for the
+/// per-particle path.
+#[inline]
+pub(crate) fn fast_view_angle(rx: f64, ry: f64, ox: f64, oy: f64, otheta: f64) -> f64 {
+    let mut v = fast_atan2(ry - oy, rx - ox) - otheta;
+    if !(-8.0 * PI..8.0 * PI).contains(&v) {
+        return wrap_2pi(v);
+    }
+    while v < 0.0 {
+        v += TAU;
+    }
+    while v >= TAU {
+        v -= TAU;
+    }
+    v
 }
 
 /// Eq. 4 of GLSOR-3D as a normalized density:

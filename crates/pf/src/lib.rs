@@ -60,6 +60,9 @@
 pub mod anchor_estimate;
 pub mod assignment_permanent;
 pub mod augmented_mcl;
+mod block_gating;
+mod block_lanes;
+mod block_likelihood;
 pub mod filter;
 pub mod free_space;
 pub mod global_initialization;

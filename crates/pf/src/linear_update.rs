@@ -11,15 +11,14 @@
 
 use crate::assignment_permanent::{Association, joint_likelihood};
 use crate::landmark_index::{Landmark, LandmarkIndex};
-use crate::landmark_likelihood::Appearance;
+use crate::landmark_likelihood::{Appearance, fast_view_angle};
 use crate::object_update::ObjectUpdateConfig;
-use objloc_core::angle::fast_atan2;
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::TAU;
 
 /// The constants of one frame.
 pub(crate) struct FrameTables<'a> {
-    positions: &'a [[f64; 2]],
-    appearance: &'a Appearance,
+    pub(crate) positions: &'a [[f64; 2]],
+    pub(crate) appearance: &'a Appearance,
     cfg: &'a ObjectUpdateConfig,
     inv_2s2: f64,
     /// With [`crate::object_update::PrecisePosition`]: `(share, 1/2σ²)` of each component,
@@ -29,13 +28,13 @@ pub(crate) struct FrameTables<'a> {
     gate2: f64,
     /// The squared gate on an object's centre: wider than `gate2` by the largest observation
     /// offset ([`crate::observation_offset`]), if the index has any.
-    centre_gate2: f64,
+    pub(crate) centre_gate2: f64,
     /// Whether hits need the view angle of Eq. 6 (for the appearance table or the offsets).
-    needs_view: bool,
+    pub(crate) needs_view: bool,
     /// Added to `−d²/2σ² + log p(d_n | ·)` to give the scaled log entry of row `n`.
     offset: Vec<f64>,
     /// The scaled clutter entry of each row (linear), if the clutter model is on.
-    clutter: Vec<f64>,
+    pub(crate) clutter: Vec<f64>,
     /// `Σ_n shift_n`: the log of the factor the linear likelihood is divided by.
     pub(crate) log_shift: f64,
 }
@@ -43,8 +42,8 @@ pub(crate) struct FrameTables<'a> {
 /// Per-particle scratch, reused across the particles of a chunk.
 #[derive(Default)]
 pub(crate) struct Scratch {
-    /// `(observation n, object k, squared distance, view angle)` of each gated pair.
-    hits: Vec<(usize, usize, f64, f64)>,
+    /// `(observation n, object k, scaled p(z_n | s, o_k))` of each gated pair, by observation.
+    pub(crate) hits: Vec<(usize, usize, f64)>,
     cols: Vec<usize>,
     a: Vec<f64>,
     dp: Vec<f64>,
@@ -119,6 +118,7 @@ impl<'a> FrameTables<'a> {
     }
 
     /// `p(Z | s, m) / e^{log_shift}` for the particle `s = (x, y, θ)`.
+    #[cfg(test)]
     pub(crate) fn likelihood(
         &self,
         x: f64,
@@ -128,6 +128,18 @@ impl<'a> FrameTables<'a> {
         s: &mut Scratch,
     ) -> f64 {
         let (sn, cs) = theta.sin_cos();
+        self.likelihood_rotated(x, y, [sn, cs], index, s)
+    }
+
+    /// [`Self::likelihood`] with `(sin θ, cos θ)` given, walking the grid per observation.
+    pub(crate) fn likelihood_rotated(
+        &self,
+        x: f64,
+        y: f64,
+        [sn, cs]: [f64; 2],
+        index: &LandmarkIndex,
+        s: &mut Scratch,
+    ) -> f64 {
         s.hits.clear();
         let mut rows_hit = 0;
         for (n, t) in self.positions.iter().enumerate() {
@@ -136,7 +148,7 @@ impl<'a> FrameTables<'a> {
             let before = s.hits.len();
             index.for_each_near(p[0], p[1], |k| {
                 let o = &index.landmarks[k];
-                let mut d2 = (p[0] - o.x) * (p[0] - o.x) + (p[1] - o.y) * (p[1] - o.y);
+                let d2 = (p[0] - o.x) * (p[0] - o.x) + (p[1] - o.y) * (p[1] - o.y);
                 if d2 > self.centre_gate2 {
                     return;
                 }
@@ -145,22 +157,46 @@ impl<'a> FrameTables<'a> {
                 } else {
                     0.0
                 };
-                if index.observation_offsets().is_some() {
-                    // Eq. 4 against where the object's visible surface is expected.
-                    let q = index.predicted_position(k, view);
-                    d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]);
-                }
-                if d2 <= self.gate2 {
-                    s.hits.push((n, k, d2, view));
+                if let Some(d2) = self.gate(index, k, p, d2, view) {
+                    s.hits.push((n, k, self.entry(n, o, d2, view)));
                 }
             });
-            if s.hits.len() > before {
-                rows_hit += 1;
-            } else if self.clutter.is_empty() {
-                // An observation no object explains: the permanent is zero.
+            if !self.row_explained(s.hits.len() > before, &mut rows_hit) {
                 return 0.0;
             }
         }
+        self.joint(s, rows_hit)
+    }
+
+    /// The squared distance by which object `k` passes the gate for an observation at global
+    /// position `p` (`d2` from the object's centre), or `None`: against the centre, or with
+    /// observation offsets against where its visible surface is expected from `view` (Eq. 4).
+    #[inline]
+    pub(crate) fn gate(
+        &self,
+        index: &LandmarkIndex,
+        k: usize,
+        p: [f64; 2],
+        mut d2: f64,
+        view: f64,
+    ) -> Option<f64> {
+        if index.observation_offsets().is_some() {
+            let q = index.predicted_position(k, view);
+            d2 = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]);
+        }
+        (d2 <= self.gate2).then_some(d2)
+    }
+
+    /// Counts a row with hits; false when a row without any leaves the particle impossible (an
+    /// observation no object explains, and no clutter model: the permanent is zero).
+    #[inline]
+    pub(crate) fn row_explained(&self, hit: bool, rows_hit: &mut usize) -> bool {
+        *rows_hit += usize::from(hit);
+        hit || !self.clutter.is_empty()
+    }
+
+    /// The joint likelihood of the gathered hits (Eq. 5 read as a permanent).
+    pub(crate) fn joint(&self, s: &mut Scratch, rows_hit: usize) -> f64 {
         if rows_hit == 0 && self.clutter.is_empty() {
             return 0.0;
         }
@@ -173,29 +209,14 @@ impl<'a> FrameTables<'a> {
         {
             // No object is gated by two observations: the permanent is the product of the row
             // sums (exact), with no matrix to build.
-            return self.product_of_row_sums(index, s);
+            return product_of_row_sums(&s.hits);
         }
-        self.permanent(index, s)
-    }
-
-    /// `Π_n Σ_k p(z_n | s, o_k)` over the gated hits (sorted by observation).
-    fn product_of_row_sums(&self, index: &LandmarkIndex, s: &Scratch) -> f64 {
-        let (mut product, mut row_sum, mut row) = (1.0, 0.0, usize::MAX);
-        for &(n, k, d2, view) in &s.hits {
-            if n != row {
-                if row != usize::MAX {
-                    product *= row_sum;
-                }
-                (row, row_sum) = (n, 0.0);
-            }
-            row_sum += self.entry(n, &index.landmarks[k], d2, view);
-        }
-        product * row_sum
+        self.permanent(s)
     }
 
     /// The scaled `p(z_n | s, o_k)` for a hit at squared distance `d2` and view angle `view`.
     #[inline]
-    fn entry(&self, n: usize, o: &Landmark, d2: f64, view: f64) -> f64 {
+    pub(crate) fn entry(&self, n: usize, o: &Landmark, d2: f64, view: f64) -> f64 {
         let log_a = self.offset[n] + self.appearance.log_likelihood(n, o.class, || view);
         match &self.mixture[n] {
             None => (log_a - d2 * self.inv_2s2).exp(),
@@ -207,10 +228,10 @@ impl<'a> FrameTables<'a> {
 
     /// The general case: the matrix of scaled entries (plus the clutter columns) and its
     /// permanent by [`joint_likelihood`].
-    fn permanent(&self, index: &LandmarkIndex, s: &mut Scratch) -> f64 {
+    fn permanent(&self, s: &mut Scratch) -> f64 {
         let rows = self.positions.len();
         s.cols.clear();
-        for &(_, k, _, _) in &s.hits {
+        for &(_, k, _) in &s.hits {
             if !s.cols.contains(&k) {
                 s.cols.push(k);
             }
@@ -218,9 +239,9 @@ impl<'a> FrameTables<'a> {
         let cols = s.cols.len() + self.clutter.len();
         s.a.clear();
         s.a.resize(rows * cols, 0.0);
-        for &(n, k, d2, view) in &s.hits {
+        for &(n, k, e) in &s.hits {
             let c = s.cols.iter().position(|&q| q == k).unwrap_or(0);
-            s.a[n * cols + c] = self.entry(n, &index.landmarks[k], d2, view);
+            s.a[n * cols + c] = e;
         }
         for (n, &c) in self.clutter.iter().enumerate() {
             s.a[n * cols + s.cols.len() + n] = c;
@@ -229,11 +250,26 @@ impl<'a> FrameTables<'a> {
     }
 }
 
+/// `Π_n Σ_k p(z_n | s, o_k)` over the gated hits (sorted by observation).
+fn product_of_row_sums(hits: &[(usize, usize, f64)]) -> f64 {
+    let (mut product, mut row_sum, mut row) = (1.0, 0.0, usize::MAX);
+    for &(n, _, e) in hits {
+        if n != row {
+            if row != usize::MAX {
+                product *= row_sum;
+            }
+            (row, row_sum) = (n, 0.0);
+        }
+        row_sum += e;
+    }
+    product * row_sum
+}
+
 /// True when one object is gated by two different observations.
-fn shares_objects(hits: &[(usize, usize, f64, f64)]) -> bool {
+fn shares_objects(hits: &[(usize, usize, f64)]) -> bool {
     hits.iter()
         .enumerate()
-        .any(|(i, &(n, k, _, _))| hits[i + 1..].iter().any(|&(m, q, _, _)| q == k && m != n))
+        .any(|(i, &(n, k, _))| hits[i + 1..].iter().any(|&(m, q, _)| q == k && m != n))
 }
 
 /// The largest appearance log-likelihood of observation `n` (0 without appearance).
@@ -249,23 +285,6 @@ fn max_appearance(appearance: &Appearance, n: usize) -> f64 {
             |m, v| if v.is_nan() { v } else { m.max(v) },
         )
     })
-}
-
-/// The view angle of Eq. 6 (as [`crate::landmark_likelihood::view_angle`]) in `[0, 2π)`, with
-/// [`fast_atan2`](objloc_core::angle::fast_atan2).
-#[inline]
-fn fast_view_angle(rx: f64, ry: f64, ox: f64, oy: f64, otheta: f64) -> f64 {
-    let mut v = fast_atan2(ry - oy, rx - ox) - otheta;
-    if !(-8.0 * PI..8.0 * PI).contains(&v) {
-        return objloc_core::angle::wrap_2pi(v);
-    }
-    while v < 0.0 {
-        v += TAU;
-    }
-    while v >= TAU {
-        v -= TAU;
-    }
-    v
 }
 
 #[cfg(test)]

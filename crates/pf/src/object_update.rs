@@ -2,6 +2,7 @@
 //! observations, marginalized over injective assignments (Eq. 5, read as Σ_γ Π_n).
 
 use crate::assignment_permanent::{Association, log_joint_likelihood};
+use crate::block_gating::{BLOCK, BlockGate};
 use crate::global_initialization::CHUNK;
 use crate::landmark_index::LandmarkIndex;
 use crate::landmark_likelihood::{Appearance, log_position_likelihood, view_angle};
@@ -169,22 +170,22 @@ fn update_linear(
         .par_chunks_mut(LIKELIHOOD_CHUNK)
         .enumerate()
         .map(|(c, out)| {
-            let mut scratch = LinearScratch::default();
-            let mut best = 0.0f64;
-            for (i, l) in out.iter_mut().enumerate() {
-                let j = c * LIKELIHOOD_CHUNK + i;
-                let v = tables.likelihood(
-                    particles.x[j],
-                    particles.y[j],
-                    particles.theta[j],
-                    index,
-                    &mut scratch,
-                );
-                // NaN (non-finite particles or observations) counts as impossible.
-                *l = if v >= 0.0 { v } else { 0.0 };
-                best = best.max(*l);
+            let (mut scratch, mut gate) = (LinearScratch::default(), BlockGate::default());
+            for (b, block) in out.chunks_mut(BLOCK).enumerate() {
+                let j = c * LIKELIHOOD_CHUNK + b * BLOCK;
+                let r = j..j + block.len();
+                let pose = [
+                    &particles.x[r.clone()],
+                    &particles.y[r.clone()],
+                    &particles.theta[r],
+                ];
+                tables.block_likelihoods(pose, index, &mut gate, &mut scratch, block);
             }
-            best
+            // NaN (non-finite particles or observations) counts as impossible.
+            out.iter_mut().fold(0.0f64, |best, l| {
+                *l = if *l >= 0.0 { *l } else { 0.0 };
+                best.max(*l)
+            })
         })
         .reduce(|| 0.0, f64::max);
     if !(best >= LINEAR_FLOOR && best.is_finite()) {
