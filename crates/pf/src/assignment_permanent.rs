@@ -166,7 +166,7 @@ fn by_components(a: &[f64], rows: usize, cols: usize, dp: &mut Vec<f64>) -> f64 
 
 /// `Σ_{k≠l} x_k y_l`, as `Σ_k x_k (Σ_{l<k} y_l + Σ_{l>k} y_l)` in a forward and a backward
 /// pass, never as `Σx·Σy − Σ x_k y_k` (which cancels when both rows fit one object).
-fn two_rows(x: &[f64], y: &[f64]) -> f64 {
+pub(crate) fn two_rows(x: &[f64], y: &[f64]) -> f64 {
     let (mut before, mut after) = (0.0, 0.0);
     let mut total = 0.0;
     for (p, q) in x.iter().zip(y) {
@@ -216,7 +216,7 @@ fn enumerate(a: &[f64], rows: usize, cols: usize) -> f64 {
 /// `dp[S]` = the sum over injective assignments of the rows in `S` (a subset of `members`) to
 /// the columns seen so far. Masks are visited in decreasing order, so each column is used at
 /// most once per assignment.
-fn column_sweep(a: &[f64], cols: usize, members: &[usize], dp: &mut Vec<f64>) -> f64 {
+pub(crate) fn column_sweep(a: &[f64], cols: usize, members: &[usize], dp: &mut Vec<f64>) -> f64 {
     let full = (1usize << members.len()) - 1;
     dp.clear();
     dp.resize(full + 1, 0.0);

@@ -11,7 +11,7 @@
 //! so the same likelihood, bit for bit. A block spread over many cells (a global start) is
 //! left to the per-particle path.
 
-use crate::block_lanes::{NOWHERE, squared_distances, view_angles};
+use crate::block_lanes::{observation_cells, squared_distances, view_angles};
 use crate::landmark_index::LandmarkIndex;
 
 /// Particles per block.
@@ -39,8 +39,6 @@ pub(crate) struct BlockGate {
     /// The candidates `(n, k)`, observation by observation, each in the grid's order.
     slots: Vec<(usize, usize)>,
     slot_cells: Vec<[f64; 2]>,
-    /// Observation `n`'s candidates are `slots[row_start[n]..row_start[n + 1]]`.
-    row_start: Vec<usize>,
     /// Squared distance from particle `j`'s observation to slot `s`'s object centre at
     /// `s · len + j`, or +∞ when the grid walk would not reach the object or it is past the gate.
     d2: Vec<f64>,
@@ -114,37 +112,30 @@ impl BlockGate {
     ) -> bool {
         let len = x.len();
         let (w, h) = index.grid_dims();
-        self.px.clear();
-        self.py.clear();
-        self.ci.clear();
-        self.cj.clear();
+        for v in [&mut self.px, &mut self.py, &mut self.ci, &mut self.cj] {
+            v.resize(positions.len() * len, 0.0);
+        }
         self.slots.clear();
         self.slot_cells.clear();
-        self.row_start.clear();
-        for (n, t) in positions.iter().enumerate() {
-            let (mut lo, mut hi) = ([i64::MAX; 2], [i64::MIN; 2]);
-            for j in 0..len {
-                let (sn, cs) = (self.sn[j], self.cs[j]);
-                // As the per-particle path: (x_s, y_s) + R_s T̃.
-                let p = [x[j] + cs * t[0] - sn * t[1], y[j] + sn * t[0] + cs * t[1]];
-                self.px.push(p[0]);
-                self.py.push(p[1]);
-                // Clamping just outside the grid keeps "within one cell of an object's".
-                let cell = index
-                    .cell_of(p[0], p[1])
-                    .map(|(i, j)| [i.clamp(-2, w + 1), j.clamp(-2, h + 1)]);
-                if let Some(c) = cell {
-                    lo = [lo[0].min(c[0]), lo[1].min(c[1])];
-                    hi = [hi[0].max(c[0]), hi[1].max(c[1])];
-                }
-                let [a, b] = cell.map_or([NOWHERE; 2], |c| c.map(|v| v as f64));
-                self.ci.push(a);
-                self.cj.push(b);
-            }
-            self.row_start.push(self.slots.len());
-            if lo[0] > hi[0] {
+        let grid = index.grid_frame();
+        for (n, &t) in positions.iter().enumerate() {
+            let at = n * len..(n + 1) * len;
+            let (lo, hi) = observation_cells(
+                [x, y],
+                [&self.sn, &self.cs],
+                t,
+                &grid,
+                [
+                    &mut self.px[at.clone()],
+                    &mut self.py[at.clone()],
+                    &mut self.ci[at.clone()],
+                    &mut self.cj[at],
+                ],
+            );
+            if !(lo[0] <= hi[0]) {
                 continue;
             }
+            let (lo, hi) = (lo.map(|v| v as i64), hi.map(|v| v as i64));
             let (i0, i1) = ((lo[0] - 1).max(0), (hi[0] + 1).min(w - 1));
             let (j0, j1) = ((lo[1] - 1).max(0), (hi[1] + 1).min(h - 1));
             if (i1 - i0 + 1).max(0) * (j1 - j0 + 1).max(0) > MAX_CELLS {
@@ -158,7 +149,6 @@ impl BlockGate {
                 return false;
             }
         }
-        self.row_start.push(self.slots.len());
         true
     }
 
@@ -187,17 +177,28 @@ impl BlockGate {
         }
     }
 
-    /// Observation `n`'s candidates, as `(slot, object k)`.
-    #[inline]
-    pub(crate) fn candidates(&self, n: usize) -> impl Iterator<Item = (usize, usize)> + '_ {
-        let r = self.row_start[n]..self.row_start[n + 1];
-        r.clone().zip(self.slots[r].iter().map(|&(_, k)| k))
+    /// `(n, k)` of every candidate slot (at most 48).
+    pub(crate) fn slots(&self) -> &[(usize, usize)] {
+        &self.slots
     }
 
-    /// The likelihood [`Self::weigh`] kept for particle `j` and slot `s`, if it kept one.
+    /// Particle `j`'s pattern: the slots [`Self::weigh`] kept (bit `s`), and those of them
+    /// with a positive likelihood.
     #[inline]
-    pub(crate) fn entry(&self, s: usize, j: usize) -> Option<f64> {
-        let i = s * self.len + j;
-        (self.d2[i] != f64::INFINITY).then(|| self.entry[i])
+    pub(crate) fn pattern(&self, j: usize) -> (u64, u64) {
+        (0..self.slots.len()).fold((0, 0), |(g, p), s| {
+            let i = s * self.len + j;
+            let kept = self.d2[i] != f64::INFINITY;
+            (
+                g | u64::from(kept) << s,
+                p | u64::from(kept && self.entry[i] > 0.0) << s,
+            )
+        })
+    }
+
+    /// The likelihood [`Self::weigh`] kept for particle `j` and slot `s` (0 if none).
+    #[inline]
+    pub(crate) fn entry_value(&self, s: usize, j: usize) -> f64 {
+        self.entry[s * self.len + j]
     }
 }

@@ -171,3 +171,133 @@ impl WithSimd for ViewAngles<'_> {
         }
     }
 }
+
+/// The [`crate::landmark_index::LandmarkIndex`] grid as the lanes see it.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GridFrame {
+    /// The corner of cell `(0, 0)`.
+    pub(crate) origin: [f64; 2],
+    /// `1 / cell side`.
+    pub(crate) inv_cell: f64,
+    /// Columns and rows.
+    pub(crate) dims: [f64; 2],
+}
+
+/// One observation `t` (robot frame) for the block: `out = [px, py, ci, cj]`, the observation
+/// in global coordinates for every particle (`(x, y) + R(θ) t` as the per-particle path) and its
+/// grid cell as [`crate::landmark_index::LandmarkIndex::cell_of`] finds it, clamped to one
+/// beyond the grid (which keeps "within one cell of an object's"), or [`NOWHERE`]. Returns the
+/// bounding box `(lo, hi)` of the cells found (`lo > hi` when none was).
+pub(crate) fn observation_cells(
+    [x, y]: [&[f64]; 2],
+    [sn, cs]: [&[f64]; 2],
+    t: [f64; 2],
+    grid: &GridFrame,
+    out: [&mut [f64]; 4],
+) -> ([f64; 2], [f64; 2]) {
+    Arch::new().dispatch(Cells {
+        pose: [x, y],
+        rotation: [sn, cs],
+        t,
+        grid,
+        out,
+    })
+}
+
+/// `⌊v⌋` for |v| < 2^51 (round to nearest by the 1.5·2^52 shift, then step down where that
+/// rounded up): the value of `floor_i64` in the index, with lane operations only.
+const SHIFT: f64 = 6_755_399_441_055_744.0;
+
+struct Cells<'a> {
+    pose: [&'a [f64]; 2],
+    rotation: [&'a [f64]; 2],
+    t: [f64; 2],
+    grid: &'a GridFrame,
+    out: [&'a mut [f64]; 4],
+}
+
+impl WithSimd for Cells<'_> {
+    type Output = ([f64; 2], [f64; 2]);
+
+    #[inline(always)]
+    fn with_simd<S: Simd>(self, simd: S) -> Self::Output {
+        let Self {
+            pose: [x, y],
+            rotation: [sn, cs],
+            t: [t0, t1],
+            grid,
+            out: [px, py, ci, cj],
+        } = self;
+        let n = px.len();
+        let g = *grid;
+        let s = |v| simd.splat_f64s(v);
+        let (vt0, vt1, o0, o1, inv) = (s(t0), s(t1), s(g.origin[0]), s(g.origin[1]), s(g.inv_cell));
+        let (far, shift, one, nowhere) = (s(1e15), s(SHIFT), s(1.0), s(NOWHERE));
+        let (lo_c, hi_i, hi_j) = (s(-2.0), s(g.dims[0] + 1.0), s(g.dims[1] + 1.0));
+        let (inf, ninf) = (s(f64::INFINITY), s(f64::NEG_INFINITY));
+        let floor = |v| {
+            let r = simd.sub_f64s(simd.add_f64s(v, shift), shift);
+            simd.select_f64s(simd.greater_than_f64s(r, v), simd.sub_f64s(r, one), r)
+        };
+        let (mut lo, mut hi) = ([inf; 2], [ninf; 2]);
+        let (xs, _) = S::as_simd_f64s(x);
+        let (ys, _) = S::as_simd_f64s(y);
+        let (sns, _) = S::as_simd_f64s(sn);
+        let (css, _) = S::as_simd_f64s(cs);
+        let (pxs, _) = S::as_mut_simd_f64s(px);
+        let (pys, _) = S::as_mut_simd_f64s(py);
+        let (cis, _) = S::as_mut_simd_f64s(ci);
+        let (cjs, tail) = S::as_mut_simd_f64s(cj);
+        let first_tail = n - tail.len();
+        for k in 0..cjs.len() {
+            let a = simd.sub_f64s(
+                simd.add_f64s(xs[k], simd.mul_f64s(css[k], vt0)),
+                simd.mul_f64s(sns[k], vt1),
+            );
+            let b = simd.add_f64s(
+                simd.add_f64s(ys[k], simd.mul_f64s(sns[k], vt0)),
+                simd.mul_f64s(css[k], vt1),
+            );
+            let fi = simd.mul_f64s(simd.sub_f64s(a, o0), inv);
+            let fj = simd.mul_f64s(simd.sub_f64s(b, o1), inv);
+            let valid = simd.and_m64s(
+                simd.less_than_f64s(simd.abs_f64s(fi), far),
+                simd.less_than_f64s(simd.abs_f64s(fj), far),
+            );
+            let i = simd.min_f64s(simd.max_f64s(floor(fi), lo_c), hi_i);
+            let j = simd.min_f64s(simd.max_f64s(floor(fj), lo_c), hi_j);
+            let (i, j) = (
+                simd.select_f64s(valid, i, nowhere),
+                simd.select_f64s(valid, j, nowhere),
+            );
+            lo[0] = simd.min_f64s(lo[0], simd.select_f64s(valid, i, inf));
+            lo[1] = simd.min_f64s(lo[1], simd.select_f64s(valid, j, inf));
+            hi[0] = simd.max_f64s(hi[0], simd.select_f64s(valid, i, ninf));
+            hi[1] = simd.max_f64s(hi[1], simd.select_f64s(valid, j, ninf));
+            (pxs[k], pys[k], cis[k], cjs[k]) = (a, b, i, j);
+        }
+        let mut lo = [simd.reduce_min_f64s(lo[0]), simd.reduce_min_f64s(lo[1])];
+        let mut hi = [simd.reduce_max_f64s(hi[0]), simd.reduce_max_f64s(hi[1])];
+        let floor = |v: f64| {
+            let r = (v + SHIFT) - SHIFT;
+            if r > v { r - 1.0 } else { r }
+        };
+        for k in first_tail..n {
+            let a = x[k] + cs[k] * t0 - sn[k] * t1;
+            let b = y[k] + sn[k] * t0 + cs[k] * t1;
+            let fi = (a - g.origin[0]) * g.inv_cell;
+            let fj = (b - g.origin[1]) * g.inv_cell;
+            let (i, j) = if fi.abs() < 1e15 && fj.abs() < 1e15 {
+                let i = floor(fi).max(-2.0).min(g.dims[0] + 1.0);
+                let j = floor(fj).max(-2.0).min(g.dims[1] + 1.0);
+                lo = [lo[0].min(i), lo[1].min(j)];
+                hi = [hi[0].max(i), hi[1].max(j)];
+                (i, j)
+            } else {
+                (NOWHERE, NOWHERE)
+            };
+            (px[k], py[k], ci[k], cj[k]) = (a, b, i, j);
+        }
+        (lo, hi)
+    }
+}

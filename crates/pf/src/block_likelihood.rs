@@ -1,10 +1,11 @@
 //! The linear-domain likelihoods of [`crate::linear_update`] for a block of particles at once,
 //! from the candidates [`BlockGate`] gathers: the gate and the scaled `p(z_n | s, o_k)` of
 //! Eq. 4–7 are taken slot by slot over the block's particles, and each particle's joint
-//! likelihood (Eq. 5 as a permanent) from its own hits. The hits, their order and their
-//! entries are the per-particle path's, so the likelihoods are its bits.
+//! likelihood (Eq. 5 as a permanent) by the [`Plan`] of its hit pattern. The hits, their order
+//! and their entries are the per-particle path's, so the likelihoods are its bits.
 
 use crate::block_gating::BlockGate;
+use crate::block_plan::{Frame, Plan, Source};
 use crate::landmark_index::LandmarkIndex;
 use crate::linear_update::{FrameTables, Scratch};
 
@@ -39,28 +40,32 @@ impl FrameTables<'_> {
             let d2 = self.gate(index, k, p, d2, view)?;
             Some(self.entry(n, &index.landmarks[k], d2, view))
         });
+        let frame = Frame {
+            rows: self.positions.len(),
+            slots: g.slots(),
+            clutter: &self.clutter,
+            association: self.cfg.association,
+        };
+        s.plans.clear();
         for (j, l) in out.iter_mut().enumerate() {
-            *l = self.gathered_likelihood(j, g, s);
+            let (gated, positive) = g.pattern(j);
+            let at = match s.plans.iter().position(|p| p.0 == gated && p.1 == positive) {
+                Some(at) => at,
+                None => {
+                    s.plans
+                        .push((gated, positive, Plan::new(&frame, gated, positive)));
+                    s.plans.len() - 1
+                }
+            };
+            let value = |src| match src {
+                Source::Slot(slot) => g.entry_value(slot, j),
+                Source::Clutter(n) => self.clutter[n],
+            };
+            *l = s.plans[at]
+                .2
+                .evaluate(value, self.cfg.association, &mut s.a, &mut s.dp);
         }
         true
-    }
-
-    /// Particle `j`'s likelihood from the block's weighed candidates.
-    fn gathered_likelihood(&self, j: usize, g: &BlockGate, s: &mut Scratch) -> f64 {
-        s.hits.clear();
-        let mut rows_hit = 0;
-        for n in 0..self.positions.len() {
-            let before = s.hits.len();
-            for (slot, k) in g.candidates(n) {
-                if let Some(e) = g.entry(slot, j) {
-                    s.hits.push((n, k, e));
-                }
-            }
-            if !self.row_explained(s.hits.len() > before, &mut rows_hit) {
-                return 0.0;
-            }
-        }
-        self.joint(s, rows_hit)
     }
 }
 
@@ -80,21 +85,83 @@ mod tests {
         use crate::synthetic_scene::build_scene;
         use objloc_core::rng::stream;
         use rand::RngExt;
-        let scene = build_scene(300, 5, 4);
-        let mut index = LandmarkIndex::new(&scene.map, 0.9);
+        let mut scene = build_scene(300, 5, 4);
+        // A tight cluster of four objects, seen from two poses: every observation gates every
+        // one of them (one group of all rows).
+        let c = scene.frames[0].pose;
+        for i in 0..4 {
+            let mut o = scene.map.objects[i].clone();
+            (o.id, o.x, o.y) = (
+                1000 + i as u32,
+                c.x + 1.0 + 0.3 * i as f64,
+                c.y + 0.2 * (i % 2) as f64,
+            );
+            scene.map.objects.push(o);
+        }
+        for dx in [0.0, 0.3] {
+            let pose = objloc_core::Se2::new(c.x + dx, c.y, c.theta);
+            scene
+                .frames
+                .push(crate::synthetic_scene::observe(&scene.map, pose, 5));
+        }
+        let index0 = LandmarkIndex::new(&scene.map, 0.9);
         let mut rng = stream(9, &[]);
         let bins = 36;
-        let offsets: Vec<[f64; 2]> = (0..index.classes.len() * bins)
+        let offsets: Vec<[f64; 2]> = (0..index0.classes.len() * bins)
             .map(|_| [0.3 * rng.random::<f64>() - 0.2, 0.1 * rng.random::<f64>()])
             .collect();
         let side = scene.map.bounds.max[0];
         let (mut compact, mut spread, mut compared) = (0, 0, 0);
-        for (clutter, offsets, precise) in [
-            (None, None, None),
-            (None, Some(offsets.clone()), Some((0.03, 0.3))),
-            (Some((0.02, 0.9)), None, Some((0.05, 0.5))),
-            (Some((0.02, 0.9)), Some(offsets), None),
+        let mut kinds = [0usize; 6];
+        use crate::assignment_permanent::Association;
+        // σ_T = 0.3 m gates 1.8 m: more objects per observation (groups of three rows and
+        // more); with the 0.9 m index, some of them are beyond the grid walk's reach.
+        for (clutter, offsets, precise, association, sigma_position) in [
+            (None, None, None, Association::Auto, 0.15),
+            (
+                None,
+                Some(offsets.clone()),
+                Some((0.03, 0.3)),
+                Association::Auto,
+                0.15,
+            ),
+            (
+                Some((0.02, 0.9)),
+                None,
+                Some((0.05, 0.5)),
+                Association::Auto,
+                0.15,
+            ),
+            (
+                Some((0.02, 0.9)),
+                Some(offsets.clone()),
+                None,
+                Association::Auto,
+                0.15,
+            ),
+            (None, None, None, Association::Auto, 0.3),
+            (
+                Some((0.02, 0.9)),
+                None,
+                None,
+                Association::ColumnSweep,
+                0.31,
+            ),
+            (None, None, None, Association::Auto, 0.31),
+            (None, None, None, Association::Independent, 0.15),
+            (
+                Some((0.02, 0.9)),
+                None,
+                None,
+                Association::Independent,
+                0.15,
+            ),
+            (None, Some(offsets), None, Association::Enumerate, 0.15),
+            (Some((0.02, 0.9)), None, None, Association::LiteralSum, 0.15),
         ] {
+            // 0.31: an index as wide as the gate.
+            let radius = if sigma_position == 0.31 { 1.86 } else { 0.9 };
+            let mut index = LandmarkIndex::new(&scene.map, radius);
             index
                 .set_observation_offsets(
                     offsets.map(|offsets| crate::ObservationOffsets { bins, offsets }),
@@ -107,9 +174,11 @@ mod tests {
                 }),
                 precise: precise
                     .map(|(sigma, weight)| crate::object_update::PrecisePosition { sigma, weight }),
+                association,
+                sigma_position,
                 ..ObjectUpdateConfig::default()
             };
-            for f in scene.frames.iter().step_by(16) {
+            for f in scene.frames.iter().step_by(16).chain(&scene.frames[64..]) {
                 for app in [&Appearance::None, &f.class, &f.view] {
                     let tables = FrameTables::new(&f.positions, app, &cfg, &index).unwrap();
                     for spread_m in [0.05, 0.4, side] {
@@ -134,6 +203,9 @@ mod tests {
                             let p = [&pose[0][r.clone()], &pose[1][r.clone()], &pose[2][r]];
                             if tables.block_likelihoods(p, &index, &mut g, &mut s, out) {
                                 compact += 1;
+                                for (_, _, plan) in &s.plans {
+                                    count_kinds(plan, &mut kinds);
+                                }
                             } else {
                                 spread += 1;
                             }
@@ -153,9 +225,29 @@ mod tests {
                 }
             }
         }
+        // Every kind of plan was exercised: zero, product, one-, two- and three-row groups, dense.
+        assert!(kinds.iter().all(|&k| k > 0), "{kinds:?}");
         assert!(
             compact > 150 && spread > 150 && compared > 10_000,
             "{compact} {spread} {compared}"
         );
+    }
+
+    fn count_kinds(plan: &Plan, kinds: &mut [usize; 6]) {
+        use crate::block_plan::Group;
+        match plan {
+            Plan::Zero => kinds[0] += 1,
+            Plan::Product { .. } => kinds[1] += 1,
+            Plan::Groups(groups) => {
+                for g in groups {
+                    match g {
+                        Group::Sum(_) => kinds[2] += 1,
+                        Group::Pair(_) => kinds[3] += 1,
+                        Group::Sweep { .. } => kinds[4] += 1,
+                    }
+                }
+            }
+            Plan::Dense { .. } => kinds[5] += 1,
+        }
     }
 }

@@ -130,6 +130,16 @@ impl LandmarkIndex {
         (fi.abs() < 1e15 && fj.abs() < 1e15).then(|| (floor_i64(fi), floor_i64(fj)))
     }
 
+    /// The grid's origin, inverse cell side and size, for [`crate::block_lanes`].
+    pub(crate) fn grid_frame(&self) -> crate::block_lanes::GridFrame {
+        let g = &self.grid;
+        crate::block_lanes::GridFrame {
+            origin: g.origin,
+            inv_cell: g.inv_cell,
+            dims: [g.dims[0] as f64, g.dims[1] as f64],
+        }
+    }
+
     /// The grid's size in cells, `(columns i, rows j)`.
     pub(crate) fn grid_dims(&self) -> (i64, i64) {
         (self.grid.dims[0] as i64, self.grid.dims[1] as i64)

@@ -63,6 +63,7 @@ pub mod augmented_mcl;
 mod block_gating;
 mod block_lanes;
 mod block_likelihood;
+mod block_plan;
 pub mod filter;
 pub mod free_space;
 pub mod global_initialization;

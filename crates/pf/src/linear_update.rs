@@ -10,6 +10,7 @@
 //! The view angle of Eq. 6 is computed with a polynomial `atan2` (error below 1e-5 rad, far under the 1° bins).
 
 use crate::assignment_permanent::{Association, joint_likelihood};
+use crate::block_plan::Plan;
 use crate::landmark_index::{Landmark, LandmarkIndex};
 use crate::landmark_likelihood::{Appearance, fast_view_angle};
 use crate::object_update::ObjectUpdateConfig;
@@ -19,7 +20,7 @@ use std::f64::consts::TAU;
 pub(crate) struct FrameTables<'a> {
     pub(crate) positions: &'a [[f64; 2]],
     pub(crate) appearance: &'a Appearance,
-    cfg: &'a ObjectUpdateConfig,
+    pub(crate) cfg: &'a ObjectUpdateConfig,
     inv_2s2: f64,
     /// With [`crate::object_update::PrecisePosition`]: `(share, 1/2σ²)` of each component,
     /// the shares summing to 1 (the peak density is in `offset`), per row; `None` for the
@@ -45,8 +46,10 @@ pub(crate) struct Scratch {
     /// `(observation n, object k, scaled p(z_n | s, o_k))` of each gated pair, by observation.
     pub(crate) hits: Vec<(usize, usize, f64)>,
     cols: Vec<usize>,
-    a: Vec<f64>,
-    dp: Vec<f64>,
+    pub(crate) a: Vec<f64>,
+    pub(crate) dp: Vec<f64>,
+    /// The plans of the current block, by `(gated, positive)` pattern.
+    pub(crate) plans: Vec<(u64, u64, Plan)>,
 }
 
 impl<'a> FrameTables<'a> {
