@@ -4,7 +4,7 @@
 //! and the share of weight near the estimate say how much to trust it.
 //!
 //! With a million particles the estimate must stay a few milliseconds: anchors are scored on
-//! per-cell weights ([`cell_weights`]), and the winner's neighbourhood is gathered in two
+//! per-cell weights (`cell_weights`), and the winner's neighbourhood is gathered in two
 //! streaming passes over the particles, in parallel over fixed chunks whose partial sums are
 //! added in chunk order (the same bits on any number of threads), with no per-particle lists.
 

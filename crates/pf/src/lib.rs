@@ -7,7 +7,7 @@
 //! | `p(z_n | s, o_k)` | [`landmark_likelihood`] | Eq. 4, Eq. 5, Eq. 6, Eq. 7 |
 //! | where `T̃` is expected | [`observation_offset`] | Eq. 4 with the visible-surface offset |
 //! | Σ_γ Π_n over assignments | [`assignment_permanent`] | Eq. 5 (DESIGN.md reading 1) |
-//! | update | [`object_update`], fast path [`linear_update`] | Eq. 3 |
+//! | update | [`object_update`], fast path [`linear_update`] (weighed by blocks of particles) | Eq. 3 |
 //! | resampling | [`resampling`] | systematic, ESS-gated |
 //! | adaptive particle count | [`kld_sampling`] | KLD-sampling (Fox 2003) |
 //! | estimate | [`anchor_estimate`] | Sec. V-A: 1 % anchors, τ = 0.30 m |

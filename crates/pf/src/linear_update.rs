@@ -7,7 +7,13 @@
 //! is then taken directly ([`joint_likelihood`]) and multiplies the weight, with no `ln`/`exp`
 //! per particle. The caller falls back to the log-domain path when every particle underflows.
 //!
-//! The view angle of Eq. 6 is computed with a polynomial `atan2` (error below 1e-5 rad, far under the 1° bins).
+//! The view angle of Eq. 6 is computed with a polynomial `atan2` (error below 2e-5 rad, far
+//! under the 1° bins).
+//!
+//! The update weighs particles a block at a time (`block_likelihood`: candidates
+//! gathered once per block, distances and view angles in SIMD lanes, one plan per hit pattern);
+//! the per-particle path here serves blocks spread over the map and is the reference those
+//! blocks reproduce bit for bit.
 
 use crate::assignment_permanent::{Association, joint_likelihood};
 use crate::block_plan::Plan;

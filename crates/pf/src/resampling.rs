@@ -24,7 +24,7 @@ pub fn comb_offset(seed: u64, step: u64) -> f64 {
 /// differ from the current count (KLD-sampling); weights become uniform.
 ///
 /// The comb's running sums (of the weights and of the teeth) must be rounded the same way
-/// whatever the thread count, so both run once, in order; from [`PARALLEL_FROM`] particles on,
+/// whatever the thread count, so both run once, in order; from 65 536 particles on,
 /// they only record their values at chunk boundaries, and the walk and the copy then run in
 /// parallel, each output chunk resuming both sums from the boundaries: the same particles, bit
 /// for bit, as the one sequential walk smaller sets take.
