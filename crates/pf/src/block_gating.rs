@@ -48,6 +48,18 @@ pub(crate) struct BlockGate {
     entry: Vec<f64>,
 }
 
+/// One candidate slot's arrays over the block's particles, for [`BlockGate::weigh`].
+pub(crate) struct Slot<'a> {
+    /// The observation's global position per particle.
+    pub(crate) p: [&'a [f64]; 2],
+    /// Squared distance to the object's centre; +∞ where not reached.
+    pub(crate) d2: &'a mut [f64],
+    /// The view angle of Eq. 6 (where gathered).
+    pub(crate) view: &'a [f64],
+    /// The scaled `p(z_n | s, o_k)` of each pair kept.
+    pub(crate) entry: &'a mut [f64],
+}
+
 impl BlockGate {
     /// Gathers the block of particles `(x, y, θ)` against `positions`; false when the block is
     /// too spread out for one candidate list (`sn`, `cs` are set either way).
@@ -152,28 +164,25 @@ impl BlockGate {
         true
     }
 
-    /// Calls `weigh(n, k, p, d2, view)` for every particle a slot's object is within the gate
-    /// of (observation `n` at global position `p`, squared distance `d2` from object `k`'s
-    /// centre, view angle `view`): `Some(entry)` keeps the pair with that likelihood, `None`
-    /// drops it.
-    pub(crate) fn weigh(
-        &mut self,
-        mut weigh: impl FnMut(usize, usize, [f64; 2], f64, f64) -> Option<f64>,
-    ) {
+    /// Calls `weigh(n, k, slot)` once per candidate slot, with the slot's arrays over the
+    /// block's particles ([`Slot`]); `weigh` sets the entries it keeps and sets `d2` to +∞ for
+    /// the pairs it drops.
+    pub(crate) fn weigh(&mut self, mut weigh: impl FnMut(usize, usize, Slot<'_>)) {
         let len = self.len;
         self.entry.resize(self.slots.len() * len, 0.0);
         for (s, &(n, k)) in self.slots.iter().enumerate() {
-            for j in 0..len {
-                let i = s * len + j;
-                if self.d2[i] == f64::INFINITY {
-                    continue;
-                }
-                let p = [self.px[n * len + j], self.py[n * len + j]];
-                match weigh(n, k, p, self.d2[i], self.view[i]) {
-                    Some(e) => self.entry[i] = e,
-                    None => self.d2[i] = f64::INFINITY,
-                }
-            }
+            let at = s * len..(s + 1) * len;
+            let row = n * len..(n + 1) * len;
+            weigh(
+                n,
+                k,
+                Slot {
+                    p: [&self.px[row.clone()], &self.py[row]],
+                    d2: &mut self.d2[at.clone()],
+                    view: &self.view[at.clone()],
+                    entry: &mut self.entry[at],
+                },
+            );
         }
     }
 

@@ -4,7 +4,7 @@
 //! likelihood (Eq. 5 as a permanent) by the [`Plan`] of its hit pattern. The hits, their order
 //! and their entries are the per-particle path's, so the likelihoods are its bits.
 
-use crate::block_gating::BlockGate;
+use crate::block_gating::{BlockGate, Slot};
 use crate::block_plan::{Frame, Plan, Source};
 use crate::landmark_index::LandmarkIndex;
 use crate::linear_update::{FrameTables, Scratch};
@@ -35,11 +35,7 @@ impl FrameTables<'_> {
             }
             return false;
         }
-        g.weigh(|n, k, p, d2, view| {
-            let view = if self.needs_view { view } else { 0.0 };
-            let d2 = self.gate(index, k, p, d2, view)?;
-            Some(self.entry(n, &index.landmarks[k], d2, view))
-        });
+        g.weigh(|n, k, slot| self.weigh_slot(index, n, k, slot));
         let frame = Frame {
             rows: self.positions.len(),
             slots: g.slots(),
@@ -66,6 +62,30 @@ impl FrameTables<'_> {
                 .evaluate(value, self.cfg.association, &mut s.a, &mut s.dp);
         }
         true
+    }
+}
+
+impl FrameTables<'_> {
+    /// The gate and the entries of one slot (observation `n`, object `k`) over the block, as
+    /// [`FrameTables::gate`] and [`FrameTables::entry`] per particle, with the slot's appearance
+    /// row looked up once.
+    fn weigh_slot(&self, index: &LandmarkIndex, n: usize, k: usize, slot: Slot<'_>) {
+        let o = &index.landmarks[k];
+        let appearance = self.appearance.class_row(n, o.class);
+        for j in 0..slot.d2.len() {
+            if slot.d2[j] == f64::INFINITY {
+                continue;
+            }
+            let view = if self.needs_view { slot.view[j] } else { 0.0 };
+            let p = [slot.p[0][j], slot.p[1][j]];
+            match self.gate(index, k, p, slot.d2[j], view) {
+                Some(d2) => {
+                    let log_a = self.offset[n] + appearance.log_likelihood(view);
+                    slot.entry[j] = self.scaled(n, log_a, d2);
+                }
+                None => slot.d2[j] = f64::INFINITY,
+            }
+        }
     }
 }
 

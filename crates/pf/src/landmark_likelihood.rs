@@ -68,17 +68,45 @@ impl Appearance {
     #[inline]
     #[must_use]
     pub fn log_likelihood(&self, n: usize, class: usize, view: impl FnOnce() -> f64) -> f64 {
+        match self.class_row(n, class) {
+            ClassRow::Constant(c) => c,
+            ClassRow::Views(row) => interpolate_circular(row, view()),
+        }
+    }
+
+    /// What observation `n`'s table says about class `class`, for many view angles at once.
+    #[inline]
+    pub(crate) fn class_row(&self, n: usize, class: usize) -> ClassRow<'_> {
         match self {
-            Appearance::None => 0.0,
-            Appearance::Class { classes, log_p } => log_p[n * classes + class],
+            Appearance::None => ClassRow::Constant(0.0),
+            Appearance::Class { classes, log_p } => ClassRow::Constant(log_p[n * classes + class]),
             Appearance::View {
                 classes,
                 bins,
                 log_p,
-            } => {
-                let row = &log_p[(n * classes + class) * bins..(n * classes + class + 1) * bins];
-                interpolate_circular(row, view())
-            }
+            } => ClassRow::Views(
+                &log_p[(n * classes + class) * bins..(n * classes + class + 1) * bins],
+            ),
+        }
+    }
+}
+
+/// One observation's appearance evidence about one class ([`Appearance::class_row`]).
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum ClassRow<'a> {
+    /// The same for every view angle (no appearance, or Eq. 5).
+    Constant(f64),
+    /// One value per view-angle bin (Eq. 6–7).
+    Views(&'a [f64]),
+}
+
+impl ClassRow<'_> {
+    /// The log-likelihood from view angle `view`.
+    #[inline]
+    pub(crate) fn log_likelihood(self, view: f64) -> f64 {
+        match self {
+            ClassRow::Constant(c) => c,
+            ClassRow::Views(row) => interpolate_circular(row, view),
         }
     }
 }

@@ -39,7 +39,7 @@ pub(crate) struct FrameTables<'a> {
     /// Whether hits need the view angle of Eq. 6 (for the appearance table or the offsets).
     pub(crate) needs_view: bool,
     /// Added to `−d²/2σ² + log p(d_n | ·)` to give the scaled log entry of row `n`.
-    offset: Vec<f64>,
+    pub(crate) offset: Vec<f64>,
     /// The scaled clutter entry of each row (linear), if the clutter model is on.
     pub(crate) clutter: Vec<f64>,
     /// `Σ_n shift_n`: the log of the factor the linear likelihood is divided by.
@@ -227,6 +227,13 @@ impl<'a> FrameTables<'a> {
     #[inline]
     pub(crate) fn entry(&self, n: usize, o: &Landmark, d2: f64, view: f64) -> f64 {
         let log_a = self.offset[n] + self.appearance.log_likelihood(n, o.class, || view);
+        self.scaled(n, log_a, d2)
+    }
+
+    /// The scaled entry of row `n` from its log appearance term (offset included) `log_a` and
+    /// squared distance `d2`: Eq. 4, or its mixture with the precise component.
+    #[inline]
+    pub(crate) fn scaled(&self, n: usize, log_a: f64, d2: f64) -> f64 {
         match &self.mixture[n] {
             None => (log_a - d2 * self.inv_2s2).exp(),
             Some([(wp, ap), (wb, ab)]) => {

@@ -140,9 +140,10 @@ fn filter_step_ms(particles: usize, reps: usize) -> anyhow::Result<f64> {
         ..FilterConfig::default()
     };
     let mut pf = ParticleFilter::new(&scene.map, cfg, 1)?;
-    let warmup = if particles > 100_000 { 5 } else { 20 };
+    // As long as the criterion benchmark warms up: after 5 steps a million particles are still
+    // spread over the map, a different (and slower) state than the converged one timed here.
     let mut frames = scene.frames.iter().cycle();
-    for f in frames.by_ref().take(warmup) {
+    for f in frames.by_ref().take(20) {
         pf.step(f.pose, &f.positions, &f.view);
     }
     Ok(median_ms(reps, || {
