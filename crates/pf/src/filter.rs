@@ -199,7 +199,7 @@ impl ParticleFilter {
             effective_sample_size,
             self.particles.len(),
             positions.len(),
-            &self.free,
+            (&self.free, &self.index),
         );
         let resampled = match &self.cfg.kld {
             Some(kld) => resample_kld(&mut self.particles, kld, self.seed, t) > 0,

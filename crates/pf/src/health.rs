@@ -21,8 +21,9 @@ pub mod expected_view;
 
 use crate::anchor_estimate::Estimate;
 use crate::free_space::FreeSpace;
+use crate::landmark_index::LandmarkIndex;
 use crate::object_update::UpdateOutcome;
-use expected_view::{ViewEvidenceConfig, count_expected_in_view};
+use expected_view::{ViewEvidenceConfig, count_expected_in_view_near};
 use serde::{Deserialize, Serialize};
 
 /// Thresholds of the failure flag.
@@ -144,8 +145,8 @@ impl HealthMonitor {
         )
     }
 
-    /// [`Self::assess`] with the negative evidence: the objects of `free`'s map that the
-    /// estimate puts in the sensor's view ([`expected_view`]).
+    /// [`Self::assess`] with the negative evidence: the objects of `free`'s map (indexed by
+    /// `index`) that the estimate puts in the sensor's view ([`expected_view`]).
     pub fn assess_in_view(
         &mut self,
         estimate: &Estimate,
@@ -153,9 +154,9 @@ impl HealthMonitor {
         effective_sample_size: f64,
         particles: usize,
         observations: usize,
-        free: &FreeSpace,
+        (free, index): (&FreeSpace, &LandmarkIndex),
     ) -> Health {
-        let expected = count_expected_in_view(&estimate.pose, free, &self.cfg.view);
+        let expected = count_expected_in_view_near(&estimate.pose, free, index, &self.cfg.view);
         let (ess, n) = (effective_sample_size, particles);
         self.assess_expecting(estimate, update, ess, n, observations, expected)
     }
@@ -290,13 +291,15 @@ mod tests {
             }],
         };
         let free = FreeSpace::new(&map);
+        let index = LandmarkIndex::new(&map, 0.9);
+        let free = (&free, &index);
         let good = estimate(0.9, 0.003);
         let blind =
-            |m: &mut HealthMonitor| m.assess_in_view(&good, &outcome(0.0), 500.0, 1000, 0, &free);
+            |m: &mut HealthMonitor| m.assess_in_view(&good, &outcome(0.0), 500.0, 1000, 0, free);
         let mut m = HealthMonitor::new(HealthConfig::default());
         for _ in 0..10 {
             assert!(
-                !m.assess_in_view(&good, &outcome(1.0), 500.0, 1000, 1, &free)
+                !m.assess_in_view(&good, &outcome(1.0), 500.0, 1000, 1, free)
                     .failure
             );
         }
@@ -312,7 +315,7 @@ mod tests {
         let h = blind(&mut m);
         assert_eq!(h.cause, Some(FailureCause::Blind), "{h:?}");
         // An observation ends the blind stretch.
-        let h = m.assess_in_view(&good, &outcome(1.0), 500.0, 1000, 1, &free);
+        let h = m.assess_in_view(&good, &outcome(1.0), 500.0, 1000, 1, free);
         assert!(!h.failure && h.blind_steps == 0, "{h:?}");
         // Without negative evidence the same blind frames pass, and so they do with nothing in
         // view of the estimate (turned around).
@@ -323,7 +326,7 @@ mod tests {
         };
         for _ in 0..20 {
             assert!(!m.assess(&good, &outcome(0.0), 500.0, 1000, 0).failure);
-            let h = m.assess_in_view(&back, &outcome(0.0), 500.0, 1000, 0, &free);
+            let h = m.assess_in_view(&back, &outcome(0.0), 500.0, 1000, 0, free);
             assert!(!h.failure && h.expected_in_view == 0, "{h:?}");
         }
         // max_blind_steps = 0 turns it off.

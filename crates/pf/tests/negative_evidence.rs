@@ -31,6 +31,7 @@ fn observe(m: &ObjectMap, pose: &Se2) -> Vec<[f64; 2]> {
 fn a_robot_carried_out_of_sight_of_every_object_is_flagged_by_what_it_does_not_see() {
     let m = corridor();
     let free = FreeSpace::new(&m);
+    let index = objloc_pf::landmark_index::LandmarkIndex::new(&m, 0.9);
     let mut health = HealthConfig::default();
     health.view.sensor.fov_deg = 360.0;
     let cfg = FilterConfig {
@@ -43,7 +44,14 @@ fn a_robot_carried_out_of_sight_of_every_object_is_flagged_by_what_it_does_not_s
     let mut without = HealthMonitor::new(health);
     let mut judge = |pf: &ParticleFilter, r: &objloc_pf::StepReport| {
         let (ess, n) = (r.effective_sample_size, pf.particles().len());
-        let a = with_view.assess_in_view(&r.estimate, &r.update, ess, n, r.observations, &free);
+        let a = with_view.assess_in_view(
+            &r.estimate,
+            &r.update,
+            ess,
+            n,
+            r.observations,
+            (&free, &index),
+        );
         let b = without.assess(&r.estimate, &r.update, ess, n, r.observations);
         (a, b)
     };

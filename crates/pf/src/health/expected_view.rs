@@ -10,6 +10,7 @@
 //! bounds and free-space polygons, clear of every other object's footprint.
 
 use crate::free_space::FreeSpace;
+use crate::landmark_index::LandmarkIndex;
 use objloc_core::Se2;
 use objloc_core::angle::angle_diff;
 use objloc_core::dataset::ObjectSensorSpec;
@@ -54,6 +55,52 @@ const MAX_SIGHT_SAMPLES: usize = 64;
 /// The number of map objects in `free`'s map that a robot at `pose` should see (module docs).
 #[must_use]
 pub fn count_expected_in_view(pose: &Se2, free: &FreeSpace, cfg: &ViewEvidenceConfig) -> usize {
+    let objects = free.map().objects.iter();
+    count_among(
+        pose,
+        free,
+        cfg,
+        objects.map(|o| [o.x, o.y, o.radius.unwrap_or(0.0)]),
+    )
+}
+
+/// [`count_expected_in_view`] looking only at the objects of `index` (built from `free`'s map)
+/// within sensor range, from its grid: the cost grows with the objects near the estimate, not
+/// with the size of the map. The same count.
+#[must_use]
+pub fn count_expected_in_view_near(
+    pose: &Se2,
+    free: &FreeSpace,
+    index: &LandmarkIndex,
+    cfg: &ViewEvidenceConfig,
+) -> usize {
+    if !pose.is_finite() {
+        return 0;
+    }
+    let r = cfg.sensor.max_range.max(0.0);
+    let corners = [
+        index.cell_of(pose.x - r, pose.y - r),
+        index.cell_of(pose.x + r, pose.y + r),
+    ];
+    let [Some(lo), Some(hi)] = corners else {
+        return count_expected_in_view(pose, free, cfg);
+    };
+    // One cell more each way: the grid files an object by division, `cell_of` by multiplication.
+    let mut near = Vec::new();
+    index.for_each_in_cells([lo.0 - 1, hi.0 + 1], [lo.1 - 1, hi.1 + 1], |k, _| {
+        let o = &index.landmarks[k];
+        near.push([o.x, o.y, o.radius]);
+    });
+    count_among(pose, free, cfg, near.into_iter())
+}
+
+/// How many of `objects` (`[x, y, footprint radius]`) a robot at `pose` should see.
+fn count_among(
+    pose: &Se2,
+    free: &FreeSpace,
+    cfg: &ViewEvidenceConfig,
+    objects: impl Iterator<Item = [f64; 3]>,
+) -> usize {
     if !pose.is_finite() {
         return 0;
     }
@@ -64,17 +111,15 @@ pub fn count_expected_in_view(pose: &Se2, free: &FreeSpace, cfg: &ViewEvidenceCo
     );
     let half_fov = (s.fov_deg / 2.0 - cfg.angle_margin_deg).to_radians();
     let inv = pose.inverse();
-    free.map()
-        .objects
-        .iter()
+    objects
         .filter(|o| {
-            let [x, y] = inv.transform_point([o.x, o.y]);
+            let [x, y] = inv.transform_point([o[0], o[1]]);
             let r = x.hypot(y);
             r >= near && r <= far && angle_diff(y.atan2(x), 0.0).abs() <= half_fov
         })
         .filter(|o| {
-            let unseen = o.radius.unwrap_or(0.0) + cfg.sight_tolerance;
-            in_sight(free, [pose.x, pose.y], [o.x, o.y], unseen)
+            let unseen = o[2] + cfg.sight_tolerance;
+            in_sight(free, [pose.x, pose.y], [o[0], o[1]], unseen)
         })
         .count()
 }
@@ -126,6 +171,49 @@ mod tests {
     fn count(objects: Vec<MapObject>) -> usize {
         let f = free(objects, None);
         count_expected_in_view(&Se2::IDENTITY, &f, &ViewEvidenceConfig::default())
+    }
+
+    /// The grid's count is the full scan's, on a large map at poses inside, at its edge and
+    /// outside it, and with a range too large for the grid.
+    #[test]
+    fn the_indexed_count_is_the_full_count() {
+        use objloc_core::rng::stream;
+        use rand::RngExt;
+        let mut rng = stream(4, &[]);
+        let objects = (0..3000)
+            .map(|i| {
+                let (x, y) = (rng.random::<f64>() * 150.0, rng.random::<f64>() * 150.0);
+                let r = (i % 3 == 0).then_some(0.3);
+                object(i, x, y, r)
+            })
+            .collect();
+        let f = FreeSpace::new(&ObjectMap {
+            version: 1,
+            bounds: Bounds {
+                min: [0.0, 0.0],
+                max: [150.0, 150.0],
+            },
+            free_space: None,
+            objects,
+        });
+        let index = LandmarkIndex::new(f.map(), 0.9);
+        let mut seen = 0;
+        for (i, max_range) in [4.5, 9.0, 1e12].into_iter().enumerate() {
+            let mut cfg = ViewEvidenceConfig::default();
+            cfg.sensor.max_range = max_range;
+            cfg.sensor.fov_deg = 90.0;
+            for _ in 0..[200, 200, 5][i] {
+                let (x, y) = (
+                    rng.random::<f64>() * 170.0 - 10.0,
+                    rng.random::<f64>() * 170.0 - 10.0,
+                );
+                let pose = Se2::new(x, y, rng.random::<f64>() * 7.0);
+                let want = count_expected_in_view(&pose, &f, &cfg);
+                assert_eq!(count_expected_in_view_near(&pose, &f, &index, &cfg), want);
+                seen += want;
+            }
+        }
+        assert!(seen > 200, "{seen}");
     }
 
     #[test]
