@@ -3,7 +3,9 @@
 //! (σ of the view blur, degrees), `GLSOR_POSITIONS` (`raw`, `appearance`, `belief`, `converged`; default the
 //! measurement-model offsets), `GLSOR_UPDATES` (comma-separated update models, e.g. `glsor3d`), `GLSOR_OUTLIER` (ε), `GLSOR_PRECISE`
 //! (weight of Eq. 4's precise component; 0 for σ_T alone), `GLSOR_SIGMA_P` (its σ, metres), `GLSOR_SEEDS` (a range `a-b` of seeds),
-//! `GLSOR_BANDS` (camera ranges of the model bands),
+//! `GLSOR_BANDS` (camera ranges of the model bands), `GLSOR_CLASS_BLEND` (β of the view-robust
+//! likelihood, `view_robust::blend_class_level`; 0 for Eq. 7 as it is), `GLSOR_SETS`
+//! (comma-separated object sets: `single`, `pairs`, `all`),
 //! `GLSOR_NO_RECOVERY` (augmented MCL off), `GLSOR_TAU` (anchor radius, metres).
 //!
 //! `GLSOR_BLUR=10 cargo run --release -p objloc-glsor3d --example glsor3d_table`
@@ -38,6 +40,20 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         // `a-b`: held-out seeds, e.g. `6-10`.
         let (a, b) = r.split_once('-').ok_or("GLSOR_SEEDS is a range a-b")?;
         cfg.seeds = (a.parse()?..=b.parse()?).collect();
+    }
+    if let Some(b) = env("GLSOR_CLASS_BLEND") {
+        cfg.appearance.class_blend = b;
+    }
+    if let Ok(s) = std::env::var("GLSOR_SETS") {
+        cfg.sets = s
+            .split(',')
+            .map(|x| match x {
+                "single" => Ok(objloc_glsor3d::experiment::ObjectSet::Single),
+                "pairs" => Ok(objloc_glsor3d::experiment::ObjectSet::Pairs),
+                "all" => Ok(objloc_glsor3d::experiment::ObjectSet::All),
+                _ => Err(format!("GLSOR_SETS: unknown set `{x}`")),
+            })
+            .collect::<Result<_, _>>()?;
     }
     if let Some(e) = env("GLSOR_OUTLIER") {
         cfg.appearance.outlier = e;

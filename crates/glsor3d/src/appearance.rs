@@ -13,6 +13,8 @@ use objloc_pf::{Appearance, UpdateModel};
 use objloc_pvhk::{LikelihoodTable, ModelLibrary, Pvhk, PvhkError};
 use objloc_recognition::BandedLibrary;
 
+use crate::view_robust::blend_class_level;
+
 /// View-angle bins of the `glsor3d` table.
 pub const VIEW_BINS: usize = 360;
 
@@ -134,6 +136,8 @@ pub struct Calibration {
     pub outlier: f64,
     /// σ (degrees) of [`blur_views`] (0: none).
     pub view_blur_deg: f64,
+    /// β of [`blend_class_level`] (0: Eq. 7 as it is; 1: the class update's Eq. 5).
+    pub class_blend: f64,
 }
 
 impl Default for Calibration {
@@ -141,12 +145,13 @@ impl Default for Calibration {
         Calibration {
             outlier: 0.0,
             view_blur_deg: 0.0,
+            class_blend: 0.0,
         }
     }
 }
 
 /// [`dataset_appearance`] with every adjustment of `cal`: the view blur first, then the
-/// outlier mixing.
+/// class-level blend, then the outlier mixing.
 pub fn dataset_appearance_with(
     ds: &objloc_core::dataset::Dataset,
     library: &ModelLibrary,
@@ -214,6 +219,7 @@ fn dataset_appearance_by_range(
                 .collect::<Result<Vec<_>, _>>()?;
             let mut app = appearance_from_tables(&models, &tables, update);
             blur_views(&mut app, cal.view_blur_deg);
+            blend_class_level(&mut app, cal.class_blend);
             robustify(&mut app, cal.outlier);
             Ok(app)
         })

@@ -215,6 +215,7 @@ impl ExperimentConfig {
             appearance: Calibration {
                 outlier: 0.3,
                 view_blur_deg: 0.0,
+                class_blend: 0.3,
             },
             position_correction: PositionCorrection::Model,
             precise_weight: Some(0.2),
@@ -367,6 +368,29 @@ pub fn filter_config(cfg: &ExperimentConfig, w: &World) -> FilterConfig {
     fc
 }
 
+/// [`filter_config`] with Eq. 4's precise component when `cfg` asks for it (offsets in the
+/// measurement model and a weight), its σ_p from `cfg` or from the calibration `bias`: the
+/// filter of every run of [`run_experiment`].
+#[must_use]
+pub fn run_filter_config(
+    cfg: &ExperimentConfig,
+    w: &World,
+    bias: Option<&PositionBias>,
+) -> FilterConfig {
+    let mut fc = filter_config(cfg, w);
+    if let (Some(b), Some(weight), PositionCorrection::Model) =
+        (bias, cfg.precise_weight, cfg.position_correction)
+    {
+        fc.update.precise = Some(PrecisePosition {
+            sigma: cfg
+                .precise_sigma
+                .unwrap_or(b.residual_rms.max(MIN_PRECISE_SIGMA)),
+            weight,
+        });
+    }
+    fc
+}
+
 /// The smallest σ_p the experiment uses (metres): below the sensor's depth noise at range.
 pub const MIN_PRECISE_SIGMA: f64 = 0.02;
 
@@ -440,17 +464,7 @@ pub fn run_experiment_with(
                         continue; // Table II: a single object's position cannot fix a pose.
                     }
                     let tables = dataset_appearance_banded(&ds, library, update, &cfg.appearance)?;
-                    let mut fc = filter_config(cfg, &w);
-                    if let (Some(b), Some(weight), PositionCorrection::Model) =
-                        (&bias, cfg.precise_weight, cfg.position_correction)
-                    {
-                        fc.update.precise = Some(PrecisePosition {
-                            sigma: cfg
-                                .precise_sigma
-                                .unwrap_or(b.residual_rms.max(MIN_PRECISE_SIGMA)),
-                            weight,
-                        });
-                    }
+                    let fc = run_filter_config(cfg, &w, bias.as_ref());
                     let capture = layout.set == ObjectSet::All && p == 0 && seed == cfg.seeds[0];
                     let reports = run_corrected(
                         &ds,

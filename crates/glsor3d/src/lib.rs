@@ -7,7 +7,9 @@
 //!   [`frame_observations`]: frames datasets (depth PNGs) and their perception by the localizer.
 //! - [`experiment`]: the paper's protocol (Tables I, II; Fig. 7).
 //! - [`appearance`]: descriptors against the object models, once per frame, as the particle
-//!   filter's appearance tables (updates `class`, Eq. 5, and `glsor3d`, Eq. 6–7).
+//!   filter's appearance tables (updates `class`, Eq. 5, and `glsor3d`, Eq. 6–7);
+//!   [`view_robust`]: Eq. 7 blended with the class level, so that a misrecognised view angle
+//!   cannot lock the filter onto a wrong mode.
 //!
 //! # Example
 //!
@@ -52,6 +54,7 @@ pub mod segmentation;
 pub mod segmentation_eval;
 pub mod segmentation_score;
 pub mod simulate3d;
+pub mod view_robust;
 pub mod wall_removal;
 
 pub use appearance::{class_models, frame_appearance};
