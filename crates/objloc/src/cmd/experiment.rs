@@ -83,6 +83,10 @@ pub struct Glsor3dArgs {
     /// σ (degrees) of the blur of p(d | c, v) over the view angle (0 = Eq. 7 as is).
     #[arg(long, default_value_t = 0.0)]
     pub view_blur_deg: f64,
+    /// β: blend Eq. 7 with the class level, (1 − β)·p(d | c, v) + β·p(d | c), so a
+    /// misrecognised view cannot lock a wrong mode (0 = Eq. 7 as is); default the protocol's 0.3.
+    #[arg(long)]
+    pub class_blend: Option<f64>,
     /// Use T̃ as the partial views give it, without removing its calibrated bias
     /// (the same as `--position-correction none`).
     #[arg(long)]
@@ -127,6 +131,7 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
     cfg.particles = a.particles;
     cfg.appearance.outlier = a.appearance_outlier.unwrap_or(cfg.appearance.outlier);
     cfg.appearance.view_blur_deg = a.view_blur_deg;
+    cfg.appearance.class_blend = a.class_blend.unwrap_or(cfg.appearance.class_blend);
     cfg.position_correction = a.position_correction;
     if let Some(w) = a.precise_weight {
         cfg.precise_weight = (w > 0.0).then_some(w);
