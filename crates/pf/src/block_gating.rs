@@ -11,7 +11,7 @@
 //! so the same likelihood, bit for bit. A block spread over many cells (a global start) is
 //! left to the per-particle path.
 
-use crate::block_lanes::{observation_cells, squared_distances, view_angles};
+use crate::block_lanes::{NOWHERE, observation_cells, squared_distances, view_angles};
 use crate::landmark_index::LandmarkIndex;
 
 /// Particles per block.
@@ -20,6 +20,10 @@ pub(crate) const BLOCK: usize = 64;
 const MAX_CELLS: i64 = 36;
 /// and at most this many (observation, object) candidates in all.
 const MAX_SLOTS: usize = 48;
+/// At most this many particles of a block take the per-particle path as outliers,
+const MAX_OUTLIERS: usize = BLOCK / 4;
+/// those farther than this many cells from the median cell of an observation.
+const CORE_REACH: f64 = 2.0;
 
 /// The candidates of one block and each particle's distance and view angle to them; reused
 /// from block to block.
@@ -46,6 +50,10 @@ pub(crate) struct BlockGate {
     view: Vec<f64>,
     /// The scaled `p(z_n | s, o_k)` of each pair [`Self::weigh`] kept.
     entry: Vec<f64>,
+    /// Each observation's bounding box of cells `(lo, hi)` (`lo > hi` when empty).
+    boxes: Vec<([f64; 2], [f64; 2])>,
+    /// Bit `j`: particle `j` is an outlier ([`Self::is_outlier`]).
+    outliers: u64,
 }
 
 /// One candidate slot's arrays over the block's particles, for [`BlockGate::weigh`].
@@ -114,7 +122,7 @@ impl BlockGate {
     }
 
     /// Each observation's global position and cell per particle, and the candidates of each
-    /// observation; false when a candidate list would be too long.
+    /// observation; false when a candidate list would be too long even without the outliers.
     fn observe(
         &mut self,
         x: &[f64],
@@ -123,16 +131,14 @@ impl BlockGate {
         index: &LandmarkIndex,
     ) -> bool {
         let len = x.len();
-        let (w, h) = index.grid_dims();
         for v in [&mut self.px, &mut self.py, &mut self.ci, &mut self.cj] {
             v.resize(positions.len() * len, 0.0);
         }
-        self.slots.clear();
-        self.slot_cells.clear();
         let grid = index.grid_frame();
+        self.boxes.clear();
         for (n, &t) in positions.iter().enumerate() {
             let at = n * len..(n + 1) * len;
-            let (lo, hi) = observation_cells(
+            let cells = observation_cells(
                 [x, y],
                 [&self.sn, &self.cs],
                 t,
@@ -144,6 +150,25 @@ impl BlockGate {
                     &mut self.cj[at],
                 ],
             );
+            self.boxes.push(cells);
+        }
+        self.outliers = 0;
+        if self.candidates(index) {
+            return true;
+        }
+        // A few particles far from the rest (recovery's fresh poses) would spread the whole
+        // block: they take the per-particle path, the others still share one candidate list.
+        self.set_outliers(positions.len());
+        self.outliers.count_ones() as usize <= MAX_OUTLIERS && self.candidates(index)
+    }
+
+    /// The candidates of every observation from its cells' bounding box (`boxes`); false when
+    /// a list would be too long.
+    fn candidates(&mut self, index: &LandmarkIndex) -> bool {
+        let (w, h) = index.grid_dims();
+        self.slots.clear();
+        self.slot_cells.clear();
+        for (n, &(lo, hi)) in self.boxes.iter().enumerate() {
             if !(lo[0] <= hi[0]) {
                 continue;
             }
@@ -162,6 +187,50 @@ impl BlockGate {
             }
         }
         true
+    }
+
+    /// Marks as outliers the particles whose cell, for some observation, lies more than
+    /// [`CORE_REACH`] cells from that observation's median cell, and bounds the others' cells.
+    fn set_outliers(&mut self, rows: usize) {
+        let len = self.len;
+        let mut axis = Vec::with_capacity(len);
+        let mut median = |cells: &[f64]| {
+            axis.clear();
+            axis.extend(cells.iter().copied().filter(|&c| c != NOWHERE));
+            axis.sort_unstable_by(f64::total_cmp);
+            axis.get(axis.len() / 2).copied()
+        };
+        for n in 0..rows {
+            let at = n * len..(n + 1) * len;
+            let (Some(mi), Some(mj)) = (median(&self.ci[at.clone()]), median(&self.cj[at.clone()]))
+            else {
+                continue;
+            };
+            for j in 0..len {
+                let (i, c) = (self.ci[at.start + j], self.cj[at.start + j]);
+                let far =
+                    i != NOWHERE && ((i - mi).abs() > CORE_REACH || (c - mj).abs() > CORE_REACH);
+                self.outliers |= u64::from(far) << j;
+            }
+        }
+        for (n, b) in self.boxes.iter_mut().enumerate() {
+            let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+            for j in (0..len).filter(|&j| self.outliers >> j & 1 == 0) {
+                let (i, c) = (self.ci[n * len + j], self.cj[n * len + j]);
+                if i != NOWHERE {
+                    lo = [lo[0].min(i), lo[1].min(c)];
+                    hi = [hi[0].max(i), hi[1].max(c)];
+                }
+            }
+            *b = (lo, hi);
+        }
+    }
+
+    /// Whether particle `j` was left out of the block's candidate list (it takes the
+    /// per-particle path).
+    #[inline]
+    pub(crate) fn is_outlier(&self, j: usize) -> bool {
+        self.outliers >> j & 1 == 1
     }
 
     /// Calls `weigh(n, k, slot)` once per candidate slot, with the slot's arrays over the

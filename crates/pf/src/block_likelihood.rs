@@ -44,6 +44,10 @@ impl FrameTables<'_> {
         };
         s.plans.clear();
         for (j, l) in out.iter_mut().enumerate() {
+            if g.is_outlier(j) {
+                *l = self.likelihood_rotated(x[j], y[j], [g.sn[j], g.cs[j]], index, s);
+                continue;
+            }
             let (gated, positive) = g.pattern(j);
             let at = match s.plans.iter().position(|p| p.0 == gated && p.1 == positive) {
                 Some(at) => at,
@@ -133,6 +137,7 @@ mod tests {
         let side = scene.map.bounds.max[0];
         let (mut compact, mut spread, mut compared) = (0, 0, 0);
         let mut kinds = [0usize; 6];
+        let mut outliers = 0;
         use crate::assignment_permanent::Association;
         // σ_T = 0.3 m gates 1.8 m: more objects per observation (groups of three rows and
         // more); with the 0.9 m index, some of them are beyond the grid walk's reach.
@@ -215,6 +220,12 @@ mod tests {
                         pose[1][5] = 1e300;
                         pose[0][9] = -3.0;
                         pose[2][70] += 3.0 * TAU;
+                        // Recovery's fresh poses, scattered over the map: outliers of their
+                        // blocks.
+                        for j in [20, 77, 90, 91, 100, 101] {
+                            pose[0][j] = side * rng.random::<f64>();
+                            pose[1][j] = side * rng.random::<f64>();
+                        }
                         let (mut s, mut g) = (Scratch::default(), BlockGate::default());
                         let mut got = vec![0.0; n];
                         for (b, out) in got.chunks_mut(crate::block_gating::BLOCK).enumerate() {
@@ -223,6 +234,7 @@ mod tests {
                             let p = [&pose[0][r.clone()], &pose[1][r.clone()], &pose[2][r]];
                             if tables.block_likelihoods(p, &index, &mut g, &mut s, out) {
                                 compact += 1;
+                                outliers += (0..out.len()).filter(|&j| g.is_outlier(j)).count();
                                 for (_, _, plan) in &s.plans {
                                     count_kinds(plan, &mut kinds);
                                 }
@@ -247,6 +259,7 @@ mod tests {
         }
         // Every kind of plan was exercised: zero, product, one-, two- and three-row groups, dense.
         assert!(kinds.iter().all(|&k| k > 0), "{kinds:?}");
+        assert!(outliers > 100, "{outliers}");
         assert!(
             compact > 150 && spread > 150 && compared > 10_000,
             "{compact} {spread} {compared}"

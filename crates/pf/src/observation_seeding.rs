@@ -19,6 +19,7 @@ use crate::landmark_likelihood::Appearance;
 use objloc_core::Se2;
 use objloc_core::odometry::standard_normal;
 use rand::{Rng, RngExt};
+use std::cell::OnceCell;
 
 /// Draws up to `count` poses consistent with the observed positions `T̃_n` (robot frame).
 /// Returns fewer (possibly none) when few consistent free poses exist; at most `50·count` draws.
@@ -36,9 +37,12 @@ pub fn seed_from_observations<R: Rng + ?Sized>(
     if positions.is_empty() || k == 0 {
         return out;
     }
-    let proposals: Vec<SingleProposal> = (0..positions.len())
-        .map(|n| SingleProposal::new(index, appearance, n))
-        .collect();
+    // Built on first use: pairs propose most poses, and a proposal costs an `exp` per class
+    // and view bin.
+    let proposals: Vec<OnceCell<SingleProposal>> =
+        (0..positions.len()).map(|_| OnceCell::new()).collect();
+    let proposal =
+        |n: usize| proposals[n].get_or_init(|| SingleProposal::new(index, appearance, n));
     for _ in 0..50 * count {
         if out.len() == count {
             break;
@@ -46,7 +50,7 @@ pub fn seed_from_observations<R: Rng + ?Sized>(
         let pose = if positions.len() >= 2 && k >= 2 && rng.random::<f64>() < 0.8 {
             seed_pair(index, positions, sigma, rng)
         } else {
-            Some(seed_single(index, positions, &proposals, rng))
+            Some(seed_single(index, positions, proposal, rng))
         };
         let Some(p) = pose else { continue };
         let p = Se2::new(
@@ -151,15 +155,15 @@ impl SingleProposal {
 
 /// One observation matched to one object: a pose on the circle around it, at the drawn view
 /// angle when the appearance gives one.
-fn seed_single<R: Rng + ?Sized>(
+fn seed_single<'a, R: Rng + ?Sized>(
     index: &LandmarkIndex,
     positions: &[[f64; 2]],
-    proposals: &[SingleProposal],
+    proposal: impl Fn(usize) -> &'a SingleProposal,
     rng: &mut R,
 ) -> Se2 {
     let n = rng.random_range(0..positions.len());
     let t = positions[n];
-    let (k, view) = proposals[n].draw(rng);
+    let (k, view) = proposal(n).draw(rng);
     let o = index.landmarks[k];
     let phi = view.map_or_else(
         || rng.random::<f64>() * std::f64::consts::TAU,
