@@ -7,7 +7,7 @@
 //! which gives the dataset real segmentation errors (merged, split, missed and spurious
 //! views); the labels then serve only to fill each observation's `truth`.
 //!
-//! Ground truth and odometry are those of the 2D simulator ([`objloc_sim::simulate`]), so a 3D
+//! Ground truth and odometry are those of the 2D simulator ([`objloc_sim::simulate()`]), so a 3D
 //! dataset and a 2D one of the same world and seed share the robot's path and odometry.
 
 use crate::partial_view::{FrameCamera, PartialView, PositionEstimator, partial_views};
