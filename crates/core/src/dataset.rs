@@ -211,6 +211,14 @@ impl Dataset {
         self.frames.is_empty()
     }
 
+    /// The true pose of every step, if the dataset has ground truth.
+    #[must_use]
+    pub fn true_poses(&self) -> Option<Vec<crate::se2::Se2>> {
+        self.ground_truth
+            .as_ref()
+            .map(|g| g.iter().map(|p| p.pose).collect())
+    }
+
     /// Writes the dataset into `dir` (created if needed); each file is written atomically.
     pub fn save(&self, dir: &Path) -> Result<(), FormatError> {
         self.save_with_frames(dir, None)

@@ -43,12 +43,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             for seed in 1..=seeds {
                 let ds = simulate_depth(&w, &cfg.sensor, seed)?;
                 let truth: Vec<Se2> = ds
-                    .ground_truth
-                    .as_ref()
-                    .unwrap()
-                    .iter()
-                    .map(|g| g.pose)
-                    .collect();
+                    .true_poses()
+                    .expect("simulated datasets have ground truth");
                 let tables = dataset_appearance_banded(
                     &ds,
                     &library,

@@ -85,13 +85,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
             let w = world(layout, path);
             for &seed in &cfg.seeds {
                 let ds = simulate_depth(&w, &cfg.sensor, seed)?;
-                let truth: Vec<Se2> = ds
-                    .ground_truth
-                    .as_ref()
-                    .ok_or("no truth")?
-                    .iter()
-                    .map(|g| g.pose)
-                    .collect();
+                let truth: Vec<Se2> = ds.true_poses().ok_or("no truth")?;
                 let tables = dataset_appearance_banded(
                     &ds,
                     &library,

@@ -109,7 +109,7 @@ pub fn write_frames_dataset(
     for sub in ["frames", "labels"] {
         std::fs::create_dir_all(dir.join(sub)).map_err(|e| FormatError::io(&dir.join(sub), e))?;
     }
-    let poses: Vec<_> = ds.ground_truth.iter().flatten().map(|p| p.pose).collect();
+    let poses = ds.true_poses().unwrap_or_default();
     let files = poses
         .par_iter()
         .enumerate()

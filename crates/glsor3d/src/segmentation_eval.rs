@@ -80,7 +80,7 @@ pub fn evaluate_segmentation(
     let scene = build_scene(world, &world.base_dir)?;
     let camera = cfg.camera();
     let seg_cfg = cfg.segmentation_config();
-    let poses: Vec<Se2> = ds.ground_truth.iter().flatten().map(|p| p.pose).collect();
+    let poses: Vec<Se2> = ds.true_poses().unwrap_or_default();
     let steps: Vec<usize> = (0..frames.min(poses.len()))
         .map(|k| k * poses.len() / frames.min(poses.len()).max(1))
         .collect();
