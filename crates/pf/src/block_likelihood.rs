@@ -42,7 +42,13 @@ impl FrameTables<'_> {
             clutter: &self.clutter,
             association: self.cfg.association,
         };
-        s.plans.clear();
+        // Blocks of a converged cloud mostly gather the same candidates: their plans carry
+        // over (a plan depends on the slots, the frame and the pattern only).
+        if s.plan_slots != g.slots() {
+            s.plans.clear();
+            s.plan_slots.clear();
+            s.plan_slots.extend_from_slice(g.slots());
+        }
         for (j, l) in out.iter_mut().enumerate() {
             if g.is_outlier(j) {
                 *l = self.likelihood_rotated(x[j], y[j], [g.sn[j], g.cs[j]], index, s);

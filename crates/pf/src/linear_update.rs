@@ -54,8 +54,11 @@ pub(crate) struct Scratch {
     cols: Vec<usize>,
     pub(crate) a: Vec<f64>,
     pub(crate) dp: Vec<f64>,
-    /// The plans of the current block, by `(gated, positive)` pattern.
+    /// The plans of the current candidate slots, by `(gated, positive)` pattern; valid for
+    /// one frame's tables (a scratch serves one frame).
     pub(crate) plans: Vec<(u64, u64, Plan)>,
+    /// The slots `plans` were made for.
+    pub(crate) plan_slots: Vec<(usize, usize)>,
 }
 
 impl<'a> FrameTables<'a> {
