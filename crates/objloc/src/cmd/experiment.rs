@@ -78,14 +78,14 @@ pub struct Glsor3dArgs {
     pub particles: usize,
     /// ε: mix each appearance likelihood with its mean, (1 − ε)·p + ε·mean (0 = Eq. 7 as is);
     /// default the protocol's 0.3.
-    #[arg(long)]
+    #[arg(long, value_parser = super::localize::parse_probability)]
     pub appearance_outlier: Option<f64>,
     /// σ (degrees) of the blur of p(d | c, v) over the view angle (0 = Eq. 7 as is).
     #[arg(long, default_value_t = 0.0)]
     pub view_blur_deg: f64,
     /// β: blend Eq. 7 with the class level, (1 − β)·p(d | c, v) + β·p(d | c), so a
     /// misrecognised view cannot lock a wrong mode (0 = Eq. 7 as is); default the protocol's 0.3.
-    #[arg(long)]
+    #[arg(long, value_parser = super::localize::parse_probability)]
     pub class_blend: Option<f64>,
     /// Use T̃ as the partial views give it, without removing its calibrated bias
     /// (the same as `--position-correction none`).

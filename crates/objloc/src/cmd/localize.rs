@@ -5,6 +5,7 @@
 use objloc_core::dataset::{Dataset, DepthFrames, Frame};
 use objloc_core::object_map::ObjectMap;
 use objloc_core::tum::{StampedPose, write_tum};
+use objloc_glsor3d::appearance::{Calibration, dataset_appearance_with};
 use objloc_glsor3d::frame_observations::{FrameObservationConfig, observe_frames};
 use objloc_glsor3d::partial_view::PositionEstimator;
 use objloc_glsor3d::segmentation::SegmentationConfig;
@@ -38,6 +39,16 @@ pub struct Args {
     /// Object-model library (JSON, from `objloc model build`); needed by `class` and `glsor3d`.
     #[arg(long)]
     pub models: Option<PathBuf>,
+    /// ε: with the class and glsor3d updates, mix each appearance likelihood with its mean,
+    /// (1 − ε)·p + ε·mean, so that no single descriptor is trusted absolutely (0 = Eq. 5 / 7 as
+    /// printed); the GLSOR-3D experiment's 0.3 by default.
+    #[arg(long, default_value_t = 0.3, value_parser = parse_probability)]
+    pub appearance_outlier: f64,
+    /// β: with the glsor3d update, blend Eq. 7 with the class level,
+    /// (1 − β)·p(d | c, v) + β·p(d | c), so that a misrecognised view cannot lock a wrong mode
+    /// (0 = Eq. 7 as printed); the GLSOR-3D experiment's 0.3 by default.
+    #[arg(long, default_value_t = 0.3, value_parser = parse_probability)]
+    pub class_blend: f64,
     /// σ_T of Eq. 4 (metres); the dataset's sensor σ when omitted.
     #[arg(long)]
     pub sigma: Option<f64>,
@@ -81,13 +92,22 @@ pub fn parse_association(s: &str) -> Result<Association, String> {
     }
 }
 
+/// A probability in [0, 1] (ε, β).
+pub fn parse_probability(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if (0.0..=1.0).contains(&v) => Ok(v),
+        _ => Err(format!("`{s}` is not a number in [0, 1]")),
+    }
+}
+
 /// Runs the filter over a dataset and returns its per-step reports; `models` are needed by the
-/// `class` and `glsor3d` updates, whose evidence comes from the observations' descriptors.
+/// `class` and `glsor3d` updates, whose evidence comes from the observations' descriptors,
+/// adjusted by `cal`.
 pub fn localize(
     ds: &Dataset,
     cfg: FilterConfig,
     update: UpdateModel,
-    models: Option<&ModelLibrary>,
+    models: Option<(&ModelLibrary, &Calibration)>,
     seed: u64,
 ) -> anyhow::Result<Vec<StepReport>> {
     localize_with(ds, cfg, update, models, seed, |_, _| Ok(()))
@@ -98,7 +118,7 @@ pub fn localize_with(
     ds: &Dataset,
     cfg: FilterConfig,
     update: UpdateModel,
-    models: Option<&ModelLibrary>,
+    models: Option<(&ModelLibrary, &Calibration)>,
     seed: u64,
     mut snapshot: impl FnMut(usize, &Particles) -> anyhow::Result<()>,
 ) -> anyhow::Result<Vec<StepReport>> {
@@ -107,7 +127,7 @@ pub fn localize_with(
         (_, None) => anyhow::bail!(
             "update `{update:?}` needs object models: pass --models LIBRARY.json (see `objloc model build`)"
         ),
-        (_, Some(lib)) => objloc_glsor3d::appearance::dataset_appearance(ds, lib, update, 0.0)?,
+        (_, Some((lib, cal))) => dataset_appearance_with(ds, lib, update, cal)?,
     };
     let bar = super::progress::bar(ds.len(), "localizing");
     let mut failed = None;
@@ -199,7 +219,13 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     }
     let steps = snapshot_steps(a.snapshot_steps.as_deref(), ds.len());
     let mut hypotheses = Vec::with_capacity(ds.len());
-    let reports = localize_with(&ds, cfg, a.update, models.as_ref(), a.seed, |t, p| {
+    let cal = Calibration {
+        outlier: a.appearance_outlier,
+        class_blend: a.class_blend,
+        ..Calibration::default()
+    };
+    let with_models = models.as_ref().map(|m| (m, &cal));
+    let reports = localize_with(&ds, cfg, a.update, with_models, a.seed, |t, p| {
         hypotheses.push(cluster_particles(p, &HypothesisConfig::default()));
         match &a.particles_ply {
             Some(dir) if steps.contains(&t) => write_particles(dir, t, p),
@@ -282,4 +308,20 @@ fn load_models(path: &std::path::Path, ds: &Dataset) -> anyhow::Result<ModelLibr
         None => 0,
     };
     Ok(banded.bands()[band].library.clone())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_probability;
+
+    #[test]
+    fn probabilities_outside_the_unit_interval_are_refused() {
+        for ok in ["0", "0.3", "1"] {
+            assert!(parse_probability(ok).is_ok(), "{ok}");
+        }
+        for bad in ["-0.1", "1.5", "NaN", "inf", "abc", ""] {
+            let e = parse_probability(bad).unwrap_err();
+            assert!(e.contains("[0, 1]"), "{bad}: {e}");
+        }
+    }
 }
