@@ -98,22 +98,45 @@ pub fn joint_likelihood(
     if rows == 0 {
         return 1.0;
     }
-    // The sweep's state has 2^N entries: beyond MAX_SWEEP_ROWS even an explicit request falls
-    // back to the independent approximation rather than allocate without bound.
+    if by_groups(method, rows) {
+        return by_components(a, rows, cols, dp);
+    }
+    match method {
+        Association::LiteralSum => a.iter().sum(),
+        Association::Enumerate => enumerate(a, rows, cols),
+        Association::Independent | Association::ColumnSweep | Association::Auto => {
+            independent(a, rows, cols)
+        }
+    }
+}
+
+/// Whether [`joint_likelihood`] takes the exact permanent by connected groups of rows for
+/// `rows` observations with `method`. The sweep's state has 2^N entries: beyond
+/// [`MAX_SWEEP_ROWS`] even an explicit request falls back to the independent approximation
+/// rather than allocate without bound.
+pub(crate) fn by_groups(method: Association, rows: usize) -> bool {
     let limit = if method == Association::ColumnSweep {
         MAX_SWEEP_ROWS
     } else {
         MAX_EXACT_ROWS
     };
-    match method {
-        Association::LiteralSum => a.iter().sum(),
-        Association::Independent => independent(a, rows, cols),
-        Association::Enumerate => enumerate(a, rows, cols),
-        Association::ColumnSweep | Association::Auto if rows <= limit => {
-            by_components(a, rows, cols, dp)
-        }
-        Association::ColumnSweep | Association::Auto => independent(a, rows, cols),
-    }
+    matches!(method, Association::ColumnSweep | Association::Auto) && rows <= limit
+}
+
+/// Whether the joint likelihood is the product of the row sums, with no matrix to build: with
+/// no clutter columns, exactly when no object is gated by two observations (`shared`, asked
+/// only if needed), or always for [`Association::Independent`].
+pub(crate) fn is_row_product(
+    clutter: bool,
+    method: Association,
+    shared: impl FnOnce() -> bool,
+) -> bool {
+    !clutter
+        && matches!(
+            method,
+            Association::Auto | Association::ColumnSweep | Association::Independent
+        )
+        && (method == Association::Independent || !shared())
 }
 
 /// The permanent as the product over connected groups of rows (see [`joint_likelihood`]).

@@ -73,9 +73,7 @@ impl FrameTables<'_> {
         }
         true
     }
-}
 
-impl FrameTables<'_> {
     /// The gate and the entries of one slot (observation `n`, object `k`) over the block, as
     /// [`FrameTables::gate`] and [`FrameTables::entry`] per particle, with the slot's appearance
     /// row looked up once.

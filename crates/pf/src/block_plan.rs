@@ -9,7 +9,7 @@
 //! evaluates it ([`Plan::evaluate`]). Entries left out of a plan are exact zeros, whose terms
 //! the per-particle path adds as `+0`, so the result is the per-particle path's bits.
 
-use crate::assignment_permanent::{Association, MAX_EXACT_ROWS, MAX_SWEEP_ROWS};
+use crate::assignment_permanent::{Association, MAX_SWEEP_ROWS, by_groups, is_row_product};
 use crate::assignment_permanent::{column_sweep, joint_likelihood, two_rows};
 
 /// Row indices `0, 1, …` of a group's own matrix.
@@ -87,17 +87,13 @@ impl Plan {
         if f.clutter.is_empty() && explained < f.rows {
             return Plan::Zero;
         }
-        let shared = (0..f.slots.len()).filter(|&s| hit(s)).any(|s| {
-            (s + 1..f.slots.len())
-                .any(|t| hit(t) && f.slots[t].1 == f.slots[s].1 && f.slots[t].0 != f.slots[s].0)
-        });
-        if f.clutter.is_empty()
-            && matches!(
-                f.association,
-                Association::Auto | Association::ColumnSweep | Association::Independent
-            )
-            && (f.association == Association::Independent || !shared)
-        {
+        let shared = || {
+            (0..f.slots.len()).filter(|&s| hit(s)).any(|s| {
+                (s + 1..f.slots.len())
+                    .any(|t| hit(t) && f.slots[t].1 == f.slots[s].1 && f.slots[t].0 != f.slots[s].0)
+            })
+        };
+        if is_row_product(!f.clutter.is_empty(), f.association, shared) {
             let mut slots = Vec::new();
             let mut ends = Vec::with_capacity(f.rows);
             for n in 0..f.rows {
@@ -123,13 +119,7 @@ impl Plan {
         for (n, &v) in f.clutter.iter().enumerate() {
             matrix[n * cols + objects.len() + n] = Some((Source::Clutter(n), v > 0.0));
         }
-        let limit = if f.association == Association::ColumnSweep {
-            MAX_SWEEP_ROWS
-        } else {
-            MAX_EXACT_ROWS
-        };
-        if !matches!(f.association, Association::Auto | Association::ColumnSweep) || f.rows > limit
-        {
+        if !by_groups(f.association, f.rows) {
             let cells = (0..f.rows * cols)
                 .filter_map(|i| matrix[i].map(|(src, _)| (src, i)))
                 .collect();

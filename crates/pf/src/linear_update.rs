@@ -15,7 +15,7 @@
 //! the per-particle path here serves blocks spread over the map and is the reference those
 //! blocks reproduce bit for bit.
 
-use crate::assignment_permanent::{Association, joint_likelihood};
+use crate::assignment_permanent::{is_row_product, joint_likelihood};
 use crate::block_plan::Plan;
 use crate::landmark_index::{Landmark, LandmarkIndex};
 use crate::landmark_likelihood::{Appearance, fast_view_angle};
@@ -212,15 +212,8 @@ impl<'a> FrameTables<'a> {
         if rows_hit == 0 && self.clutter.is_empty() {
             return 0.0;
         }
-        if self.clutter.is_empty()
-            && matches!(
-                self.cfg.association,
-                Association::Auto | Association::ColumnSweep | Association::Independent
-            )
-            && (self.cfg.association == Association::Independent || !shares_objects(&s.hits))
-        {
-            // No object is gated by two observations: the permanent is the product of the row
-            // sums (exact), with no matrix to build.
+        let clutter = !self.clutter.is_empty();
+        if is_row_product(clutter, self.cfg.association, || shares_objects(&s.hits)) {
             return product_of_row_sums(&s.hits);
         }
         self.permanent(s)
