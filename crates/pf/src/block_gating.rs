@@ -48,6 +48,8 @@ pub(crate) struct BlockGate {
     d2: Vec<f64>,
     /// The view angle of Eq. 6 from particle `j` to slot `s`'s object (where needed).
     view: Vec<f64>,
+    /// Whether slot `s`'s view angles were taken.
+    viewed: Vec<bool>,
     /// The scaled `p(z_n | s, o_k)` of each pair [`Self::weigh`] kept.
     entry: Vec<f64>,
     /// Each observation's bounding box of cells `(lo, hi)` (`lo > hi` when empty).
@@ -96,6 +98,8 @@ impl BlockGate {
         }
         self.d2.resize(self.slots.len() * len, 0.0);
         self.view.resize(self.slots.len() * len, 0.0);
+        self.viewed.clear();
+        self.viewed.resize(self.slots.len(), false);
         for (s, &(n, k)) in self.slots.iter().enumerate() {
             let o = &index.landmarks[k];
             let cell = self.slot_cells[s];
@@ -110,13 +114,20 @@ impl BlockGate {
                 out,
             );
             if needs_view && near {
-                view_angles(
-                    x,
-                    y,
-                    [o.x, o.y, o.theta],
-                    &mut self.view[s * len..(s + 1) * len],
-                );
+                // The view angle depends on the object, not the observation: an object gated by
+                // two observations has its angles already.
+                let done = (0..s).find(|&t| self.slots[t].1 == k && self.viewed[t]);
+                match done {
+                    Some(t) => self.view.copy_within(t * len..(t + 1) * len, s * len),
+                    None => view_angles(
+                        x,
+                        y,
+                        [o.x, o.y, o.theta],
+                        &mut self.view[s * len..(s + 1) * len],
+                    ),
+                }
             }
+            self.viewed[s] = needs_view && near;
         }
         true
     }
