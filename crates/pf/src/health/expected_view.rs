@@ -74,9 +74,6 @@ pub fn count_expected_in_view_near(
     index: &LandmarkIndex,
     cfg: &ViewEvidenceConfig,
 ) -> usize {
-    if !pose.is_finite() {
-        return 0;
-    }
     let r = cfg.sensor.max_range.max(0.0);
     let corners = [
         index.cell_of(pose.x - r, pose.y - r),
@@ -214,6 +211,9 @@ mod tests {
             }
         }
         assert!(seen > 200, "{seen}");
+        let nan = Se2::new(f64::NAN, 50.0, 0.0);
+        let cfg = ViewEvidenceConfig::default();
+        assert_eq!(count_expected_in_view_near(&nan, &f, &index, &cfg), 0);
     }
 
     #[test]
