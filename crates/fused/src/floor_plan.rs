@@ -107,59 +107,7 @@ pub fn free_rectangles(grid: &OccupancyGrid, block: usize, margin: usize) -> Vec
     out
 }
 
-/// `grid` closed along its border by a ring of occupied cells just outside it (where the
-/// simulated scene puts walls along the map bounds), inside `pad` free cells more, so that a
-/// scan point a little beyond a bound still finds that wall.
-#[must_use]
-pub fn close_border(grid: &OccupancyGrid, pad: usize) -> OccupancyGrid {
-    let ring = pad + 1;
-    let (w, h) = (grid.width + 2 * ring, grid.height + 2 * ring);
-    let mut cells = vec![Cell::Free; w * h];
-    for j in 0..h {
-        for i in 0..w {
-            let inner =
-                (ring..ring + grid.width).contains(&i) && (ring..ring + grid.height).contains(&j);
-            cells[j * w + i] = if inner {
-                grid.cells[(j - ring) * grid.width + i - ring]
-            } else if i + 1 == ring
-                || j + 1 == ring
-                || i == ring + grid.width
-                || j == ring + grid.height
-            {
-                Cell::Occupied
-            } else {
-                Cell::Free
-            };
-        }
-    }
-    let shift = ring as f64 * grid.resolution;
-    let (s, c) = grid.origin[2].sin_cos();
-    OccupancyGrid {
-        width: w,
-        height: h,
-        resolution: grid.resolution,
-        origin: [
-            grid.origin[0] - c * shift + s * shift,
-            grid.origin[1] - s * shift - c * shift,
-            grid.origin[2],
-        ],
-        cells,
-    }
-}
-
-/// The map-frame centres of the occupied cells.
-#[must_use]
-pub fn occupied_points(grid: &OccupancyGrid) -> Vec<[f64; 2]> {
-    let mut out = Vec::new();
-    for j in 0..grid.height {
-        for i in 0..grid.width {
-            if grid.cells[j * grid.width + i] == Cell::Occupied {
-                out.push(grid.cell_center(i as i64, j as i64));
-            }
-        }
-    }
-    out
-}
+pub use objloc_localizer::scan_refinement::{close_border, occupied_points};
 
 #[cfg(test)]
 mod tests {

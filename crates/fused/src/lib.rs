@@ -57,7 +57,8 @@ pub mod floor_plan;
 pub mod fused_dataset;
 pub mod fused_world;
 pub mod localizer;
-pub mod scan_refinement;
+/// The scan's fine stage lives with the runtime localizer.
+pub use objloc_localizer::scan_refinement;
 
 pub use experiment::{ExperimentConfig, ExperimentOutput, Row, run_experiment};
 pub use localizer::{LocalizedStep, LocalizerConfig, Mode, ScanGate, ScanModel, localize_run};
@@ -97,6 +98,9 @@ pub enum FusedError {
     /// The filter could not start.
     #[error("{0}")]
     Init(#[from] objloc_pf::global_initialization::InitError),
+    /// The localizer refused its map or an input.
+    #[error("{0}")]
+    Localizer(#[from] objloc_localizer::LocalizerError),
     /// Errors could not be measured.
     #[error("{0}")]
     Eval(#[from] objloc_eval::trajectory_error::EvalError),

@@ -4,19 +4,14 @@
 //! ([`crate::segmentation`]), the object sensor's range and field of view, PVHK descriptors.
 //! The format is documented in [`objloc_core::dataset`].
 
-use crate::partial_view::FrameCamera;
-use crate::segmentation::{SegmentationConfig, SegmentationError, segment_frame};
-use crate::simulate3d::{DepthSimConfig, describe_view, in_sensor_range, render_step};
-use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion};
+use crate::segmentation::SegmentationError;
+use crate::simulate3d::{DepthSimConfig, render_step};
 use objloc_core::FormatError;
-use objloc_core::dataset::{
-    CameraMounting, Dataset, DepthCameraSpec, DepthFrames, Frame, FrameFiles, IntrinsicsSpec,
-    ObjectObservation,
-};
-use objloc_mesh::CameraIntrinsics;
+use objloc_core::dataset::{Dataset, DepthFrames, Frame, FrameFiles};
 use objloc_mesh::png16::{read_depth_png, write_depth_png, write_label_png};
-use objloc_pvhk::PvhkConfig;
-use objloc_render::DepthCamera;
+pub use objloc_perception::frame_perception::{
+    FramePerceptionConfig, camera_spec, frame_camera, perceive_frame,
+};
 use objloc_sim::World;
 use objloc_sim::scene3d::{SceneError, build_scene};
 use rayon::prelude::*;
@@ -39,59 +34,6 @@ pub enum FrameDatasetError {
         /// Why.
         source: SegmentationError,
     },
-}
-
-/// The `camera` entry of a simulated camera.
-#[must_use]
-pub fn camera_spec(camera: &DepthCamera) -> DepthCameraSpec {
-    let k = camera.intrinsics;
-    DepthCameraSpec {
-        intrinsics: IntrinsicsSpec {
-            width: k.width,
-            height: k.height,
-            fx: k.fx,
-            fy: k.fy,
-            cx: k.cx,
-            cy: k.cy,
-        },
-        mounting: CameraMounting {
-            height: Some(camera.height),
-            tilt: Some(camera.tilt),
-            robot_from_camera: None,
-        },
-    }
-}
-
-/// The camera a `camera` entry describes (checked by [`Dataset::load_with_frames`]).
-#[must_use]
-pub fn frame_camera(spec: &DepthCameraSpec) -> FrameCamera {
-    let k = spec.intrinsics;
-    let intrinsics = CameraIntrinsics {
-        width: k.width,
-        height: k.height,
-        fx: k.fx,
-        fy: k.fy,
-        cx: k.cx,
-        cy: k.cy,
-    };
-    let m = spec.mounting;
-    let robot_from_camera = match (m.robot_from_camera, m.height) {
-        (Some(t), _) => {
-            let r = Rotation3::from_matrix_unchecked(Matrix3::from_fn(|i, j| t[i][j]));
-            Isometry3::from_parts(
-                Translation3::new(t[0][3], t[1][3], t[2][3]),
-                UnitQuaternion::from_rotation_matrix(&r),
-            )
-        }
-        (None, h) => DepthCamera::default()
-            .with_height(h.unwrap_or(DepthCamera::default().height))
-            .with_tilt(m.tilt.unwrap_or(0.0))
-            .robot_from_camera(),
-    };
-    FrameCamera {
-        intrinsics,
-        robot_from_camera,
-    }
 }
 
 /// Simulates `world` with `cfg`'s depth camera and writes a frames dataset into `dir`:
@@ -140,23 +82,12 @@ pub fn write_frames_dataset(
     Ok(ds)
 }
 
-/// What [`observe_frames`] does with each frame.
-#[derive(Debug, Clone, Default)]
-pub struct FrameObservationConfig {
-    /// The segmentation.
-    pub segmentation: SegmentationConfig,
-    /// PVHK parameters of the object models; `None` computes no descriptors (update `position`).
-    pub pvhk: Option<PvhkConfig>,
-    /// Describe views that touch the image border (they may be cut off).
-    pub describe_border_views: bool,
-}
-
 /// The observations of every frame of a frames dataset in `dir`.
 pub fn observe_frames(
     ds: &Dataset,
     frames: &DepthFrames,
     dir: &Path,
-    cfg: &FrameObservationConfig,
+    cfg: &FramePerceptionConfig,
 ) -> Result<Vec<Frame>, FrameDatasetError> {
     let camera = frame_camera(&frames.camera);
     let k = camera.intrinsics;
@@ -177,27 +108,13 @@ pub fn observe_frames(
                 )
                 .into());
             }
-            let seg = segment_frame(&depth, &camera, &cfg.segmentation).map_err(|source| {
-                FrameDatasetError::Segmentation {
-                    path: path.display().to_string(),
-                    source,
-                }
-            })?;
-            let objects = seg
-                .views
-                .iter()
-                .filter(|v| in_sensor_range(&ds.meta.sensor, v))
-                .map(|v| ObjectObservation {
-                    position: v.position,
-                    class: None,
-                    descriptor: cfg
-                        .pvhk
-                        .as_ref()
-                        .and_then(|p| describe_view(v, cfg.describe_border_views, p)),
-                    partial_view: None,
-                    truth: None,
-                })
-                .collect();
+            let objects =
+                perceive_frame(&depth, &camera, &ds.meta.sensor, cfg).map_err(|source| {
+                    FrameDatasetError::Segmentation {
+                        path: path.display().to_string(),
+                        source,
+                    }
+                })?;
             Ok(Frame {
                 stamp: frame.stamp,
                 objects,

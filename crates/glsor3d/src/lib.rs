@@ -44,18 +44,17 @@
 //! assert!(nearest < 0.35, "nearest T̃ {nearest} m from the robot object");
 //! ```
 
-pub mod appearance;
 pub mod experiment;
-pub mod floor_plane;
 pub mod frame_observations;
-pub mod partial_view;
 pub mod position_bias;
-pub mod segmentation;
 pub mod segmentation_eval;
 pub mod segmentation_score;
 pub mod simulate3d;
-pub mod view_robust;
-pub mod wall_removal;
 
-pub use appearance::{class_models, frame_appearance};
+// Perception runs on a robot, so it lives in `objloc-perception`, below the simulator; these
+// paths stay for the experiments and the examples that name them.
+pub use objloc_perception::{
+    appearance, class_models, floor_plane, frame_appearance, partial_view, segmentation,
+    view_robust, wall_removal,
+};
 pub use simulate3d::{DepthSimConfig, simulate_depth};

@@ -14,10 +14,11 @@ use crate::partial_view::{FrameCamera, PartialView, PositionEstimator, partial_v
 use crate::segmentation::{SegmentationConfig, segment_frame};
 use crate::segmentation_score::score_frame;
 use objloc_core::Se2;
-use objloc_core::angle::{angle_diff, wrap_2pi};
-use objloc_core::dataset::{Dataset, Frame, ObjectObservation, ObjectSensorSpec, ObservationTruth};
+use objloc_core::angle::wrap_2pi;
+use objloc_core::dataset::{Dataset, Frame, ObjectObservation, ObservationTruth};
 use objloc_core::object_map::ObjectMap;
-use objloc_pvhk::{PvhkConfig, compute_descriptor};
+pub use objloc_perception::frame_perception::{describe_view, in_sensor_range};
+use objloc_pvhk::PvhkConfig;
 use objloc_render::Scene;
 use objloc_render::{DepthCamera, Frame as DepthFrame, NoiseModel, render_frame};
 use objloc_sim::World;
@@ -203,33 +204,6 @@ fn frame_observations(
         .filter(|(v, _)| in_sensor_range(&world.sensor.spec(), v))
         .filter_map(|(v, id)| observe(map, pose, v, id, cfg))
         .collect()
-}
-
-/// True when a view's `T̃` is within the object sensor's range and field of view (with a
-/// 0.2 rad margin: an object's centre can lie outside the image while its view is inside).
-#[must_use]
-pub fn in_sensor_range(s: &ObjectSensorSpec, v: &PartialView) -> bool {
-    v.range >= s.min_range
-        && v.range <= s.max_range
-        && angle_diff(v.position[1].atan2(v.position[0]), 0.0).abs()
-            <= s.fov_deg.to_radians() / 2.0 + 0.2
-}
-
-/// The PVHK descriptor of a view, unless it touches the border and `describe_border` is off
-/// (or PVHK cannot describe it).
-#[must_use]
-pub fn describe_view(
-    v: &PartialView,
-    describe_border: bool,
-    pvhk: &PvhkConfig,
-) -> Option<Vec<f64>> {
-    if v.touches_border && !describe_border {
-        return None;
-    }
-    v.cloud()
-        .ok()
-        .and_then(|c| compute_descriptor(&c, pvhk).ok())
-        .map(|d| d.values)
 }
 
 /// One view as an observation. With labels, people and other unmapped instances are skipped;

@@ -8,9 +8,9 @@ use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
 use std::path::Path;
 use std::process::Command;
 
-/// The small camera of the test: 160×120, hand-held at 1.2 m, tilted down 0.35 rad.
+/// The small camera of the test: 160×120, hand-held at 1.2 m, tilted down 0.35 rad. The
+/// localizer scales its smallest segment (150 pixels at 320 × 240) to the frames' size.
 const SCALE: &str = "0.25";
-const MIN_PIXELS: &str = "40";
 
 fn objloc(args: &[&str]) {
     let out = Command::new(env!("CARGO_BIN_EXE_objloc"))
@@ -101,8 +101,6 @@ fn localizes_from_depth_pngs_on_the_default_world() {
         models_s.to_str().unwrap(),
         "--particles",
         "2000",
-        "--min-pixels",
-        MIN_PIXELS,
         "--seed",
         "1",
         "--out",

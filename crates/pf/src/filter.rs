@@ -99,7 +99,17 @@ pub struct ParticleFilter {
 impl ParticleFilter {
     /// A filter with particles spread uniformly over the map's free space.
     pub fn new(map: &ObjectMap, cfg: FilterConfig, seed: u64) -> Result<Self, InitError> {
-        let free = FreeSpace::new(map);
+        Self::with_free_space(map, FreeSpace::new(map), cfg, seed)
+    }
+
+    /// A filter with particles spread uniformly over `free` (e.g. [`FreeSpace::with_grid`]),
+    /// which recovery also draws its fresh poses from.
+    pub fn with_free_space(
+        map: &ObjectMap,
+        free: FreeSpace,
+        cfg: FilterConfig,
+        seed: u64,
+    ) -> Result<Self, InitError> {
         let particles = initialize_uniform(&free, cfg.particles, seed)?;
         let index = LandmarkIndex::new(map, cfg.update.gate_radius());
         Ok(ParticleFilter {
@@ -142,6 +152,18 @@ impl ParticleFilter {
         &self.index
     }
 
+    /// The free space `S` the filter initializes and recovers in.
+    #[must_use]
+    pub fn free_space(&self) -> &FreeSpace {
+        &self.free
+    }
+
+    /// Steps taken so far.
+    #[must_use]
+    pub fn steps(&self) -> usize {
+        self.step
+    }
+
     /// The configuration.
     #[must_use]
     pub fn config(&self) -> &FilterConfig {
@@ -170,6 +192,28 @@ impl ParticleFilter {
         appearance: &Appearance,
         extra: impl FnOnce(&mut Particles),
     ) -> StepReport {
+        self.step_inner(odometry, positions, appearance, extra, true)
+    }
+
+    /// A step on another sensor than the object sensor (a planar scan, say): predict, weigh by
+    /// `update` alone, estimate, resample. Since the object sensor did not look, the failure
+    /// flag takes no negative evidence from objects the estimate expects in view.
+    pub fn step_other_sensor(
+        &mut self,
+        odometry: Se2,
+        update: impl FnOnce(&mut Particles),
+    ) -> StepReport {
+        self.step_inner(odometry, &[], &Appearance::None, update, false)
+    }
+
+    fn step_inner(
+        &mut self,
+        odometry: Se2,
+        positions: &[[f64; 2]],
+        appearance: &Appearance,
+        extra: impl FnOnce(&mut Particles),
+        objects_sensed: bool,
+    ) -> StepReport {
         let t = self.step as u64;
         if let Some(prev) = self.last_odometry {
             predict(
@@ -193,14 +237,24 @@ impl ParticleFilter {
         let effective_sample_size = self.particles.effective_sample_size();
         let estimate = estimate_pose(&self.particles, &self.cfg.estimate, self.seed, t)
             .expect("the filter always has particles");
-        let health = self.health.assess_in_view(
-            &estimate,
-            &update,
-            effective_sample_size,
-            self.particles.len(),
-            positions.len(),
-            (&self.free, &self.index),
-        );
+        let health = if objects_sensed {
+            self.health.assess_in_view(
+                &estimate,
+                &update,
+                effective_sample_size,
+                self.particles.len(),
+                positions.len(),
+                (&self.free, &self.index),
+            )
+        } else {
+            self.health.assess(
+                &estimate,
+                &update,
+                effective_sample_size,
+                self.particles.len(),
+                0,
+            )
+        };
         let resampled = match &self.cfg.kld {
             Some(kld) => resample_kld(&mut self.particles, kld, self.seed, t) > 0,
             None => resample_if_needed(

@@ -5,12 +5,14 @@
 
 use crate::landmark_index::LandmarkIndex;
 use objloc_core::object_map::{ObjectMap, point_in_polygon};
+use objloc_core::occupancy_grid::{Cell, OccupancyGrid};
 
 /// A precomputed free-space test for one map.
 #[derive(Debug, Clone)]
 pub struct FreeSpace {
     map: ObjectMap,
     footprints: LandmarkIndex,
+    grid: Option<OccupancyGrid>,
 }
 
 impl FreeSpace {
@@ -25,7 +27,25 @@ impl FreeSpace {
         FreeSpace {
             map: map.clone(),
             footprints: LandmarkIndex::new(map, largest.max(0.05)),
+            grid: None,
         }
+    }
+
+    /// [`Self::new`], further restricted to the cells an occupancy grid knows to be free: a
+    /// floor plan or laser map keeps particles out of walls and out of the unknown space
+    /// around the building, which the map's bounds rectangle includes.
+    #[must_use]
+    pub fn with_grid(map: &ObjectMap, grid: &OccupancyGrid) -> Self {
+        FreeSpace {
+            grid: Some(grid.clone()),
+            ..FreeSpace::new(map)
+        }
+    }
+
+    /// The occupancy grid the free space is restricted to, if any.
+    #[must_use]
+    pub fn grid(&self) -> Option<&OccupancyGrid> {
+        self.grid.as_ref()
     }
 
     /// The map.
@@ -42,6 +62,11 @@ impl FreeSpace {
         }
         if let Some(polys) = &self.map.free_space
             && !polys.iter().any(|p| point_in_polygon(p, x, y))
+        {
+            return false;
+        }
+        if let Some(grid) = &self.grid
+            && grid.at(x, y) != Cell::Free
         {
             return false;
         }

@@ -15,7 +15,8 @@ use objloc_core::Se2;
 use objloc_core::rng::Rng;
 
 /// Parameters shared by both ICP variants.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct IcpConfig {
     /// Iteration cap.
     pub max_iterations: usize,

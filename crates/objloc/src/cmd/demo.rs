@@ -1,8 +1,9 @@
 //! `objloc demo`: simulate the embedded default world and localize in it, end to end.
 
-use super::localize::{localize, trajectory};
+use super::localize::{apply_sensor, replay, trajectory};
 use objloc_eval::{SuccessBounds, trajectory_errors};
-use objloc_pf::{FilterConfig, UpdateModel};
+use objloc_localizer::{Localizer, LocalizerConfig, MapBundle, ObjectUpdate};
+use objloc_pf::UpdateModel;
 use objloc_sim::World;
 use serde::Serialize;
 
@@ -14,9 +15,9 @@ pub struct Args {
     /// Seed of every random draw (simulation and filter).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Number of particles J.
-    #[arg(long, default_value_t = 2000)]
-    pub particles: usize,
+    /// Number of particles J (the configuration's, 2000, when omitted).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    pub particles: Option<u64>,
     /// Print one JSON object instead of the table.
     #[arg(long)]
     pub json: bool,
@@ -52,36 +53,41 @@ struct DemoStep {
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let world = World::default_world();
     let ds = objloc_sim::simulate(&world, a.seed)?;
-    let cfg = FilterConfig {
-        particles: a.particles,
-        ..FilterConfig::default()
-    };
-    let reports = localize(&ds, cfg, UpdateModel::Position, None, a.seed)?;
+    // The objloc preset with the position-only update: the world has no object models.
+    let mut cfg = LocalizerConfig::default();
+    cfg.objects.update = ObjectUpdate::Position;
+    apply_sensor(&mut cfg, &ds);
+    if let Some(j) = a.particles {
+        cfg.filter.particles = usize::try_from(j)?;
+    }
+    let particles = cfg.filter.particles;
+    let mut localizer = Localizer::new(MapBundle::objects(ds.map.clone()), cfg, a.seed)?;
+    let estimates = replay(&ds, None, &mut localizer, |_, _| Ok(()))?;
     let truth = ds.ground_truth.as_deref().unwrap_or_default();
     let errors = trajectory_errors(
         truth,
-        &trajectory(&ds, &reports),
+        &trajectory(&estimates),
         0.01,
         SuccessBounds::default(),
     )?;
-    let per_step: Vec<DemoStep> = reports
+    let per_step: Vec<DemoStep> = estimates
         .iter()
         .zip(&errors.per_step)
         .map(|(r, e)| DemoStep {
-            step: r.step,
-            observations: r.observations,
-            x: r.estimate.pose.x,
-            y: r.estimate.pose.y,
-            theta_deg: r.estimate.pose.theta.to_degrees(),
+            step: r.step.step,
+            observations: r.step.observations,
+            x: r.pose.x,
+            y: r.pose.y,
+            theta_deg: r.pose.theta.to_degrees(),
             position_error_m: e.position_m,
             heading_error_deg: e.heading_deg,
-            weight_near: r.estimate.weight_near,
+            weight_near: r.step.estimate.weight_near,
         })
         .collect();
     let result = DemoResult {
         world: world.name.clone(),
         update: UpdateModel::Position,
-        particles: a.particles,
+        particles,
         seed: a.seed,
         steps: errors.steps,
         final_position_error_m: errors.final_position_error_m,
@@ -95,7 +101,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     }
     println!(
         "objloc demo: world `{}`, {} particles, position-only update (GLSOR-3D Sec. III-A), seed {}",
-        result.world, a.particles, a.seed
+        result.world, particles, a.seed
     );
     println!(
         "{:>4} {:>4} {:>8} {:>8} {:>8} {:>9} {:>9} {:>7}",

@@ -1,24 +1,31 @@
-//! `objloc localize`: run the particle filter over a dataset and write the estimated trajectory.
-//! A frames dataset (depth PNGs, see `objloc_core::dataset`) is perceived first: each frame is
-//! segmented, and each view's `T̃` and PVHK descriptor computed here.
+//! `objloc localize`: a dataset replayed through the one `Localizer` (objloc-localizer), the
+//! estimated trajectory written as TUM. A frames dataset (depth PNGs, see
+//! `objloc_core::dataset`) is perceived by the localizer itself: segmentation, `T̃`, PVHK.
 
-use objloc_core::dataset::{Dataset, DepthFrames, Frame};
+use objloc_core::dataset::Dataset;
 use objloc_core::object_map::ObjectMap;
+use objloc_core::occupancy_grid::OccupancyGrid;
 use objloc_core::tum::{StampedPose, write_tum};
-use objloc_glsor3d::appearance::{Calibration, dataset_appearance_with};
-use objloc_glsor3d::frame_observations::{FrameObservationConfig, observe_frames};
-use objloc_glsor3d::partial_view::PositionEstimator;
-use objloc_glsor3d::segmentation::SegmentationConfig;
-use objloc_pf::hypotheses::{Hypotheses, HypothesisConfig, cluster_particles};
-use objloc_pf::{
-    Appearance, Association, FilterConfig, Particles, StepReport, UpdateModel, run_dataset,
+use objloc_localizer::replay::{FramesOnDisk, replay_dataset};
+use objloc_localizer::{
+    Evidence, Localizer, LocalizerConfig, LocalizerEstimate, MapBundle, ObjectUpdate, Preset,
 };
+use objloc_perception::partial_view::PositionEstimator;
+use objloc_pf::{Association, Particles};
 use objloc_pvhk::ModelLibrary;
+use objloc_recognition::BandedLibrary;
 use std::path::{Path, PathBuf};
 
-/// Localize globally in a dataset with the GLSOR-3D particle filter.
+/// Localize globally in a dataset: odometry and, per step, its depth PNG or its observed
+/// objects, through the one localizer that `objloc demo`, the experiments and the Python
+/// binding run.
 ///
-/// Example: `objloc localize --dataset data/lab-7 --update position --particles 2000 --seed 1 --out est.tum`
+/// The configuration is a preset (`objloc` by default: what the README's figures use) or a
+/// TOML file (`objloc config show` prints one to start from); the flags below override it.
+/// With a preset, the dataset's recorded object sensor sets σ_T and the sensor's range and
+/// field of view; a `--config` file is taken as written.
+///
+/// Example: `objloc localize --dataset crates/objloc/tests/data/tiny-dataset --out est.tum`
 #[derive(clap::Args)]
 pub struct Args {
     /// Dataset directory (see `objloc simulate`).
@@ -27,29 +34,41 @@ pub struct Args {
     /// Object map (JSON); the dataset's own map.json when omitted.
     #[arg(long)]
     pub map: Option<PathBuf>,
-    /// Update model: position (Sec. III-A), class (III-B), glsor3d (III-C).
-    #[arg(long, default_value = "position")]
-    pub update: UpdateModel,
-    /// Number of particles J.
-    #[arg(long, default_value_t = 2000)]
-    pub particles: usize,
-    /// Marginal over assignments: auto, enumerate, column-sweep, independent, literal-sum.
-    #[arg(long, default_value = "auto", value_parser = parse_association)]
-    pub association: Association,
-    /// Object-model library (JSON, from `objloc model build`); needed by `class` and `glsor3d`.
+    /// Occupancy grid (ROS map_server YAML): particles start in its free cells.
+    #[arg(long)]
+    pub grid: Option<PathBuf>,
+    /// Object-model library (a directory or `library.json` from `objloc model build`, or one
+    /// model-library JSON); with it the update is glsor3d (Eq. 6–7) unless --update says.
     #[arg(long)]
     pub models: Option<PathBuf>,
-    /// ε: with the class and glsor3d updates, mix each appearance likelihood with its mean,
-    /// (1 − ε)·p + ε·mean, so that no single descriptor is trusted absolutely (0 = Eq. 5 / 7 as
-    /// printed); the GLSOR-3D experiment's 0.3 by default.
-    #[arg(long, default_value_t = 0.3, value_parser = parse_probability)]
-    pub appearance_outlier: f64,
-    /// β: with the glsor3d update, blend Eq. 7 with the class level,
-    /// (1 − β)·p(d | c, v) + β·p(d | c), so that a misrecognised view cannot lock a wrong mode
-    /// (0 = Eq. 7 as printed); the GLSOR-3D experiment's 0.3 by default.
-    #[arg(long, default_value_t = 0.3, value_parser = parse_probability)]
-    pub class_blend: f64,
-    /// σ_T of Eq. 4 (metres); the dataset's sensor σ when omitted.
+    /// Named configuration: objloc, glsor3d-paper (Eq. 4–7 as printed), scan, fused.
+    #[arg(long, default_value = "objloc", value_parser = parse_preset, conflicts_with = "config")]
+    pub preset: Preset,
+    /// Configuration file (TOML, `version = 1`), instead of a preset.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Evidence: auto (all the dataset holds), objects, scan, fused.
+    #[arg(long)]
+    pub evidence: Option<Evidence>,
+    /// Update model: auto (glsor3d with models, position without), position (Sec. III-A),
+    /// class (III-B), glsor3d (III-C).
+    #[arg(long)]
+    pub update: Option<ObjectUpdate>,
+    /// Number of particles J (the configuration's, 2000, when omitted).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    pub particles: Option<u64>,
+    /// Marginal over assignments: auto, enumerate, column-sweep, independent, literal-sum.
+    #[arg(long, value_parser = parse_association)]
+    pub association: Option<Association>,
+    /// ε: mix each appearance likelihood with its mean, (1 − ε)·p + ε·mean (0 = Eq. 5 / 7 as
+    /// printed; the objloc preset's 0.3 when omitted).
+    #[arg(long, value_parser = parse_probability)]
+    pub appearance_outlier: Option<f64>,
+    /// β: blend Eq. 7 with the class level, (1 − β)·p(d | c, v) + β·p(d | c) (0 = Eq. 7 as
+    /// printed; the objloc preset's 0.3 when omitted).
+    #[arg(long, value_parser = parse_probability)]
+    pub class_blend: Option<f64>,
+    /// σ_T of Eq. 4 (metres).
     #[arg(long)]
     pub sigma: Option<f64>,
     /// Seed of every random draw.
@@ -58,7 +77,8 @@ pub struct Args {
     /// Estimated trajectory (TUM) to write.
     #[arg(long)]
     pub out: PathBuf,
-    /// Print the per-step reports (estimate, covariance, weight near it) as JSON.
+    /// Print every step's estimate (pose, covariance, hypotheses, health, the filter's report)
+    /// as JSON.
     #[arg(long)]
     pub json: bool,
     /// Directory for particle snapshots, `particles_stepNNNN.ply` (x, y, z = 0, theta, weight),
@@ -69,13 +89,19 @@ pub struct Args {
     /// steps when omitted.
     #[arg(long, value_delimiter = ',', requires = "particles_ply")]
     pub snapshot_steps: Option<Vec<usize>>,
-    /// Frames datasets: the smallest segment reported as an object (pixels).
-    #[arg(long, default_value_t = 150)]
-    pub min_pixels: usize,
+    /// Frames datasets: the smallest segment kept, in pixels of a 320 × 240 image (scaled with
+    /// the frames' pixel count; the configuration's 150 when omitted).
+    #[arg(long)]
+    pub min_pixels: Option<usize>,
     /// Frames datasets: push each `T̃` away from the camera along its ray by this many metres
     /// (0 = the visible surface's centroid).
-    #[arg(long, default_value_t = 0.0)]
-    pub ray_offset: f64,
+    #[arg(long)]
+    pub ray_offset: Option<f64>,
+}
+
+/// Parses a preset name.
+pub fn parse_preset(s: &str) -> Result<Preset, String> {
+    s.parse()
 }
 
 /// Parses an association method name.
@@ -100,97 +126,89 @@ pub fn parse_probability(s: &str) -> Result<f64, String> {
     }
 }
 
-/// Runs the filter over a dataset and returns its per-step reports; `models` are needed by the
-/// `class` and `glsor3d` updates, whose evidence comes from the observations' descriptors,
-/// adjusted by `cal`.
-pub fn localize(
-    ds: &Dataset,
-    cfg: FilterConfig,
-    update: UpdateModel,
-    models: Option<(&ModelLibrary, &Calibration)>,
-    seed: u64,
-) -> anyhow::Result<Vec<StepReport>> {
-    localize_with(ds, cfg, update, models, seed, |_, _| Ok(()))
-}
-
-/// [`localize`], calling `snapshot(step, particles)` after every step (e.g. to write them).
-pub fn localize_with(
-    ds: &Dataset,
-    cfg: FilterConfig,
-    update: UpdateModel,
-    models: Option<(&ModelLibrary, &Calibration)>,
-    seed: u64,
-    mut snapshot: impl FnMut(usize, &Particles) -> anyhow::Result<()>,
-) -> anyhow::Result<Vec<StepReport>> {
-    let tables = match (update, models) {
-        (UpdateModel::Position, _) => vec![Appearance::None; ds.len()],
-        (_, None) => anyhow::bail!(
-            "update `{update:?}` needs object models: pass --models LIBRARY.json (see `objloc model build`)"
-        ),
-        (_, Some((lib, cal))) => dataset_appearance_with(ds, lib, update, cal)?,
+/// The configuration `a` asks for on dataset `ds`: the file or the preset (with the dataset's
+/// sensor), then every flag given.
+pub fn configuration(a: &Args, ds: &Dataset) -> anyhow::Result<LocalizerConfig> {
+    let mut cfg = match &a.config {
+        Some(path) => LocalizerConfig::load(path)?,
+        None => {
+            let mut cfg = LocalizerConfig::preset(a.preset);
+            apply_sensor(&mut cfg, ds);
+            cfg
+        }
     };
-    let bar = super::progress::bar(ds.len(), "localizing");
-    let mut failed = None;
-    let reports = run_dataset(
-        ds,
-        cfg,
-        seed,
-        |t| tables[t].clone(),
-        |t, pf, _| {
-            bar.inc(1);
-            if failed.is_none() {
-                failed = snapshot(t, pf.particles()).err();
-            }
-        },
-    )?;
-    bar.finish_and_clear();
-    failed.map_or(Ok(reports), Err)
+    if let Some(e) = a.evidence {
+        cfg.evidence = e;
+    }
+    if let Some(u) = a.update {
+        cfg.objects.update = u;
+    }
+    if let Some(j) = a.particles {
+        cfg.filter.particles = usize::try_from(j)?;
+    }
+    if let Some(m) = a.association {
+        cfg.filter.update.association = m;
+    }
+    if let Some(e) = a.appearance_outlier {
+        cfg.objects.appearance.outlier = e;
+    }
+    if let Some(b) = a.class_blend {
+        cfg.objects.appearance.class_blend = b;
+    }
+    if let Some(s) = a.sigma {
+        cfg.filter.update.sigma_position = s;
+    }
+    if let Some(n) = a.min_pixels {
+        cfg.perception.segmentation.min_points = n;
+    }
+    if let Some(d) = a.ray_offset {
+        if !(d.is_finite() && d >= 0.0) {
+            anyhow::bail!("--ray-offset must be a finite, non-negative distance");
+        }
+        cfg.perception.segmentation.estimator = if d == 0.0 {
+            PositionEstimator::SurfaceCentroid
+        } else {
+            PositionEstimator::RayOffset(d)
+        };
+    }
+    cfg.validate()?;
+    Ok(cfg)
 }
 
-/// The estimates as a TUM trajectory stamped like the dataset's frames.
+/// The dataset's recorded object sensor: σ_T of Eq. 4, and the range and field of view in
+/// which objects are looked for (perception) and expected (the failure flag).
+pub fn apply_sensor(cfg: &mut LocalizerConfig, ds: &Dataset) {
+    cfg.filter.update.sigma_position = ds.meta.sensor.sigma_position;
+    cfg.filter.health.view.sensor = ds.meta.sensor;
+}
+
+/// The estimates as a TUM trajectory.
 #[must_use]
-pub fn trajectory(ds: &Dataset, reports: &[StepReport]) -> Vec<StampedPose> {
-    reports
+pub fn trajectory(estimates: &[LocalizerEstimate]) -> Vec<StampedPose> {
+    estimates
         .iter()
-        .zip(&ds.frames)
-        .map(|(r, f)| StampedPose {
-            stamp: f.stamp,
-            pose: r.estimate.pose,
+        .map(|e| StampedPose {
+            stamp: e.stamp,
+            pose: e.pose,
         })
         .collect()
 }
 
-/// A frames dataset's observations, perceived from its depth PNGs: segmentation, the object
-/// sensor's range and field of view, and (when `library` is given) PVHK descriptors with the
-/// library's parameters.
-pub fn perceive(
+/// Replays a dataset (and its depth PNGs, for a frames dataset in `dir`) through `localizer`
+/// with a progress bar, calling `snapshot(step, particles)` after every step.
+pub fn replay(
     ds: &Dataset,
-    frames: &DepthFrames,
-    dir: &Path,
-    library: Option<&ModelLibrary>,
-    min_pixels: usize,
-    ray_offset: f64,
-) -> anyhow::Result<Vec<Frame>> {
-    if !(ray_offset.is_finite() && ray_offset >= 0.0) {
-        anyhow::bail!("--ray-offset must be a finite, non-negative distance");
-    }
-    let estimator = if ray_offset == 0.0 {
-        PositionEstimator::SurfaceCentroid
-    } else {
-        PositionEstimator::RayOffset(ray_offset)
-    };
-    let cfg = FrameObservationConfig {
-        segmentation: SegmentationConfig {
-            min_points: min_pixels,
-            estimator,
-            ..SegmentationConfig::default()
-        },
-        pvhk: library
-            .and_then(|l| l.models().first())
-            .map(|m| m.pvhk.clone()),
-        describe_border_views: false,
-    };
-    Ok(observe_frames(ds, frames, dir, &cfg)?)
+    frames: Option<FramesOnDisk<'_>>,
+    localizer: &mut Localizer,
+    mut snapshot: impl FnMut(usize, &Particles) -> anyhow::Result<()>,
+) -> anyhow::Result<Vec<LocalizerEstimate>> {
+    let bar = super::progress::bar(ds.len(), "localizing");
+    let estimates = replay_dataset(ds, frames, localizer, |t, loc, _| {
+        bar.inc(1);
+        snapshot(t, loc.particles()).map_err(|e| super::one_line(&e))
+    })?;
+    bar.finish_and_clear();
+    Ok(estimates)
 }
 
 /// Runs the subcommand.
@@ -199,54 +217,29 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     if let Some(m) = &a.map {
         ds.map = ObjectMap::load(m)?;
     }
-    let mut cfg = FilterConfig {
-        particles: a.particles,
-        ..FilterConfig::default()
-    };
-    cfg.update.sigma_position = a.sigma.unwrap_or(ds.meta.sensor.sigma_position);
-    cfg.health.view.sensor = ds.meta.sensor;
-    cfg.update.association = a.association;
-    let models = a
-        .models
-        .as_deref()
-        .map(|p| load_models(p, &ds))
-        .transpose()?;
-    if let Some(f) = &frames {
-        let library = models
-            .as_ref()
-            .filter(|_| a.update != UpdateModel::Position);
-        ds.frames = perceive(&ds, f, &a.dataset, library, a.min_pixels, a.ray_offset)?;
+    let cfg = configuration(a, &ds)?;
+    let mut bundle = MapBundle::objects(ds.map.clone());
+    if let Some(g) = &a.grid {
+        bundle.grid = Some(OccupancyGrid::load(g)?);
     }
+    if let Some(m) = &a.models {
+        bundle.models = Some(load_models(m)?);
+    }
+    let mut localizer = Localizer::new(bundle, cfg, a.seed)?;
     let steps = snapshot_steps(a.snapshot_steps.as_deref(), ds.len());
-    let mut hypotheses = Vec::with_capacity(ds.len());
-    let cal = Calibration {
-        outlier: a.appearance_outlier,
-        class_blend: a.class_blend,
-        ..Calibration::default()
-    };
-    let with_models = models.as_ref().map(|m| (m, &cal));
-    let reports = localize_with(&ds, cfg, a.update, with_models, a.seed, |t, p| {
-        hypotheses.push(cluster_particles(p, &HypothesisConfig::default()));
+    let on_disk = frames.as_ref().map(|frames| FramesOnDisk {
+        frames,
+        dir: &a.dataset,
+    });
+    let estimates = replay(&ds, on_disk, &mut localizer, |t, p| {
         match &a.particles_ply {
             Some(dir) if steps.contains(&t) => write_particles(dir, t, p),
             _ => Ok(()),
         }
     })?;
-    write_tum(&a.out, &trajectory(&ds, &reports))?;
+    write_tum(&a.out, &trajectory(&estimates))?;
     if a.json {
-        // Each step's report with the places still possible, heaviest first.
-        #[derive(serde::Serialize)]
-        struct StepJson<'a> {
-            #[serde(flatten)]
-            report: &'a StepReport,
-            hypotheses: &'a Hypotheses,
-        }
-        let steps: Vec<StepJson> = reports
-            .iter()
-            .zip(&hypotheses)
-            .map(|(report, hypotheses)| StepJson { report, hypotheses })
-            .collect();
-        super::print_json(&steps)?;
+        super::print_json(&estimates)?;
     }
     Ok(())
 }
@@ -262,7 +255,7 @@ fn snapshot_steps(asked: Option<&[usize]>, len: usize) -> Vec<usize> {
 
 /// Writes `dir/particles_stepNNNN.ply`: one vertex per particle at z = 0, with its heading and
 /// normalized weight as scalar channels.
-fn write_particles(dir: &std::path::Path, step: usize, p: &Particles) -> anyhow::Result<()> {
+fn write_particles(dir: &Path, step: usize, p: &Particles) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
     let points: Vec<[f64; 3]> = p.x.iter().zip(&p.y).map(|(&x, &y)| [x, y, 0.0]).collect();
     objloc_mesh::ply::write_point_cloud_ply(
@@ -274,40 +267,16 @@ fn write_particles(dir: &std::path::Path, step: usize, p: &Particles) -> anyhow:
 }
 
 /// The object models of `objloc model build` (a directory or its `library.json`, one
-/// `ModelLibrary` per range band), or a single `ModelLibrary` file. Of a banded library, the
-/// band whose camera range is nearest (in ratio) to the dataset's median observation range
-/// serves the whole run; band 0 when the dataset has no observations yet (frames datasets).
-fn load_models(path: &std::path::Path, ds: &Dataset) -> anyhow::Result<ModelLibrary> {
-    let banded = match objloc_recognition::load_library(path) {
-        Ok(b) => b,
-        Err(banded_error) => {
-            return ModelLibrary::load(path).or(Err(banded_error.into()));
-        }
-    };
-    let mut ranges: Vec<f64> = ds
-        .frames
-        .iter()
-        .flat_map(|f| &f.objects)
-        .map(|o| o.position[0].hypot(o.position[1]))
-        .filter(|r| r.is_finite() && *r > 0.0)
-        .collect();
-    ranges.sort_by(f64::total_cmp);
-    let band = match ranges.get(ranges.len() / 2) {
-        Some(&median) => banded
-            .bands()
-            .iter()
-            .enumerate()
-            .filter(|(_, b)| b.range_m.is_finite() && b.range_m > 0.0)
-            .min_by(|(_, a), (_, b)| {
-                (a.range_m / median)
-                    .ln()
-                    .abs()
-                    .total_cmp(&(b.range_m / median).ln().abs())
-            })
-            .map_or(0, |(i, _)| i),
-        None => 0,
-    };
-    Ok(banded.bands()[band].library.clone())
+/// `ModelLibrary` per range band; each observation is compared with the band nearest its
+/// range), or a single `ModelLibrary` file (one band).
+pub fn load_models(path: &Path) -> anyhow::Result<BandedLibrary> {
+    match objloc_recognition::load_library(path) {
+        Ok(b) => Ok(b),
+        Err(banded_error) => match ModelLibrary::load(path) {
+            Ok(single) => Ok(BandedLibrary::single(single)),
+            Err(_) => Err(banded_error.into()),
+        },
+    }
 }
 
 #[cfg(test)]

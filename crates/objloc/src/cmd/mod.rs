@@ -1,6 +1,7 @@
 //! One module per subcommand; shared helpers for output and errors.
 
 pub mod bench;
+pub mod config;
 pub mod demo;
 pub mod eval;
 pub mod experiment;

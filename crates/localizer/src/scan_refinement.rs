@@ -9,11 +9,10 @@
 //! are then moved by the same correction, so the filter carries the refined cloud forward
 //! (the scan-matched proposal of Grisetti et al.'s improved Rao-Blackwellized filters).
 
-use crate::FusedError;
-use crate::floor_plan::{close_border, occupied_points};
+use crate::error::LocalizerError;
 use objloc_core::Se2;
 use objloc_core::angle::angle_diff;
-use objloc_core::occupancy_grid::OccupancyGrid;
+use objloc_core::occupancy_grid::{Cell, OccupancyGrid};
 use objloc_pf::Particles;
 use objloc_pf::hypotheses::Hypotheses;
 use objloc_pf::scan_beam_model::{BeamModel, BeamModelConfig};
@@ -24,9 +23,10 @@ use objloc_scanmatch::nearest::KdTree2;
 use objloc_scanmatch::{IcpConfig, IcpPointToPoint, Scan};
 
 /// Settings of the refinement.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct RefineConfig {
-    /// Hypotheses refined per step (heaviest first).
+    /// Hypotheses refined per step (heaviest first); 0 turns the refinement off.
     pub max_hypotheses: usize,
     /// Largest accepted correction (metres).
     pub max_shift_m: f64,
@@ -80,7 +80,7 @@ impl ScanMap {
         grid: &OccupancyGrid,
         field: LikelihoodFieldConfig,
         beam: BeamModelConfig,
-    ) -> Result<Self, FusedError> {
+    ) -> Result<Self, LocalizerError> {
         // The simulated scene, like a building's outer walls, closes the window along its
         // bounds: the field must know those walls too.
         let closed = close_border(grid, 20);
@@ -162,6 +162,60 @@ pub fn refine_hypotheses(
             }
         }
         h.mean = refined;
+    }
+    out
+}
+
+/// `grid` closed along its border by a ring of occupied cells just outside it (where the
+/// simulated scene puts walls along the map bounds), inside `pad` free cells more, so that a
+/// scan point a little beyond a bound still finds that wall.
+#[must_use]
+pub fn close_border(grid: &OccupancyGrid, pad: usize) -> OccupancyGrid {
+    let ring = pad + 1;
+    let (w, h) = (grid.width + 2 * ring, grid.height + 2 * ring);
+    let mut cells = vec![Cell::Free; w * h];
+    for j in 0..h {
+        for i in 0..w {
+            let inner =
+                (ring..ring + grid.width).contains(&i) && (ring..ring + grid.height).contains(&j);
+            cells[j * w + i] = if inner {
+                grid.cells[(j - ring) * grid.width + i - ring]
+            } else if i + 1 == ring
+                || j + 1 == ring
+                || i == ring + grid.width
+                || j == ring + grid.height
+            {
+                Cell::Occupied
+            } else {
+                Cell::Free
+            };
+        }
+    }
+    let shift = ring as f64 * grid.resolution;
+    let (s, c) = grid.origin[2].sin_cos();
+    OccupancyGrid {
+        width: w,
+        height: h,
+        resolution: grid.resolution,
+        origin: [
+            grid.origin[0] - c * shift + s * shift,
+            grid.origin[1] - s * shift - c * shift,
+            grid.origin[2],
+        ],
+        cells,
+    }
+}
+
+/// The map-frame centres of the occupied cells.
+#[must_use]
+pub fn occupied_points(grid: &OccupancyGrid) -> Vec<[f64; 2]> {
+    let mut out = Vec::new();
+    for j in 0..grid.height {
+        for i in 0..grid.width {
+            if grid.cells[j * grid.width + i] == Cell::Occupied {
+                out.push(grid.cell_center(i as i64, j as i64));
+            }
+        }
     }
     out
 }

@@ -130,7 +130,8 @@ pub fn dataset_appearance(
 }
 
 /// How Eq. 7's likelihoods are adjusted before the filter sees them.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields, default)]
 pub struct Calibration {
     /// ε of [`robustify`] (0: none).
     pub outlier: f64,
@@ -205,25 +206,51 @@ fn dataset_appearance_by_range(
     let models = class_models(bands[0].1, &index.classes)?;
     ds.frames
         .iter()
-        .map(|f| {
-            let tables = f
-                .objects
-                .iter()
-                .map(|o| {
-                    let Some(values) = o.descriptor.clone() else {
-                        return Ok(None);
-                    };
-                    let band = nearest_band(bands, o.position[0].hypot(o.position[1]));
-                    bands[band].1.likelihoods(&Pvhk { values }).map(Some)
-                })
-                .collect::<Result<Vec<_>, _>>()?;
-            let mut app = appearance_from_tables(&models, &tables, update);
-            blur_views(&mut app, cal.view_blur_deg);
-            blend_class_level(&mut app, cal.class_blend);
-            robustify(&mut app, cal.outlier);
-            Ok(app)
-        })
+        .map(|f| frame_appearance_by_range(bands, &models, &f.objects, update, cal))
         .collect()
+}
+
+/// The appearance tables of one frame's observations: each descriptor against the band
+/// nearest its range (`models` from [`class_models`] of the map's classes), then adjusted by
+/// `cal` in the documented order: view blur, class-level blend ([`blend_class_level`]),
+/// outlier mixture ([`robustify`]).
+pub fn frame_appearance_banded(
+    library: &BandedLibrary,
+    models: &[usize],
+    objects: &[objloc_core::dataset::ObjectObservation],
+    update: UpdateModel,
+    cal: &Calibration,
+) -> Result<Appearance, AppearanceError> {
+    let bands: Vec<(f64, &ModelLibrary)> = library
+        .bands()
+        .iter()
+        .map(|b| (b.range_m, &b.library))
+        .collect();
+    frame_appearance_by_range(&bands, models, objects, update, cal)
+}
+
+fn frame_appearance_by_range(
+    bands: &[(f64, &ModelLibrary)],
+    models: &[usize],
+    objects: &[objloc_core::dataset::ObjectObservation],
+    update: UpdateModel,
+    cal: &Calibration,
+) -> Result<Appearance, AppearanceError> {
+    let tables = objects
+        .iter()
+        .map(|o| {
+            let Some(values) = o.descriptor.clone() else {
+                return Ok(None);
+            };
+            let band = nearest_band(bands, o.position[0].hypot(o.position[1]));
+            bands[band].1.likelihoods(&Pvhk { values }).map(Some)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut app = appearance_from_tables(models, &tables, update);
+    blur_views(&mut app, cal.view_blur_deg);
+    blend_class_level(&mut app, cal.class_blend);
+    robustify(&mut app, cal.outlier);
+    Ok(app)
 }
 
 /// Mixes each observation's appearance likelihoods with their mean:

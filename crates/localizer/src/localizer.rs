@@ -1,0 +1,736 @@
+//! [`Localizer`]: the one online localizer every driver runs (the CLI, the experiments, a ROS
+//! node, the Python binding). It holds the particle filter and everything the update needs,
+//! and takes stamped inputs one at a time.
+//!
+//! Per sensor input, in this order:
+//! 1. check the stamp (inputs in stamp order, odometry first) and every value (finite);
+//! 2. a depth frame is perceived ([`objloc_perception::frame_perception`]): segmentation with
+//!    the minimum segment size scaled to the frame's resolution, `T̃` per view, the views
+//!    within the object sensor's range and field of view, a PVHK descriptor per complete view;
+//! 3. each descriptor is compared with the model band nearest its range, and the appearance
+//!    rows adjusted in the documented order (view blur, class-level blend β, outliers ε;
+//!    [`objloc_perception::appearance::frame_appearance_banded`]);
+//! 4. one filter step (GLSOR-3D Sec. II-B): predict by the odometry since the last step,
+//!    weigh by Eq. 3–7 (with the models' surface offsets and Eq. 4's precise component when
+//!    configured), and, with fused evidence once the gate opened, by the scan; estimate;
+//!    resample; recover (augmented MCL, observation seeding);
+//! 5. with fused evidence, each hypothesis is refined by ICP against the walls
+//!    ([`crate::scan_refinement`]); the answer is the heaviest.
+
+use crate::config::{
+    Evidence, LocalizerConfig, MIN_SEGMENT_PIXELS, ObjectUpdate, REFERENCE_PIXELS, ScanGate,
+    ScanModel,
+};
+use crate::error::LocalizerError;
+use crate::inputs::{DetectedClass, Detection, PlanarScan};
+use crate::map_bundle::MapBundle;
+use crate::scan_refinement::{ScanMap, refine_hypotheses};
+use crate::surface_offsets::library_offsets;
+use objloc_core::Se2;
+use objloc_core::dataset::ObjectObservation;
+use objloc_mesh::DepthImage;
+use objloc_perception::appearance::{class_models, frame_appearance_banded};
+use objloc_perception::frame_perception::{FramePerceptionConfig, perceive_frame};
+use objloc_perception::partial_view::FrameCamera;
+use objloc_pf::free_space::FreeSpace;
+use objloc_pf::hypotheses::{Hypotheses, cluster_particles};
+use objloc_pf::scan_beams::BeamScan;
+use objloc_pf::{
+    Appearance, FilterConfig, Health, ParticleFilter, Particles, StepReport, UpdateModel,
+};
+use serde::Serialize;
+
+/// The localizer's answer after a sensor input.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LocalizerEstimate {
+    /// The input's stamp (seconds).
+    pub stamp: f64,
+    /// The pose reported: the anchor estimate, or with fused evidence the heaviest refined
+    /// hypothesis.
+    pub pose: Se2,
+    /// Row-major 3×3 covariance of (x, y, θ) around the estimate (θ deviations wrapped).
+    pub covariance: [f64; 9],
+    /// Every place still possible, heaviest first (weight, mean with wrapped yaw, covariance).
+    pub hypotheses: Hypotheses,
+    /// Whether the estimate can be trusted (the failure flag); also in `step`, where JSON
+    /// carries it.
+    #[serde(skip)]
+    pub health: Health,
+    /// The filter step: evidence, effective sample size, resampling, injected particles.
+    #[serde(flatten)]
+    pub step: StepReport,
+    /// Object observations weighed at this step.
+    pub objects_used: usize,
+    /// Whether the scan weighed the particles at this step.
+    pub scan_used: bool,
+}
+
+/// The online localizer.
+///
+/// ```
+/// use objloc_core::Se2;
+/// use objloc_core::object_map::{Bounds, MapObject, ObjectMap};
+/// use objloc_localizer::{Detection, DetectedClass, Localizer, LocalizerConfig, MapBundle};
+///
+/// let object = |id, x, y| MapObject { id, class: "chair".into(), x, y, theta: 0.0, radius: None };
+/// let map = ObjectMap {
+///     version: 1,
+///     bounds: Bounds { min: [0.0, 0.0], max: [6.0, 5.0] },
+///     free_space: None,
+///     objects: vec![object(1, 0.8, 1.0), object(2, 5.2, 0.7), object(3, 4.1, 4.2), object(4, 1.6, 3.5)],
+/// };
+/// let mut cfg = LocalizerConfig::default();
+/// cfg.filter.particles = 1000;
+/// let mut loc = Localizer::new(MapBundle::objects(map.clone()), cfg, 7).unwrap();
+/// let mut last = None;
+/// for t in 0..30 {
+///     let a = 0.1 * t as f64;
+///     let truth = Se2::new(3.0 + a.cos(), 2.5 + a.sin(), a + std::f64::consts::FRAC_PI_2);
+///     let stamp = f64::from(t);
+///     loc.odometry(stamp, truth).unwrap(); // exact odometry here
+///     let seen: Vec<Detection> = map.objects.iter().map(|o| {
+///         let p = truth.inverse().transform_point([o.x, o.y]);
+///         Detection { position: [p[0], p[1], 0.0], class: DetectedClass::Unknown, descriptor: None }
+///     }).collect();
+///     last = Some((loc.detections(stamp, &seen).unwrap(), truth));
+/// }
+/// let (estimate, truth) = last.unwrap();
+/// assert!(estimate.pose.distance(&truth) < 0.3, "{estimate:?}");
+/// // Inputs must come in stamp order.
+/// assert!(loc.detections(3.0, &[]).is_err());
+/// ```
+#[derive(Debug)]
+pub struct Localizer {
+    cfg: LocalizerConfig,
+    map: MapBundle,
+    filter: ParticleFilter,
+    evidence: Evidence,
+    /// For each map class (the filter's order), its model's index.
+    class_models: Option<Vec<usize>>,
+    scan_map: Option<ScanMap>,
+    gate_open: bool,
+    odometry: Option<(f64, Se2)>,
+    last_input: Option<(&'static str, f64)>,
+    last_of_kind: [Option<f64>; 3],
+}
+
+const DEPTH: usize = 0;
+const SCAN: usize = 1;
+const DETECTIONS: usize = 2;
+const KIND_NAMES: [&str; 3] = ["depth frame", "scan", "detections"];
+
+impl Localizer {
+    /// A localizer over `map` with particles spread uniformly over its free space (the
+    /// grid's free cells when the bundle has a grid).
+    pub fn new(map: MapBundle, cfg: LocalizerConfig, seed: u64) -> Result<Self, LocalizerError> {
+        cfg.validate()?;
+        let evidence = match (cfg.evidence, map.grid.is_some()) {
+            (Evidence::Auto, true) => Evidence::Fused,
+            (Evidence::Auto, false) => Evidence::Objects,
+            (e @ (Evidence::Scan | Evidence::Fused), false) => {
+                return Err(LocalizerError::Map(format!(
+                    "evidence `{}` needs an occupancy grid (a map_server YAML) in the map bundle",
+                    if e == Evidence::Scan { "scan" } else { "fused" }
+                )));
+            }
+            (e, _) => e,
+        };
+        let mut filter_cfg = cfg.filter;
+        if evidence == Evidence::Fused && cfg.scan.fused_clutter.density > 0.0 {
+            filter_cfg.update.clutter = Some(cfg.scan.fused_clutter);
+        }
+        let class_models = match &map.models {
+            Some(lib) => {
+                let index = objloc_pf::landmark_index::LandmarkIndex::new(&map.objects, 1.0);
+                Some(class_models(&lib.bands()[0].library, &index.classes)?)
+            }
+            None => None,
+        };
+        let offsets = match (
+            &map.surface_offsets,
+            &map.models,
+            cfg.objects.surface_offsets,
+        ) {
+            (Some(o), _, _) => Some(o.clone()),
+            (None, Some(lib), true) => library_offsets(lib, &map.objects),
+            _ => None,
+        };
+        if offsets.is_some() && cfg.objects.precise.weight > 0.0 {
+            filter_cfg.update.precise = Some(cfg.objects.precise);
+        }
+        let free = match &map.grid {
+            Some(grid) => FreeSpace::with_grid(&map.objects, grid),
+            None => FreeSpace::new(&map.objects),
+        };
+        let mut filter = ParticleFilter::with_free_space(&map.objects, free, filter_cfg, seed)?;
+        if offsets.is_some() {
+            filter.set_observation_offsets(offsets)?;
+        }
+        let scan_map = match (&map.grid, evidence) {
+            (Some(grid), Evidence::Scan | Evidence::Fused) => Some(ScanMap::new(
+                grid,
+                cfg.scan.likelihood_field,
+                cfg.scan.beam,
+            )?),
+            _ => None,
+        };
+        Ok(Localizer {
+            gate_open: evidence == Evidence::Scan || matches!(cfg.scan.gate, ScanGate::Always),
+            cfg,
+            map,
+            filter,
+            evidence,
+            class_models,
+            scan_map,
+            odometry: None,
+            last_input: None,
+            last_of_kind: [None; 3],
+        })
+    }
+
+    /// The configuration.
+    #[must_use]
+    pub fn config(&self) -> &LocalizerConfig {
+        &self.cfg
+    }
+
+    /// The evidence weighed (`auto` resolved).
+    #[must_use]
+    pub fn evidence(&self) -> Evidence {
+        self.evidence
+    }
+
+    /// The map bundle.
+    #[must_use]
+    pub fn map(&self) -> &MapBundle {
+        &self.map
+    }
+
+    /// The filter's configuration as it runs (with the fused clutter and precise component
+    /// applied).
+    #[must_use]
+    pub fn filter_config(&self) -> &FilterConfig {
+        self.filter.config()
+    }
+
+    /// Whether the filter expects objects where their models' surface offsets say.
+    #[must_use]
+    pub fn uses_surface_offsets(&self) -> bool {
+        self.filter.index().observation_offsets().is_some()
+    }
+
+    /// The particles (x, y, θ, weight).
+    #[must_use]
+    pub fn particles(&self) -> &Particles {
+        &self.filter.particles()
+    }
+
+    /// The update a depth frame or a detection list with descriptors is weighed by.
+    #[must_use]
+    pub fn object_update(&self) -> UpdateModel {
+        match (self.cfg.objects.update, self.class_models.is_some()) {
+            (ObjectUpdate::Auto, true) | (ObjectUpdate::Glsor3d, _) => UpdateModel::Glsor3d,
+            (ObjectUpdate::Auto, false) | (ObjectUpdate::Position, _) => UpdateModel::Position,
+            (ObjectUpdate::Class, _) => UpdateModel::Class,
+        }
+    }
+
+    /// Odometry: the robot's pose in its odometry frame at `stamp`. The filter predicts by
+    /// the increment between the odometry poses of consecutive sensor steps (the last
+    /// odometry at or before each sensor input).
+    pub fn odometry(&mut self, stamp: f64, pose: Se2) -> Result<(), LocalizerError> {
+        const INPUT: &str = "odometry";
+        check_stamp(INPUT, stamp)?;
+        if let Some((last, _)) = self.odometry
+            && stamp <= last
+        {
+            return Err(if stamp == last {
+                LocalizerError::RepeatedStamp {
+                    input: INPUT,
+                    stamp,
+                }
+            } else {
+                LocalizerError::OutOfOrder {
+                    input: INPUT,
+                    stamp,
+                    last_input: INPUT,
+                    last,
+                }
+            });
+        }
+        if let Some((last_input, last)) = self.last_input
+            && stamp < last
+        {
+            return Err(LocalizerError::OutOfOrder {
+                input: INPUT,
+                stamp,
+                last_input,
+                last,
+            });
+        }
+        for (field, v) in [("x", pose.x), ("y", pose.y), ("theta", pose.theta)] {
+            if !v.is_finite() {
+                return Err(bad(INPUT, stamp, field, "is not a finite number"));
+            }
+        }
+        self.odometry = Some((stamp, pose));
+        Ok(())
+    }
+
+    /// A depth frame (`objloc_mesh::DepthImage`, metres, 0 = no data) and the camera that took
+    /// it: perceived, then weighed as objects.
+    pub fn depth(
+        &mut self,
+        stamp: f64,
+        depth: &DepthImage,
+        camera: &FrameCamera,
+    ) -> Result<LocalizerEstimate, LocalizerError> {
+        self.admit(DEPTH, stamp)?;
+        let k = camera.intrinsics;
+        if (depth.width, depth.height) != (k.width, k.height) {
+            return Err(bad(
+                KIND_NAMES[DEPTH],
+                stamp,
+                "image",
+                &format!(
+                    "is {}×{} pixels but the camera's intrinsics are for {}×{}",
+                    depth.width, depth.height, k.width, k.height
+                ),
+            ));
+        }
+        if !camera
+            .robot_from_camera
+            .translation
+            .vector
+            .iter()
+            .all(|v| v.is_finite())
+            || !camera
+                .robot_from_camera
+                .rotation
+                .coords
+                .iter()
+                .all(|v| v.is_finite())
+        {
+            return Err(bad(
+                KIND_NAMES[DEPTH],
+                stamp,
+                "robot_from_camera",
+                "is not a finite transform",
+            ));
+        }
+        let objects = self.perceive(stamp, depth, camera)?;
+        self.step(DEPTH, stamp, Some(&objects), None, None)
+    }
+
+    /// The observations `objloc` perceives in one depth frame (no filter step): what
+    /// [`Self::depth`] weighs.
+    pub fn perceive(
+        &self,
+        stamp: f64,
+        depth: &DepthImage,
+        camera: &FrameCamera,
+    ) -> Result<Vec<ObjectObservation>, LocalizerError> {
+        let p = &self.cfg.perception;
+        let mut segmentation = p.segmentation.clone();
+        let pixels = f64::from(depth.width) * f64::from(depth.height);
+        segmentation.min_points = ((p.segmentation.min_points as f64 * pixels / REFERENCE_PIXELS)
+            .round() as usize)
+            .max(MIN_SEGMENT_PIXELS);
+        let pvhk = match (self.object_update(), &self.map.models) {
+            (UpdateModel::Position, _) | (_, None) => None,
+            (_, Some(lib)) => lib.models().first().map(|m| m.pvhk.clone()),
+        };
+        let cfg = FramePerceptionConfig {
+            segmentation,
+            pvhk,
+            describe_border_views: p.describe_border_views,
+        };
+        perceive_frame(depth, camera, &self.cfg.filter.health.view.sensor, &cfg)
+            .map_err(|source| LocalizerError::Segmentation { stamp, source })
+    }
+
+    /// Object observations perceived elsewhere (`T̃` in the robot frame, optional PVHK
+    /// descriptor), weighed as a depth frame's: what a dataset of observations holds.
+    pub fn observations(
+        &mut self,
+        stamp: f64,
+        objects: &[ObjectObservation],
+    ) -> Result<LocalizerEstimate, LocalizerError> {
+        self.admit(DEPTH, stamp)?;
+        check_positions(KIND_NAMES[DEPTH], stamp, objects.iter().map(|o| o.position))?;
+        self.step(DEPTH, stamp, Some(objects), None, None)
+    }
+
+    /// A planar range scan, weighed against the occupancy grid's walls.
+    pub fn scan(
+        &mut self,
+        stamp: f64,
+        scan: &PlanarScan,
+    ) -> Result<LocalizerEstimate, LocalizerError> {
+        self.admit(SCAN, stamp)?;
+        let beams = self.check_scan(stamp, scan)?;
+        self.step(SCAN, stamp, None, None, Some(&beams))
+    }
+
+    /// A depth frame's observations and a scan taken together (one filter step weighs both):
+    /// what a synchronized camera and laser, or a dataset with both, give.
+    pub fn observations_and_scan(
+        &mut self,
+        stamp: f64,
+        objects: &[ObjectObservation],
+        scan: &PlanarScan,
+    ) -> Result<LocalizerEstimate, LocalizerError> {
+        self.admit(DEPTH, stamp)?;
+        check_positions(KIND_NAMES[DEPTH], stamp, objects.iter().map(|o| o.position))?;
+        let beams = self.check_scan(stamp, scan)?;
+        self.last_of_kind[SCAN] = Some(stamp);
+        self.step(DEPTH, stamp, Some(objects), None, Some(&beams))
+    }
+
+    /// Detections from an external detector: positions in the robot frame, classes or class
+    /// scores, optional PVHK descriptors.
+    pub fn detections(
+        &mut self,
+        stamp: f64,
+        detections: &[Detection],
+    ) -> Result<LocalizerEstimate, LocalizerError> {
+        const INPUT: &str = "detections";
+        self.admit(DETECTIONS, stamp)?;
+        check_positions(
+            INPUT,
+            stamp,
+            detections.iter().map(|d| [d.position[0], d.position[1]]),
+        )?;
+        for (n, d) in detections.iter().enumerate() {
+            if !d.position[2].is_finite() {
+                return Err(bad(
+                    INPUT,
+                    stamp,
+                    &format!("[{n}].position.z"),
+                    "is not a finite number",
+                ));
+            }
+            if let DetectedClass::Scores(s) = &d.class
+                && let Some((c, _)) = s.iter().find(|(_, p)| !(p.is_finite() && *p >= 0.0))
+            {
+                return Err(bad(
+                    INPUT,
+                    stamp,
+                    &format!("[{n}].class.{c}"),
+                    "is not a finite, non-negative score",
+                ));
+            }
+            if let Some(v) = &d.descriptor
+                && v.iter().any(|x| !x.is_finite())
+            {
+                return Err(bad(
+                    INPUT,
+                    stamp,
+                    &format!("[{n}].descriptor"),
+                    "holds a value that is not finite",
+                ));
+            }
+        }
+        let objects: Vec<ObjectObservation> = detections
+            .iter()
+            .map(|d| ObjectObservation {
+                position: [d.position[0], d.position[1]],
+                class: None,
+                descriptor: d.descriptor.clone(),
+                partial_view: None,
+                truth: None,
+            })
+            .collect();
+        let appearance = self.detection_appearance(detections, &objects)?;
+        self.step(DETECTIONS, stamp, Some(&objects), Some(appearance), None)
+    }
+
+    /// Checks a sensor input's stamp against the inputs taken; records it.
+    fn admit(&mut self, kind: usize, stamp: f64) -> Result<(), LocalizerError> {
+        let input = KIND_NAMES[kind];
+        check_stamp(input, stamp)?;
+        if self.odometry.is_none() {
+            return Err(LocalizerError::NoOdometry { input, stamp });
+        }
+        if let Some(last) = self.last_of_kind[kind]
+            && stamp == last
+        {
+            return Err(LocalizerError::RepeatedStamp { input, stamp });
+        }
+        if let Some((last_input, last)) = self.last_input
+            && stamp < last
+        {
+            return Err(LocalizerError::OutOfOrder {
+                input,
+                stamp,
+                last_input,
+                last,
+            });
+        }
+        if let Some((odom, _)) = self.odometry
+            && stamp < odom
+        {
+            return Err(LocalizerError::OutOfOrder {
+                input,
+                stamp,
+                last_input: "odometry",
+                last: odom,
+            });
+        }
+        self.last_of_kind[kind] = Some(stamp);
+        self.last_input = Some((input, stamp));
+        Ok(())
+    }
+
+    fn check_scan(&self, stamp: f64, scan: &PlanarScan) -> Result<BeamScan, LocalizerError> {
+        if let Some((field, what)) = scan.invalid_field() {
+            return Err(bad(KIND_NAMES[SCAN], stamp, field, what));
+        }
+        if self.scan_map.is_none() && self.evidence != Evidence::Objects {
+            return Err(LocalizerError::Unusable {
+                input: KIND_NAMES[SCAN],
+                stamp,
+                what: "the map bundle has no occupancy grid to weigh it against".into(),
+            });
+        }
+        Ok(scan.beams())
+    }
+
+    /// The appearance rows of a detection list: descriptors through the models (Eq. 7), class
+    /// names and scores as `log p(c | detection)` per map class.
+    fn detection_appearance(
+        &self,
+        detections: &[Detection],
+        objects: &[ObjectObservation],
+    ) -> Result<Appearance, LocalizerError> {
+        let classes = self.filter.index().classes.clone();
+        let any_class = detections.iter().any(|d| d.class != DetectedClass::Unknown);
+        let with_descriptors =
+            self.class_models.is_some() && objects.iter().any(|o| o.descriptor.is_some());
+        let update = match self.cfg.objects.update {
+            ObjectUpdate::Position => return Ok(Appearance::None),
+            ObjectUpdate::Auto if with_descriptors => UpdateModel::Glsor3d,
+            ObjectUpdate::Auto if any_class => UpdateModel::Class,
+            ObjectUpdate::Auto => return Ok(Appearance::None),
+            ObjectUpdate::Class => UpdateModel::Class,
+            ObjectUpdate::Glsor3d => UpdateModel::Glsor3d,
+        };
+        let cal = self.cfg.objects.appearance;
+        let mut app = match (&self.map.models, &self.class_models) {
+            (Some(lib), Some(models)) if with_descriptors => {
+                // The outlier mixture comes last, once class rows are in.
+                let before_outliers = objloc_perception::appearance::Calibration {
+                    outlier: 0.0,
+                    ..cal
+                };
+                frame_appearance_banded(lib, models, objects, update, &before_outliers)?
+            }
+            _ => flat_appearance(update, objects.len(), classes.len()),
+        };
+        for (n, d) in detections.iter().enumerate() {
+            if objects[n].descriptor.is_some() && with_descriptors {
+                continue;
+            }
+            let Some(row) = class_log_probabilities(&d.class, &classes) else {
+                continue;
+            };
+            set_class_row(&mut app, n, &row);
+        }
+        objloc_perception::appearance::robustify(&mut app, cal.outlier);
+        Ok(app)
+    }
+
+    /// One filter step on what the input gave and the evidence admits.
+    fn step(
+        &mut self,
+        kind: usize,
+        stamp: f64,
+        objects: Option<&[ObjectObservation]>,
+        appearance: Option<Appearance>,
+        scan: Option<&BeamScan>,
+    ) -> Result<LocalizerEstimate, LocalizerError> {
+        let objects = objects.filter(|_| self.evidence != Evidence::Scan);
+        let scan = scan.filter(|_| self.evidence != Evidence::Objects);
+        let odometry = self.odometry.map(|(_, p)| p).expect("admit checked it");
+        let update = self.object_update();
+        let appearance = match (appearance, objects, &self.map.models, &self.class_models) {
+            (Some(a), _, _, _) => a,
+            (None, Some(obs), Some(lib), Some(models)) if update != UpdateModel::Position => {
+                frame_appearance_banded(lib, models, obs, update, &self.cfg.objects.appearance)?
+            }
+            (None, Some(_), None, _) if update != UpdateModel::Position => {
+                return Err(LocalizerError::Map(format!(
+                    "update `{update:?}` needs object models: give the map bundle a model library"
+                )));
+            }
+            _ => Appearance::None,
+        };
+        let positions: Vec<[f64; 2]> = objects
+            .unwrap_or_default()
+            .iter()
+            .map(|o| o.position)
+            .collect();
+        let mut scan_used = false;
+        let (evidence, gate, hypotheses_cfg) =
+            (self.evidence, self.cfg.scan.gate, self.cfg.hypotheses);
+        let model = self.cfg.scan.model;
+        let gate_open = &mut self.gate_open;
+        let scan_map = self.scan_map.as_ref();
+        let mut weigh_scan = |p: &mut Particles, used: &mut bool| {
+            let (Some(beams), Some(map)) = (scan, scan_map) else {
+                return;
+            };
+            if evidence == Evidence::Fused
+                && !*gate_open
+                && let ScanGate::Narrowed {
+                    max_hypotheses,
+                    min_clustered,
+                } = gate
+            {
+                let h = cluster_particles(p, &hypotheses_cfg);
+                *gate_open = !h.clusters.is_empty()
+                    && h.clusters.len() <= max_hypotheses
+                    && 1.0 - h.unclustered_weight >= min_clustered;
+            }
+            if *gate_open {
+                *used = true;
+                match model {
+                    ScanModel::LikelihoodField => map.field.update(p, beams),
+                    ScanModel::Beam => map.beam.update(p, beams),
+                };
+            }
+        };
+        let report = if objects.is_some() {
+            self.filter
+                .step_with(odometry, &positions, &appearance, |p| {
+                    weigh_scan(p, &mut scan_used);
+                })
+        } else {
+            self.filter
+                .step_other_sensor(odometry, |p| weigh_scan(p, &mut scan_used))
+        };
+        let hypotheses = cluster_particles(self.filter.particles(), &self.cfg.hypotheses);
+        let refine = self.cfg.scan.refine;
+        let (pose, hypotheses) = match (scan, &self.scan_map) {
+            (Some(beams), Some(map))
+                if self.evidence == Evidence::Fused
+                    && scan_used
+                    && refine.max_hypotheses > 0
+                    && !hypotheses.clusters.is_empty() =>
+            {
+                let refined = refine_hypotheses(
+                    map,
+                    beams,
+                    self.filter.particles_mut(),
+                    &hypotheses,
+                    &refine,
+                );
+                (refined.clusters[0].mean, refined)
+            }
+            _ => (report.estimate.pose, hypotheses),
+        };
+        let _ = kind;
+        Ok(LocalizerEstimate {
+            stamp,
+            pose,
+            covariance: report.estimate.covariance,
+            hypotheses,
+            health: report.health,
+            step: report,
+            objects_used: positions.len(),
+            scan_used,
+        })
+    }
+}
+
+fn check_stamp(input: &'static str, stamp: f64) -> Result<(), LocalizerError> {
+    if stamp.is_finite() {
+        Ok(())
+    } else {
+        Err(bad(input, stamp, "stamp", "is not a finite number"))
+    }
+}
+
+fn check_positions(
+    input: &'static str,
+    stamp: f64,
+    positions: impl Iterator<Item = [f64; 2]>,
+) -> Result<(), LocalizerError> {
+    for (n, p) in positions.enumerate() {
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return Err(bad(
+                input,
+                stamp,
+                &format!("[{n}].position"),
+                "is not a finite point",
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn bad(input: &'static str, stamp: f64, field: &str, what: &str) -> LocalizerError {
+    LocalizerError::BadValue {
+        input,
+        stamp,
+        field: field.to_string(),
+        what: what.to_string(),
+    }
+}
+
+/// Rows that say nothing, for `update`.
+fn flat_appearance(update: UpdateModel, observations: usize, classes: usize) -> Appearance {
+    match update {
+        UpdateModel::Position => Appearance::None,
+        UpdateModel::Class => Appearance::Class {
+            classes,
+            log_p: vec![0.0; observations * classes],
+        },
+        UpdateModel::Glsor3d => {
+            let bins = objloc_perception::appearance::VIEW_BINS;
+            Appearance::View {
+                classes,
+                bins,
+                log_p: vec![0.0; observations * classes * bins],
+            }
+        }
+    }
+}
+
+/// `log p(c | detection)` for each map class, normalized over the map's classes; `None` when
+/// the detection names no class (or none the map has).
+fn class_log_probabilities(class: &DetectedClass, classes: &[String]) -> Option<Vec<f64>> {
+    let scores: Vec<f64> = match class {
+        DetectedClass::Unknown => return None,
+        DetectedClass::Name(name) => classes
+            .iter()
+            .map(|c| f64::from(u8::from(c == name)))
+            .collect(),
+        DetectedClass::Scores(s) => classes
+            .iter()
+            .map(|c| s.iter().filter(|(n, _)| n == c).map(|(_, p)| p).sum())
+            .collect(),
+    };
+    let total: f64 = scores.iter().sum();
+    (total > 0.0).then(|| scores.iter().map(|p| (p / total).ln()).collect())
+}
+
+/// Sets observation `n`'s rows to one log-probability per class (the same for every view bin).
+fn set_class_row(app: &mut Appearance, n: usize, row: &[f64]) {
+    match app {
+        Appearance::None => {}
+        Appearance::Class { classes, log_p } => {
+            log_p[n * *classes..(n + 1) * *classes].copy_from_slice(row);
+        }
+        Appearance::View {
+            classes,
+            bins,
+            log_p,
+        } => {
+            for (c, &l) in row.iter().enumerate() {
+                let start = (n * *classes + c) * *bins;
+                log_p[start..start + *bins].fill(l);
+            }
+        }
+    }
+}
