@@ -13,6 +13,11 @@ use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
 use objloc_core::tum::StampedPose;
 use objloc_eval::summary::stats;
 use objloc_eval::{SuccessBounds, trajectory_errors};
+use objloc_core::dataset::Dataset;
+use objloc_localizer::replay::replay_dataset;
+use objloc_localizer::{
+    Evidence, Localizer, LocalizerConfig, LocalizerEstimate, MapBundle, ObjectUpdate, Preset,
+};
 use objloc_pf::object_update::PrecisePosition;
 use objloc_pf::{FilterConfig, UpdateModel};
 use objloc_recognition::{BandedLibrary, ModelBuildConfig, ObjectSource, build_library};
@@ -202,9 +207,10 @@ impl ExperimentConfig {
             camera_tilt: 0.35,
             ..DepthSimConfig::default()
         };
+        let preset = LocalizerConfig::preset(Preset::Objloc);
         ExperimentConfig {
             seeds: (1..=5).collect(),
-            particles: 2000,
+            particles: preset.filter.particles,
             sensor,
             updates: vec![
                 UpdateModel::Position,
@@ -212,14 +218,12 @@ impl ExperimentConfig {
                 UpdateModel::Glsor3d,
             ],
             sets: vec![ObjectSet::Single, ObjectSet::Pairs, ObjectSet::All],
-            appearance: Calibration {
-                outlier: 0.3,
-                view_blur_deg: 0.0,
-                class_blend: 0.3,
-            },
+            // The objloc preset's appearance adjustments and precise component: the
+            // experiment measures what `objloc localize` runs.
+            appearance: preset.objects.appearance,
             position_correction: PositionCorrection::Model,
-            precise_weight: Some(0.2),
-            precise_sigma: Some(0.03),
+            precise_weight: Some(preset.objects.precise.weight),
+            precise_sigma: Some(preset.objects.precise.sigma),
             band_ranges_m: vec![1.6],
             recovery: true,
             tau: 0.3,
@@ -424,6 +428,73 @@ pub struct ExperimentOutput {
     pub snapshots: Vec<Snapshot>,
 }
 
+/// The Localizer's configuration of one run: the objloc preset with the protocol's filter
+/// ([`filter_config`]), update, appearance adjustments and Eq. 4's precise component.
+#[must_use]
+pub fn localizer_config(
+    cfg: &ExperimentConfig,
+    w: &World,
+    update: UpdateModel,
+    bias: Option<&PositionBias>,
+) -> LocalizerConfig {
+    let mut lc = LocalizerConfig::preset(Preset::Objloc);
+    lc.evidence = Evidence::Objects;
+    lc.filter = filter_config(cfg, w);
+    lc.objects.update = match update {
+        UpdateModel::Position => ObjectUpdate::Position,
+        UpdateModel::Class => ObjectUpdate::Class,
+        UpdateModel::Glsor3d => ObjectUpdate::Glsor3d,
+    };
+    lc.objects.appearance = cfg.appearance;
+    lc.objects.surface_offsets = cfg.position_correction == PositionCorrection::Model;
+    lc.objects.precise = match (bias, cfg.precise_weight) {
+        (Some(b), Some(weight)) => PrecisePosition {
+            sigma: cfg
+                .precise_sigma
+                .unwrap_or(b.residual_rms.max(MIN_PRECISE_SIGMA)),
+            weight,
+        },
+        _ => PrecisePosition {
+            weight: 0.0,
+            ..lc.objects.precise
+        },
+    };
+    lc
+}
+
+/// The map of one run: the dataset's objects, the models, and (with
+/// [`PositionCorrection::Model`]) the offsets calibrated by [`calibrate_position_bias`].
+#[must_use]
+pub fn map_bundle(
+    ds: &Dataset,
+    library: &BandedLibrary,
+    cfg: &ExperimentConfig,
+    bias: Option<&PositionBias>,
+) -> MapBundle {
+    let mut bundle = MapBundle::objects(ds.map.clone()).with_models(library.clone());
+    if let (Some(b), PositionCorrection::Model) = (bias, cfg.position_correction) {
+        let classes = objloc_pf::landmark_index::LandmarkIndex::new(&ds.map, 1.0).classes;
+        bundle.surface_offsets = Some(b.observation_offsets(&classes));
+    }
+    bundle
+}
+
+/// Replays `ds` through one [`Localizer`], calling `observe(t, &localizer, &estimate)` after
+/// every step.
+pub fn localize_dataset(
+    ds: &Dataset,
+    bundle: MapBundle,
+    lc: LocalizerConfig,
+    seed: u64,
+    mut observe: impl FnMut(usize, &Localizer, &LocalizerEstimate),
+) -> Result<Vec<LocalizerEstimate>, ExperimentError> {
+    let mut loc = Localizer::new(bundle, lc, seed)?;
+    Ok(replay_dataset(ds, None, &mut loc, |t, l, e| {
+        observe(t, l, e);
+        Ok(())
+    })?)
+}
+
 /// Steps at which snapshots are taken (Fig. 9 compares the particles after 5 iterations).
 pub const SNAPSHOT_STEPS: [usize; 3] = [1, 5, 15];
 
@@ -463,38 +534,60 @@ pub fn run_experiment_with(
                     if update == UpdateModel::Position && layout.set == ObjectSet::Single {
                         continue; // Table II: a single object's position cannot fix a pose.
                     }
-                    let tables = dataset_appearance_banded(&ds, library, update, &cfg.appearance)?;
-                    let fc = run_filter_config(cfg, &w, bias.as_ref());
                     let capture = layout.set == ObjectSet::All && p == 0 && seed == cfg.seeds[0];
-                    let reports = run_corrected(
-                        &ds,
-                        &tables,
-                        fc,
-                        seed,
-                        bias.as_ref().map(|b| (b, cfg.position_correction)),
-                        |t, pf, r| {
-                            if capture && SNAPSHOT_STEPS.contains(&t) {
-                                let q = pf.particles();
-                                snapshots.push(Snapshot {
-                                    layout: layout.name.clone(),
-                                    update,
-                                    step: t,
-                                    particles: (0..q.len()).map(|j| [q.x[j], q.y[j]]).collect(),
-                                    truth: truth[t].pose,
-                                    estimate: r.estimate.pose,
-                                    map: ds.map.clone(),
-                                });
-                            }
-                        },
-                    )?;
-                    let est: Vec<StampedPose> = reports
-                        .iter()
-                        .zip(&ds.frames)
-                        .map(|(r, f)| StampedPose {
-                            stamp: f.stamp,
-                            pose: r.estimate.pose,
-                        })
-                        .collect();
+                    let mut snapshot = |t: usize, particles: &objloc_pf::Particles, estimate| {
+                        if capture && SNAPSHOT_STEPS.contains(&t) {
+                            snapshots.push(Snapshot {
+                                layout: layout.name.clone(),
+                                update,
+                                step: t,
+                                particles: (0..particles.len())
+                                    .map(|j| [particles.x[j], particles.y[j]])
+                                    .collect(),
+                                truth: truth[t].pose,
+                                estimate,
+                                map: ds.map.clone(),
+                            });
+                        }
+                    };
+                    let est: Vec<StampedPose> = match cfg.position_correction {
+                        // What `objloc localize` runs: the one Localizer.
+                        PositionCorrection::Model | PositionCorrection::None => {
+                            let lc = localizer_config(cfg, &w, update, bias.as_ref());
+                            let bundle = map_bundle(&ds, library, cfg, bias.as_ref());
+                            localize_dataset(&ds, bundle, lc, seed, |t, loc, e| {
+                                snapshot(t, loc.particles(), e.pose);
+                            })?
+                            .iter()
+                            .map(|e| StampedPose {
+                                stamp: e.stamp,
+                                pose: e.pose,
+                            })
+                            .collect()
+                        }
+                        // The variants that move `T̃` under the belief run the filter directly.
+                        _ => {
+                            let tables =
+                                dataset_appearance_banded(&ds, library, update, &cfg.appearance)?;
+                            let fc = run_filter_config(cfg, &w, bias.as_ref());
+                            let reports = run_corrected(
+                                &ds,
+                                &tables,
+                                fc,
+                                seed,
+                                bias.as_ref().map(|b| (b, cfg.position_correction)),
+                                |t, pf, r| snapshot(t, pf.particles(), r.estimate.pose),
+                            )?;
+                            reports
+                                .iter()
+                                .zip(&ds.frames)
+                                .map(|(r, f)| StampedPose {
+                                    stamp: f.stamp,
+                                    pose: r.estimate.pose,
+                                })
+                                .collect()
+                        }
+                    };
                     let e = trajectory_errors(truth, &est, 0.01, SuccessBounds::default())?;
                     runs.push(Run {
                         layout: layout.name.clone(),

@@ -1,0 +1,290 @@
+//! The Localizer as a ROS node or a Python binding holds it: stamped inputs one at a time.
+//! Refused inputs leave the state as it was; same seed, same answer; each kind of evidence
+//! localizes from a uniform start.
+
+use objloc_core::Se2;
+use objloc_core::object_map::{Bounds, MapObject, ObjectMap};
+use objloc_core::occupancy_grid::{Cell, OccupancyGrid};
+use objloc_localizer::{
+    DetectedClass, Detection, Evidence, Localizer, LocalizerConfig, LocalizerError, MapBundle,
+    PlanarScan,
+};
+use objloc_pf::scan_distance_field::DistanceField;
+
+fn object(id: u32, class: &str, x: f64, y: f64) -> MapObject {
+    MapObject {
+        id,
+        class: class.into(),
+        x,
+        y,
+        theta: 0.0,
+        radius: None,
+    }
+}
+
+/// A 6 × 5 m room with four objects in no symmetric arrangement.
+fn room() -> ObjectMap {
+    ObjectMap {
+        version: 1,
+        bounds: Bounds {
+            min: [0.0, 0.0],
+            max: [6.0, 5.0],
+        },
+        free_space: None,
+        objects: vec![
+            object(1, "chair", 0.8, 1.0),
+            object(2, "sofa", 5.2, 0.7),
+            object(3, "table", 4.1, 4.2),
+            object(4, "chair", 1.6, 3.5),
+        ],
+    }
+}
+
+fn config(particles: usize) -> LocalizerConfig {
+    let mut cfg = LocalizerConfig::default();
+    cfg.filter.particles = particles;
+    cfg
+}
+
+/// The robot's pose at step `t` of a circle in the room.
+fn truth(t: usize) -> Se2 {
+    let a = 0.1 * t as f64;
+    Se2::new(
+        3.0 + a.cos(),
+        2.5 + a.sin(),
+        a + std::f64::consts::FRAC_PI_2,
+    )
+}
+
+/// Every map object as a detection from `pose`, with its class when `classes`.
+fn seen(map: &ObjectMap, pose: Se2, classes: bool) -> Vec<Detection> {
+    map.objects
+        .iter()
+        .map(|o| {
+            let p = pose.inverse().transform_point([o.x, o.y]);
+            Detection {
+                position: [p[0], p[1], 0.4],
+                class: if classes {
+                    DetectedClass::Name(o.class.clone())
+                } else {
+                    DetectedClass::Unknown
+                },
+                descriptor: None,
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn detections_localize_from_a_uniform_start() {
+    let map = room();
+    let mut loc = Localizer::new(MapBundle::objects(map.clone()), config(1000), 3).unwrap();
+    let mut last = None;
+    for t in 0..30 {
+        loc.odometry(t as f64, truth(t)).unwrap();
+        last = Some(loc.detections(t as f64, &seen(&map, truth(t), true)).unwrap());
+    }
+    let e = last.unwrap();
+    assert!(e.pose.distance(&truth(29)) < 0.2, "{:?}", e.pose);
+    assert!(e.pose.heading_error(&truth(29)).to_degrees() < 5.0);
+    assert!(!e.hypotheses.clusters.is_empty());
+    assert!(e.hypotheses.clusters[0].mean.theta.abs() <= std::f64::consts::PI);
+    assert_eq!(e.objects_used, 4);
+}
+
+#[test]
+fn inputs_out_of_order_repeated_or_before_odometry_are_refused() {
+    let map = room();
+    let mut loc = Localizer::new(MapBundle::objects(map.clone()), config(200), 1).unwrap();
+    let d = seen(&map, truth(0), false);
+    assert!(matches!(
+        loc.detections(0.0, &d),
+        Err(LocalizerError::NoOdometry { .. })
+    ));
+    loc.odometry(1.0, truth(0)).unwrap();
+    assert!(matches!(
+        loc.odometry(1.0, truth(0)),
+        Err(LocalizerError::RepeatedStamp { .. })
+    ));
+    assert!(matches!(
+        loc.odometry(0.5, truth(0)),
+        Err(LocalizerError::OutOfOrder { .. })
+    ));
+    // A sensor input older than the odometry it would be predicted with.
+    assert!(matches!(
+        loc.detections(0.9, &d),
+        Err(LocalizerError::OutOfOrder { .. })
+    ));
+    loc.detections(1.0, &d).unwrap();
+    assert!(matches!(
+        loc.detections(1.0, &d),
+        Err(LocalizerError::RepeatedStamp { .. })
+    ));
+    let e = loc.odometry(0.95, truth(1)).unwrap_err();
+    assert!(e.to_string().contains("stamp order"), "{e}");
+}
+
+#[test]
+fn non_finite_values_are_refused_with_the_field_named() {
+    let map = room();
+    let mut loc = Localizer::new(MapBundle::objects(map.clone()), config(200), 1).unwrap();
+    let e = loc
+        .odometry(0.0, Se2::new(f64::NAN, 0.0, 0.0))
+        .unwrap_err();
+    assert!(e.to_string().contains("`x`"), "{e}");
+    assert!(loc.odometry(f64::INFINITY, truth(0)).is_err());
+    loc.odometry(0.0, truth(0)).unwrap();
+    let mut d = seen(&map, truth(0), false);
+    d[2].position[1] = f64::NAN;
+    let e = loc.detections(0.0, &d).unwrap_err();
+    assert!(e.to_string().contains("[2].position"), "{e}");
+    d[2].position[1] = 0.0;
+    d[1].class = DetectedClass::Scores(vec![("chair".into(), -1.0)]);
+    assert!(loc.detections(0.0, &d).is_err());
+}
+
+/// Two localizers of one seed, one of them sent refused inputs in between: the same answers,
+/// bit for bit.
+#[test]
+fn a_refused_input_changes_nothing_and_a_seed_repeats_bit_for_bit() {
+    let map = room();
+    let run = |with_bad_inputs: bool| {
+        let mut loc = Localizer::new(MapBundle::objects(map.clone()), config(500), 9).unwrap();
+        let mut out = Vec::new();
+        for t in 0..12 {
+            let stamp = t as f64 * 0.1;
+            loc.odometry(stamp, truth(t)).unwrap();
+            if with_bad_inputs {
+                let mut bad = seen(&map, truth(t), false);
+                bad[0].position[0] = f64::INFINITY;
+                assert!(loc.detections(stamp, &bad).is_err());
+                assert!(loc.odometry(stamp - 1.0, truth(t)).is_err());
+            }
+            out.push(loc.detections(stamp, &seen(&map, truth(t), false)).unwrap());
+        }
+        (out, loc.particles().x.clone())
+    };
+    let (a, pa) = run(false);
+    let (b, pb) = run(true);
+    assert_eq!(pa, pb);
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x.pose, y.pose);
+        assert_eq!(x.covariance, y.covariance);
+    }
+}
+
+/// Classes break a symmetry that positions alone cannot: two objects mirrored about the room's
+/// centre, of different classes.
+#[test]
+fn detected_classes_break_a_positional_symmetry() {
+    let map = ObjectMap {
+        version: 1,
+        bounds: Bounds {
+            min: [0.0, 0.0],
+            max: [6.0, 4.0],
+        },
+        free_space: None,
+        objects: vec![object(1, "chair", 1.5, 2.0), object(2, "sofa", 4.5, 2.0)],
+    };
+    let pose = |t: usize| Se2::new(2.2 + 0.02 * t as f64, 1.6, 0.3);
+    let final_error = |classes: bool, seed: u64| {
+        let mut loc = Localizer::new(MapBundle::objects(map.clone()), config(2000), seed).unwrap();
+        let mut e = None;
+        for t in 0..25 {
+            loc.odometry(t as f64, pose(t)).unwrap();
+            e = Some(loc.detections(t as f64, &seen(&map, pose(t), classes)).unwrap());
+        }
+        e.unwrap().pose.distance(&pose(24))
+    };
+    for seed in 1..=3 {
+        let with = final_error(true, seed);
+        assert!(with < 0.3, "seed {seed}: {with} m with classes");
+    }
+    // Without classes the mirrored pose explains the positions as well: some seed ends there.
+    let without: Vec<f64> = (1..=6).map(|s| final_error(false, s)).collect();
+    assert!(without.iter().any(|e| *e > 1.0), "{without:?}");
+}
+
+/// An L-shaped room as an occupancy grid: walls around, a wall stub inside, free elsewhere.
+fn l_room() -> OccupancyGrid {
+    let (w, h, res) = (120usize, 90usize, 0.05);
+    let mut cells = vec![Cell::Free; w * h];
+    for j in 0..h {
+        for i in 0..w {
+            let border = i < 2 || j < 2 || i >= w - 2 || j >= h - 2;
+            let stub = (60..64).contains(&i) && j < 50;
+            let notch = i >= 90 && j >= 60;
+            if border || stub {
+                cells[j * w + i] = Cell::Occupied;
+            } else if notch {
+                cells[j * w + i] = Cell::Unknown;
+            }
+        }
+    }
+    OccupancyGrid {
+        width: w,
+        height: h,
+        resolution: res,
+        origin: [0.0, 0.0, 0.0],
+        cells,
+    }
+}
+
+fn scan_at(field: &DistanceField, pose: Se2) -> PlanarScan {
+    let beams = 90;
+    let inc = std::f64::consts::TAU / beams as f64;
+    PlanarScan {
+        angle_min: -std::f64::consts::PI,
+        angle_increment: inc,
+        ranges: (0..beams)
+            .map(|b| {
+                let a = pose.theta - std::f64::consts::PI + b as f64 * inc;
+                field.cast_ray(pose.x, pose.y, a, 8.0)
+            })
+            .collect(),
+        range_min: 0.1,
+        range_max: 8.0,
+        robot_from_laser: Se2::default(),
+    }
+}
+
+#[test]
+fn scans_alone_localize_in_a_grid_and_particles_start_in_its_free_cells() {
+    let grid = l_room();
+    let map = ObjectMap {
+        version: 1,
+        bounds: Bounds {
+            min: [0.0, 0.0],
+            max: [6.0, 4.5],
+        },
+        free_space: None,
+        objects: vec![],
+    };
+    let field = DistanceField::from_occupancy(&grid, 2.0).unwrap();
+    let mut cfg = config(2000);
+    cfg.evidence = Evidence::Scan;
+    let bundle = MapBundle::objects(map.clone()).with_grid(grid.clone());
+    let mut loc = Localizer::new(bundle, cfg.clone(), 5).unwrap();
+    let p = loc.particles();
+    assert!((0..p.len()).all(|j| grid.at(p.x[j], p.y[j]) == Cell::Free));
+    let pose = |t: usize| Se2::new(1.0 + 0.08 * t as f64, 1.2 + 0.03 * t as f64, 0.2);
+    let mut last = None;
+    for t in 0..30 {
+        loc.odometry(t as f64, pose(t)).unwrap();
+        last = Some(loc.scan(t as f64, &scan_at(&field, pose(t))).unwrap());
+    }
+    let e = last.unwrap();
+    assert!(e.scan_used);
+    assert!(e.pose.distance(&pose(29)) < 0.2, "{:?} vs {:?}", e.pose, pose(29));
+    assert!(e.pose.heading_error(&pose(29)).to_degrees() < 5.0);
+    // Scan evidence needs a grid; objects-only evidence ignores scans.
+    cfg.evidence = Evidence::Scan;
+    assert!(matches!(
+        Localizer::new(MapBundle::objects(map.clone()), cfg.clone(), 5),
+        Err(LocalizerError::Map(_))
+    ));
+    cfg.evidence = Evidence::Objects;
+    let mut loc = Localizer::new(MapBundle::objects(map), cfg, 5).unwrap();
+    loc.odometry(0.0, pose(0)).unwrap();
+    assert!(!loc.scan(0.0, &scan_at(&field, pose(0))).unwrap().scan_used);
+}
