@@ -1,6 +1,7 @@
 //! Many views of one object rendered and described by PVHK in parallel. Each view carries its
 //! own noise seed, so the result is bit-identical for any number of threads.
 
+use crate::surface_offsets::floor_centroid;
 use crate::view_sampling::{SensorConfig, ViewPose, ViewSampler};
 use crate::{ObjectSource, RecognitionError};
 use objloc_core::rng::stream;
@@ -38,6 +39,11 @@ pub struct DescribedView {
     pub pixels: usize,
     /// Median depth of the object's pixels (metres): what a robot measures of its range.
     pub view_depth_m: f64,
+    /// The floor-projected centroid of the view's points in the object frame (metres): every
+    /// point brought to the floor by the camera pose, the mean of x and of y
+    /// ([`crate::surface_offsets::floor_centroid`]); with the object at the origin this is
+    /// the view's visible-surface offset `δ(v)`.
+    pub floor_centroid: [f64; 2],
     /// Its PVHK descriptor.
     pub descriptor: Pvhk,
 }
@@ -85,10 +91,13 @@ pub fn describe_views(
                     .ok_or_else(|| fail(req.pose, PvhkError::EmptyView))?;
                 let descriptor =
                     compute_descriptor(&view.cloud, pvhk).map_err(|e| fail(view.pose, e))?;
+                let floor_centroid = floor_centroid(&view.cloud, &sampler.camera_pose(&view.pose))
+                    .ok_or_else(|| fail(view.pose, PvhkError::EmptyView))?;
                 Ok(DescribedView {
                     pose: view.pose,
                     pixels: view.pixels,
                     view_depth_m: view_depth(&view.cloud).unwrap_or(f64::NAN),
+                    floor_centroid,
                     descriptor,
                 })
             },

@@ -9,6 +9,8 @@
 //! - [`model_from_mesh`], [`model_from_depth_folder`] (listed by [`view_listing`]): models from
 //!   either; [`library`]: several models as one JSON file plus Fig. 4(b)-like PNGs;
 //!   [`range_bands`]: one library per camera range (PVHK depends on the pixel footprint).
+//! - [`surface_offsets`]: where a partial view's floor-projected centroid `T̃` lies relative to
+//!   the object's centre, per view angle, measured on the model's own ring views.
 //! - [`view_input`]: a partial view from a depth PNG (+ labels or a mask, read by `objloc_mesh::png16::read_gray_png`) or a
 //!   PLY / PCD cloud, brought to the library's resolution.
 //! - [`mod@recognize`]: class posterior, best class, most likely views; [`view_angle`]: the view
@@ -54,6 +56,7 @@ pub mod range_bands;
 pub mod recognition_eval;
 pub mod recognition_stats;
 pub mod recognize;
+pub mod surface_offsets;
 pub mod view_angle;
 pub mod view_input;
 pub mod view_listing;
@@ -81,6 +84,7 @@ pub use recognize::{
     ClassProbability, ClassViews, RecognitionResult, ViewLikelihood, recognize,
     recognize_descriptor,
 };
+pub use surface_offsets::{SURFACE_OFFSET_BINS, SurfaceOffsets, ViewOffset};
 pub use view_input::{PixelSelection, ViewSource};
 pub use view_listing::{ViewEntry, ViewListing};
 pub use view_sampling::{PartialView, SensorConfig, ViewPose, ViewSampler};

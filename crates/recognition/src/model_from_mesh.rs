@@ -1,5 +1,8 @@
 //! An object model `D_c` (Sec. IV-B of GLSOR-3D) from a mesh: PVHK descriptors of rendered
 //! partial views every `step_deg` of view angle (Eq. 6), and λ of Eq. 7 by the chosen reading.
+//! The same ring of views gives the model's visible-surface offsets
+//! ([`crate::surface_offsets`]): each stored view's floor-projected centroid, relative to the
+//! object's centre, per view-angle bin.
 //!
 //! GLSOR-3D acquired its models by walking around each object with a hand-held Kinect; here a
 //! virtual Kinect circles the object at one range and height. DESIGN.md warns that a 0.8 m
@@ -8,6 +11,9 @@
 
 use crate::described_views::{ViewRequest, class_key, derive_seed, describe_views, stream_label};
 use crate::range_bands::BandSelection;
+use crate::surface_offsets::{
+    SURFACE_OFFSET_BINS, SurfaceOffsets, ViewOffset, object_frame_offset,
+};
 use crate::view_sampling::{SensorConfig, ViewPose, ring_angles};
 use crate::{ObjectSource, RecognitionError};
 use objloc_core::rng::{label, stream};
@@ -99,6 +105,12 @@ pub struct BuiltModel {
     pub model: ObjectModel,
     /// The build report.
     pub report: ModelBuildReport,
+    /// The offset `δ(v)` of each stored ring view (the views PVHK rejected are not stored and
+    /// not measured; held-out views are not ring views and are not used either).
+    pub view_offsets: Vec<ViewOffset>,
+    /// The visible-surface offsets of [`Self::view_offsets`] in [`SURFACE_OFFSET_BINS`] bins,
+    /// with the mesh's footprint (`None` only without a stored view, which is an error anyway).
+    pub surface_offsets: Option<SurfaceOffsets>,
 }
 
 /// Builds the model of `object` (see [`build_model_from_mesh_with_report`]).
@@ -111,7 +123,9 @@ pub fn build_model_from_mesh(
 
 /// Renders the ring of views of `object` over one symmetry period, describes them, and sets λ.
 /// Views PVHK rejects are left out and listed in the report; fewer than two stored views, or no
-/// described held-out view when λ is calibrated on them, is an error.
+/// described held-out view when λ is calibrated on them, is an error. The stored views'
+/// floor-projected centroids give [`BuiltModel::surface_offsets`] (the ring of this one range,
+/// `cfg.range_m`, each view at the range it was actually rendered from).
 pub fn build_model_from_mesh_with_report(
     object: &ObjectSource,
     cfg: &ModelBuildConfig,
@@ -131,7 +145,13 @@ pub fn build_model_from_mesh_with_report(
         })
         .collect();
     let mut failures = Vec::new();
-    let (views, ranges, depths) = described(object, &ring, cfg, &mut failures)?;
+    let (views, ranges, depths, view_offsets) = described(object, &ring, cfg, &mut failures)?;
+    let surface_offsets = SurfaceOffsets::from_views(
+        &view_offsets,
+        object.symmetry_order,
+        SURFACE_OFFSET_BINS,
+        &object.mesh,
+    );
     let mean_range_m = ranges.iter().sum::<f64>() / ranges.len().max(1) as f64;
     let mut model = ObjectModel::from_descriptors(
         &object.class,
@@ -144,7 +164,7 @@ pub fn build_model_from_mesh_with_report(
     match cfg.lambda_rule {
         LambdaRule::NeighbourViews => {}
         LambdaRule::HeldOut => {
-            let (pairs, _, _) =
+            let (pairs, ..) =
                 described(object, &held_out_requests(object, cfg), cfg, &mut failures)?;
             held = pairs.len();
             model.calibrate_lambda(&pairs)?;
@@ -165,7 +185,12 @@ pub fn build_model_from_mesh_with_report(
         mean_range_m,
         view_depth_m: crate::recognition_stats::median(depths).unwrap_or(f64::NAN),
     };
-    Ok(BuiltModel { model, report })
+    Ok(BuiltModel {
+        model,
+        report,
+        view_offsets,
+        surface_offsets,
+    })
 }
 
 /// Pairs of descriptors the whole-library λ is averaged over.
@@ -198,28 +223,34 @@ pub fn held_out_requests(object: &ObjectSource, cfg: &ModelBuildConfig) -> Vec<V
         .collect()
 }
 
-type Described = (Vec<(f64, Pvhk)>, Vec<f64>, Vec<f64>);
+type Described = (Vec<(f64, Pvhk)>, Vec<f64>, Vec<f64>, Vec<ViewOffset>);
 
-/// The described views as `(angle, descriptor)`, their ranges and their median depths;
-/// failures are appended.
+/// The described views as `(angle, descriptor)`, their ranges, their median depths and their
+/// surface offsets (the object stands at the origin with heading 0, so the floor centroid is
+/// `δ(v)`); failures are appended.
 fn described(
     object: &ObjectSource,
     requests: &[ViewRequest],
     cfg: &ModelBuildConfig,
     failures: &mut Vec<String>,
 ) -> Result<Described, RecognitionError> {
-    let (mut pairs, mut ranges, mut depths) = (Vec::new(), Vec::new(), Vec::new());
+    let (mut pairs, mut ranges, mut depths, mut offsets) =
+        (Vec::new(), Vec::new(), Vec::new(), Vec::new());
     for r in describe_views(object, requests, &cfg.sensor, &cfg.pvhk)? {
         match r {
             Ok(v) => {
                 ranges.push(v.pose.range_m);
                 depths.push(v.view_depth_m);
+                offsets.push(ViewOffset {
+                    view_angle: v.pose.view_angle,
+                    offset: object_frame_offset(v.floor_centroid, [0.0, 0.0], 0.0),
+                });
                 pairs.push((v.pose.view_angle, v.descriptor));
             }
             Err(e) => failures.push(e.to_string()),
         }
     }
-    Ok((pairs, ranges, depths))
+    Ok((pairs, ranges, depths, offsets))
 }
 
 fn validate(cfg: &ModelBuildConfig) -> Result<(), RecognitionError> {
