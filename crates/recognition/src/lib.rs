@@ -10,7 +10,8 @@
 //!   either; [`library`]: several models as one JSON file plus Fig. 4(b)-like PNGs;
 //!   [`range_bands`]: one library per camera range (PVHK depends on the pixel footprint).
 //! - [`surface_offsets`]: where a partial view's floor-projected centroid `T̃` lies relative to
-//!   the object's centre, per view angle, measured on the model's own ring views.
+//!   the object's centre, per view angle, measured on the model's own ring views and kept in
+//!   the library ([`BandedLibrary::surface_offsets`]).
 //! - [`view_input`]: a partial view from a depth PNG (+ labels or a mask, read by `objloc_mesh::png16::read_gray_png`) or a
 //!   PLY / PCD cloud, brought to the library's resolution.
 //! - [`mod@recognize`]: class posterior, best class, most likely views; [`view_angle`]: the view

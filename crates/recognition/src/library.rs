@@ -1,12 +1,14 @@
 //! The knowledge-map part `D = {D_1 … D_K}` of GLSOR-3D (Sec. III-B): object models of several
 //! classes, one PVHK library per range band, written as one JSON file plus one Fig. 4(b)-like
-//! PNG per model (of the first band).
+//! PNG per model (of the first band), with each class's visible-surface offsets
+//! ([`crate::surface_offsets`]) measured on the ring views of all its bands.
 
 use crate::described_views::derive_seed;
 use crate::model_from_mesh::{
     ModelBuildConfig, ModelBuildReport, WHOLE_LIBRARY_PAIRS, build_model_from_mesh_with_report,
 };
 use crate::range_bands::{BandedLibrary, RangeBand};
+use crate::surface_offsets::{SURFACE_OFFSET_BINS, SurfaceOffsets, ViewOffset};
 use crate::{ObjectSource, RecognitionError};
 use objloc_pvhk::{LambdaRule, ModelLibrary, ObjectModel, write_model_image};
 use serde::Serialize;
@@ -80,6 +82,11 @@ pub fn band_config(cfg: &ModelBuildConfig, b: usize) -> ModelBuildConfig {
 /// Builds the model of every source in every band. With [`LambdaRule::WholeLibrary`] λ is the
 /// mean ρ over pairs of descriptors of the band's models (the literal reading of Eq. 7); with
 /// `pool_lambda` every class gets the band's mean λ.
+///
+/// Each class's surface offsets ([`BandedLibrary::surface_offsets`]) pool the stored ring views
+/// of all bands (at the defaults 3 × 72 views of an asymmetric object, 6 per 10° bin, at 1.6,
+/// 2.1 and 2.7 m): the offset changes little with the range, and a robot sees objects over that
+/// whole interval. No view is rendered for them beyond the models' own.
 pub fn build_library(
     sources: &[ObjectSource],
     cfg: &ModelBuildConfig,
@@ -97,12 +104,14 @@ pub fn build_library_with(
     progress.start(band_ranges(cfg).len() * sources.len(), "object models");
     let mut bands = Vec::new();
     let mut reports = Vec::new();
+    let mut view_offsets: Vec<Vec<ViewOffset>> = vec![Vec::new(); sources.len()];
     for b in 0..band_ranges(cfg).len() {
         let bc = band_config(cfg, b);
         let mut models = Vec::with_capacity(sources.len());
         let mut depths = Vec::with_capacity(sources.len());
-        for s in sources {
+        for (s, offsets) in sources.iter().zip(&mut view_offsets) {
             let built = build_model_from_mesh_with_report(s, &bc)?;
+            offsets.extend(built.view_offsets);
             depths.push(built.report.view_depth_m);
             models.push(built.model);
             reports.push(built.report);
@@ -124,6 +133,11 @@ pub fn build_library_with(
     }
     let mut library = BandedLibrary::new(bands, cfg.band_selection)?;
     library.focal_px = Some(cfg.sensor.intrinsics().fx);
+    for (s, offsets) in sources.iter().zip(&view_offsets) {
+        let table =
+            SurfaceOffsets::from_views(offsets, s.symmetry_order, SURFACE_OFFSET_BINS, &s.mesh);
+        library.set_surface_offsets(&s.class, table)?;
+    }
     Ok(BuiltLibrary { library, reports })
 }
 
@@ -149,7 +163,9 @@ pub fn pooled(library: &ModelLibrary) -> Result<ModelLibrary, RecognitionError> 
     Ok(ModelLibrary::new(models)?)
 }
 
-/// A single-band library of already built models (e.g. from depth folders).
+/// A single-band library of already built models (e.g. from depth folders), without surface
+/// offsets: a depth folder gives no pose of the object, so no offset can be measured (set them
+/// with [`BandedLibrary::set_surface_offsets`] when they are known otherwise).
 pub fn library_of(models: Vec<ObjectModel>) -> Result<BandedLibrary, RecognitionError> {
     check_unique(models.iter().map(|m| m.class.as_str()))?;
     Ok(BandedLibrary::single(ModelLibrary::new(models)?))

@@ -6,14 +6,22 @@
 //! the soft classifier of Eq. 7 compares a view only with the band whose views had the nearest
 //! median depth — per class, since a sofa's front is nearer than a bin's at one camera range.
 //! One band is a plain PVHK library.
+//!
+//! The library also carries each class's visible-surface offsets
+//! ([`crate::surface_offsets::SurfaceOffsets`], [`BandedLibrary::surface_offsets`]): one table
+//! per class, not per band (a library built from meshes pools the ring views of all its bands,
+//! [`crate::build_library`]), saved as `"surface_offsets": { "<class>": { … } }` next to
+//! `"bands"` and left out when no class has one (files without it load with none).
 
 use crate::RecognitionError;
+use crate::surface_offsets::SurfaceOffsets;
 use objloc_core::FormatError;
 use objloc_core::error::{TEXT_LIMIT, read_text_limited, write_atomic};
 use objloc_pvhk::object_model::{MODEL_VERSION, interpolate_view};
 use objloc_pvhk::soft_classifier::ClassLikelihoods;
 use objloc_pvhk::{LikelihoodTable, ModelLibrary, ObjectModel, Pvhk};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// The version of banded library files.
@@ -51,6 +59,8 @@ pub struct BandedLibrary {
     /// Focal length (pixels) of the camera the stored views were taken with: queries are
     /// brought to this resolution ([`crate::ViewSource::load_at`]). `None`: unknown.
     pub focal_px: Option<f64>,
+    /// Per model (library order), its visible-surface offsets, if measured.
+    surface_offsets: Vec<Option<SurfaceOffsets>>,
 }
 
 #[derive(Serialize, Deserialize)]
@@ -68,6 +78,9 @@ struct BandedFile {
     #[serde(default)]
     focal_px: Option<f64>,
     bands: Vec<BandFile>,
+    /// By class name; absent when no class has offsets (and in files from before them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    surface_offsets: Option<BTreeMap<String, SurfaceOffsets>>,
 }
 
 #[derive(Deserialize)]
@@ -102,10 +115,12 @@ impl BandedLibrary {
                 )));
             }
         }
+        let n = classes.len();
         Ok(Self {
             bands,
             selection,
             focal_px: None,
+            surface_offsets: vec![None; n],
         })
     }
 
@@ -121,6 +136,7 @@ impl BandedLibrary {
             }],
             selection: BandSelection::NearestDepth,
             focal_px: None,
+            surface_offsets: vec![None; n],
         }
     }
 
@@ -135,6 +151,37 @@ impl BandedLibrary {
     #[must_use]
     pub fn models(&self) -> &[ObjectModel] {
         self.bands[0].library.models()
+    }
+
+    /// The visible-surface offsets of class `class` (by name): where, relative to its centre
+    /// and in its own frame, a partial view's floor-projected centroid `T̃` is expected for each
+    /// view angle ([`SurfaceOffsets::offset`]), and the footprint of its mesh. `None` for a
+    /// class the library does not have, or whose model was built without them (from a depth
+    /// folder, or read from a file that has none).
+    #[must_use]
+    pub fn surface_offsets(&self, class: &str) -> Option<&SurfaceOffsets> {
+        let k = self.models().iter().position(|m| m.class == class)?;
+        self.surface_offsets[k].as_ref()
+    }
+
+    /// Sets (or, with `None`, removes) the surface offsets of class `class`. An unknown class
+    /// is [`RecognitionError::UnknownClass`], a malformed table
+    /// ([`SurfaceOffsets::validate`]) [`RecognitionError::InvalidConfig`].
+    pub fn set_surface_offsets(
+        &mut self,
+        class: &str,
+        offsets: Option<SurfaceOffsets>,
+    ) -> Result<(), RecognitionError> {
+        let k = self
+            .models()
+            .iter()
+            .position(|m| m.class == class)
+            .ok_or_else(|| RecognitionError::UnknownClass(class.to_string()))?;
+        if let Some(o) = &offsets {
+            o.validate()?;
+        }
+        self.surface_offsets[k] = offsets;
+        Ok(())
     }
 
     /// The band class `k` uses for a view of median depth `depth` (`None`: band 0).
@@ -176,7 +223,9 @@ impl BandedLibrary {
         Ok(LikelihoodTable { classes: rows })
     }
 
-    /// Writes `{ "version", "selection", "bands": [{ "range_m", "view_depth_m", "models" }] }`.
+    /// Writes `{ "version", "selection", "focal_px", "bands": [{ "range_m", "view_depth_m",
+    /// "models" }], "surface_offsets": { "<class>": SurfaceOffsets } }` (the last only when a
+    /// class has offsets).
     pub fn save(&self, path: &Path) -> Result<(), RecognitionError> {
         let file = BandedFile {
             version: BANDED_VERSION,
@@ -191,6 +240,7 @@ impl BandedLibrary {
                     models: b.library.models().to_vec(),
                 })
                 .collect(),
+            surface_offsets: self.surface_offset_map(),
         };
         let text =
             serde_json::to_string(&file).map_err(|e| FormatError::file(path, e.to_string()))?;
@@ -227,7 +277,21 @@ impl BandedLibrary {
             .collect::<Result<Vec<_>, FormatError>>()?;
         let mut lib = Self::new(bands, f.selection).map_err(invalid)?;
         lib.focal_px = f.focal_px.filter(|f| f.is_finite() && *f > 0.0);
+        for (class, offsets) in f.surface_offsets.unwrap_or_default() {
+            lib.set_surface_offsets(&class, Some(offsets))
+                .map_err(|e| FormatError::field(path, "surface_offsets", e.to_string()))?;
+        }
         Ok(lib)
+    }
+
+    fn surface_offset_map(&self) -> Option<BTreeMap<String, SurfaceOffsets>> {
+        let map: BTreeMap<String, SurfaceOffsets> = self
+            .models()
+            .iter()
+            .zip(&self.surface_offsets)
+            .filter_map(|(m, o)| Some((m.class.clone(), o.clone()?)))
+            .collect();
+        (!map.is_empty()).then_some(map)
     }
 }
 
