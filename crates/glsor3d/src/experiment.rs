@@ -9,11 +9,11 @@
 use crate::appearance::{Calibration, dataset_appearance_banded};
 use crate::position_bias::{PositionBias, PositionCorrection, run_corrected};
 use crate::simulate3d::{DepthSimConfig, simulate_depth};
+use objloc_core::dataset::Dataset;
 use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
 use objloc_core::tum::StampedPose;
 use objloc_eval::summary::stats;
 use objloc_eval::{SuccessBounds, trajectory_errors};
-use objloc_core::dataset::Dataset;
 use objloc_localizer::replay::replay_dataset;
 use objloc_localizer::{
     Evidence, Localizer, LocalizerConfig, LocalizerEstimate, MapBundle, ObjectUpdate, Preset,

@@ -18,7 +18,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let dir = PathBuf::from(args.next().ok_or("usage: online DATASET_DIR [MODELS]")?);
     let (ds, frames) = Dataset::load_with_frames(&dir)?;
-    let frames = frames.ok_or("not a frames dataset: run `objloc simulate --depth-camera --frames`")?;
+    let frames =
+        frames.ok_or("not a frames dataset: run `objloc simulate --depth-camera --frames`")?;
     let camera = frame_camera(&frames.camera);
 
     // The map: the dataset's object map, and the object models when given.
@@ -31,7 +32,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     cfg.filter.health.view.sensor = ds.meta.sensor;
     cfg.filter.update.sigma_position = ds.meta.sensor.sigma_position;
     let mut localizer = Localizer::new(map, cfg, 1)?;
-    println!("update {:?}, evidence {:?}", localizer.object_update(), localizer.evidence());
+    println!(
+        "update {:?}, evidence {:?}",
+        localizer.object_update(),
+        localizer.evidence()
+    );
 
     for (t, (odometry, files)) in ds.odometry.iter().zip(&frames.files).enumerate() {
         let stamp = ds.frames[t].stamp;
@@ -47,7 +52,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             e.objects_used
         );
         for h in e.hypotheses.clusters.iter().take(3) {
-            print!("  [{:.2}: {:.2}, {:.2}, {:.0}°]", h.weight, h.mean.x, h.mean.y, h.mean.theta.to_degrees());
+            print!(
+                "  [{:.2}: {:.2}, {:.2}, {:.0}°]",
+                h.weight,
+                h.mean.x,
+                h.mean.y,
+                h.mean.theta.to_degrees()
+            );
         }
         println!();
     }

@@ -109,7 +109,12 @@ impl Default for ObjectEvidenceConfig {
         ObjectEvidenceConfig {
             update: ObjectUpdate::Auto,
             appearance: OBJLOC_APPEARANCE,
-            surface_offsets: true,
+            // Off: with objects segmented from a robot's level camera the offsets left the
+            // final estimate 0.17–0.35 m off on simulate seeds 1–7 of the default world,
+            // against 0.10–0.21 m without (one run lost); they do bring each segmented `T̃`
+            // nearer its prediction (`examples/offsets_in_situ.rs`), and the GLSOR-3D
+            // experiment, on labelled views from a hand-held camera, turns them on.
+            surface_offsets: false,
             precise: OBJLOC_PRECISE,
         }
     }
@@ -263,8 +268,9 @@ pub enum Preset {
     /// Gaussian in Eq. 4, objects only.
     Glsor3dPaper,
     /// What the README's figures use: Eq. 7 blended with the class level (β = 0.3), appearance
-    /// outliers (ε = 0.3), the models' surface offsets with Eq. 4's precise component
-    /// (w = 0.2, σ_p = 3 cm), and every kind of evidence the map and the inputs hold.
+    /// outliers (ε = 0.3), each observation against the model band nearest its range, and every
+    /// kind of evidence the map and the inputs hold. The models' surface offsets (with Eq. 4's
+    /// precise component, w = 0.2, σ_p = 3 cm) are one key away: `objects.surface_offsets`.
     Objloc,
     /// Planar scans against the occupancy grid alone (ROS AMCL's global localization).
     Scan,

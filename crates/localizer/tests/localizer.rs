@@ -82,7 +82,10 @@ fn detections_localize_from_a_uniform_start() {
     let mut last = None;
     for t in 0..30 {
         loc.odometry(t as f64, truth(t)).unwrap();
-        last = Some(loc.detections(t as f64, &seen(&map, truth(t), true)).unwrap());
+        last = Some(
+            loc.detections(t as f64, &seen(&map, truth(t), true))
+                .unwrap(),
+        );
     }
     let e = last.unwrap();
     assert!(e.pose.distance(&truth(29)) < 0.2, "{:?}", e.pose);
@@ -128,9 +131,7 @@ fn inputs_out_of_order_repeated_or_before_odometry_are_refused() {
 fn non_finite_values_are_refused_with_the_field_named() {
     let map = room();
     let mut loc = Localizer::new(MapBundle::objects(map.clone()), config(200), 1).unwrap();
-    let e = loc
-        .odometry(0.0, Se2::new(f64::NAN, 0.0, 0.0))
-        .unwrap_err();
+    let e = loc.odometry(0.0, Se2::new(f64::NAN, 0.0, 0.0)).unwrap_err();
     assert!(e.to_string().contains("`x`"), "{e}");
     assert!(loc.odometry(f64::INFINITY, truth(0)).is_err());
     loc.odometry(0.0, truth(0)).unwrap();
@@ -192,7 +193,10 @@ fn detected_classes_break_a_positional_symmetry() {
         let mut e = None;
         for t in 0..25 {
             loc.odometry(t as f64, pose(t)).unwrap();
-            e = Some(loc.detections(t as f64, &seen(&map, pose(t), classes)).unwrap());
+            e = Some(
+                loc.detections(t as f64, &seen(&map, pose(t), classes))
+                    .unwrap(),
+            );
         }
         e.unwrap().pose.distance(&pose(24))
     };
@@ -275,7 +279,12 @@ fn scans_alone_localize_in_a_grid_and_particles_start_in_its_free_cells() {
     }
     let e = last.unwrap();
     assert!(e.scan_used);
-    assert!(e.pose.distance(&pose(29)) < 0.2, "{:?} vs {:?}", e.pose, pose(29));
+    assert!(
+        e.pose.distance(&pose(29)) < 0.2,
+        "{:?} vs {:?}",
+        e.pose,
+        pose(29)
+    );
     assert!(e.pose.heading_error(&pose(29)).to_degrees() < 5.0);
     // Scan evidence needs a grid; objects-only evidence ignores scans.
     cfg.evidence = Evidence::Scan;

@@ -1,0 +1,86 @@
+//! Do the models' surface offsets predict where perception puts `T̃`? For every segmented view
+//! of a frames dataset that its label PNG ties to a map object, the distance of `T̃` from the
+//! object's centre and from the centre plus the model's offset for the true view angle, per
+//! class, for complete views and for views cut by the image border.
+//!
+//! ```sh
+//! objloc simulate --depth-camera --frames --seed 1 --out ds && objloc model build --out models
+//! cargo run --release -p objloc-localizer --example offsets_in_situ -- ds models
+//! ```
+
+use objloc_core::dataset::Dataset;
+use objloc_localizer::LocalizerConfig;
+use objloc_localizer::config::{MIN_SEGMENT_PIXELS, REFERENCE_PIXELS};
+use objloc_mesh::png16::{read_depth_png, read_label_png};
+use objloc_perception::frame_perception::{frame_camera, in_sensor_range};
+use objloc_perception::segmentation::segment_frame;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let mut args = std::env::args().skip(1);
+    let dir = PathBuf::from(args.next().ok_or("usage: offsets_in_situ DATASET MODELS")?);
+    let lib = objloc_recognition::load_library(&PathBuf::from(args.next().ok_or("MODELS")?))?;
+    let (ds, frames) = Dataset::load_with_frames(&dir)?;
+    let frames = frames.ok_or("not a frames dataset")?;
+    let camera = frame_camera(&frames.camera);
+    let truth = ds.true_poses().ok_or("no ground truth")?;
+    let mut seg = LocalizerConfig::default().perception.segmentation;
+    // (class, cut) → (views, Σ|T̃ − centre|, Σ|T̃ − centre − offset|)
+    let mut stats: BTreeMap<(String, bool), (usize, f64, f64)> = BTreeMap::new();
+    for (t, files) in frames.files.iter().enumerate() {
+        let depth = read_depth_png(&dir.join(&files.depth))?;
+        let Some(l) = &files.labels else { continue };
+        let labels = read_label_png(&dir.join(l))?;
+        let pixels = f64::from(depth.width) * f64::from(depth.height);
+        seg.min_points =
+            ((150.0 * pixels / REFERENCE_PIXELS).round() as usize).max(MIN_SEGMENT_PIXELS);
+        let pose = truth[t];
+        for v in segment_frame(&depth, &camera, &seg)?.views {
+            if !in_sensor_range(&ds.meta.sensor, &v) {
+                continue;
+            }
+            let mut votes: BTreeMap<u16, usize> = BTreeMap::new();
+            for (k, d) in v.depth.data.iter().enumerate() {
+                if *d > 0.0 && labels.data[k] > 0 {
+                    *votes.entry(labels.data[k]).or_default() += 1;
+                }
+            }
+            let Some((&id, _)) = votes.iter().max_by_key(|(_, n)| **n) else {
+                continue;
+            };
+            let Some(o) = ds.map.objects.iter().find(|o| o.id == u32::from(id)) else {
+                continue;
+            };
+            let seen = pose.transform_point(v.position);
+            let e0 = (seen[0] - o.x).hypot(seen[1] - o.y);
+            let view = (pose.y - o.y).atan2(pose.x - o.x) - o.theta;
+            let e1 = match lib.surface_offsets(&o.class) {
+                Some(so) => {
+                    let d = so.offset(view.rem_euclid(std::f64::consts::TAU));
+                    let (s, c) = o.theta.sin_cos();
+                    let ex = [o.x + c * d[0] - s * d[1], o.y + s * d[0] + c * d[1]];
+                    (seen[0] - ex[0]).hypot(seen[1] - ex[1])
+                }
+                None => e0,
+            };
+            let e = stats
+                .entry((o.class.clone(), v.touches_border))
+                .or_default();
+            *e = (e.0 + 1, e.1 + e0, e.2 + e1);
+        }
+    }
+    println!(
+        "{:<14} {:>5} {:>6} {:>12} {:>12}",
+        "class", "cut", "views", "|T̃−o| m", "|T̃−o−δ| m"
+    );
+    for ((class, cut), (n, a, b)) in &stats {
+        println!(
+            "{class:<14} {:>5} {n:>6} {:>12.3} {:>12.3}",
+            cut,
+            a / *n as f64,
+            b / *n as f64
+        );
+    }
+    Ok(())
+}
