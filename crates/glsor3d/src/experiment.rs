@@ -191,6 +191,11 @@ pub struct ExperimentConfig {
     pub tau: f64,
     /// How Eq. 7's likelihoods are adjusted ([`crate::appearance::Calibration`]).
     pub appearance: Calibration,
+    /// Where to write what reproduces every run with `objloc localize`: the models (with the
+    /// calibrated surface offsets), each run's dataset and configuration. Each run then
+    /// localizes the dataset as written and read back, exactly what the command reads.
+    #[serde(skip)]
+    pub artifacts: Option<std::path::PathBuf>,
 }
 
 impl ExperimentConfig {
@@ -227,6 +232,7 @@ impl ExperimentConfig {
             band_ranges_m: vec![1.6],
             recovery: true,
             tau: 0.3,
+            artifacts: None,
         }
     }
 
@@ -259,6 +265,12 @@ pub struct Run {
     pub heading_deg: f64,
     /// First step from which the error stays within 0.3 m and 10°.
     pub steps_to_converge: Option<usize>,
+    /// The estimate at the last step.
+    pub final_pose: objloc_core::Se2,
+    /// The `objloc localize` command that reproduces this run bit for bit (with
+    /// [`ExperimentConfig::artifacts`]; paths relative to that directory).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub command: Option<String>,
     /// Position error per step (metres), for Fig. 7.
     pub per_step_position_m: Vec<f64>,
     /// Heading error per step (degrees), for Fig. 7.
@@ -428,6 +440,24 @@ pub struct ExperimentOutput {
     pub snapshots: Vec<Snapshot>,
 }
 
+/// Saves the models as `objloc localize --models` reads them, each class carrying the offsets
+/// `bias` calibrated for it (the models' own are replaced, so the command expects what the
+/// experiment's filter expects).
+pub fn save_models(
+    library: &BandedLibrary,
+    bias: Option<&PositionBias>,
+    dir: &std::path::Path,
+) -> Result<(), ExperimentError> {
+    let mut lib = library.clone();
+    let classes: Vec<String> = lib.models().iter().map(|m| m.class.clone()).collect();
+    for class in &classes {
+        let table = bias.and_then(|b| b.surface_offsets(class, lib.surface_offsets(class)));
+        lib.set_surface_offsets(class, table)?;
+    }
+    objloc_recognition::save_library(&lib, dir)?;
+    Ok(())
+}
+
 /// The Localizer's configuration of one run: the objloc preset with the protocol's filter
 /// ([`filter_config`]), update, appearance adjustments and Eq. 4's precise component.
 #[must_use]
@@ -524,11 +554,20 @@ pub fn run_experiment_with(
     let bias = (cfg.position_correction != PositionCorrection::None)
         .then(|| calibrate_position_bias(&cfg.sensor))
         .transpose()?;
+    if let Some(dir) = &cfg.artifacts {
+        save_models(library, bias.as_ref(), &dir.join("models"))?;
+    }
     for layout in layouts().into_iter().filter(|l| cfg.sets.contains(&l.set)) {
         for (p, path) in layout.paths.iter().enumerate() {
             let w = world(&layout, path);
             for &seed in &cfg.seeds {
-                let ds = simulate_depth(&w, &cfg.sensor, seed)?;
+                let mut ds = simulate_depth(&w, &cfg.sensor, seed)?;
+                let name = format!("{}-p{p}-s{seed}", layout.name);
+                if let Some(dir) = &cfg.artifacts {
+                    let path = dir.join("datasets").join(&name);
+                    ds.save(&path)?;
+                    ds = Dataset::load(&path)?;
+                }
                 let truth: &[StampedPose] = ds.ground_truth.as_deref().unwrap_or_default();
                 for &update in &cfg.updates {
                     if update == UpdateModel::Position && layout.set == ObjectSet::Single {
@@ -550,10 +589,24 @@ pub fn run_experiment_with(
                             });
                         }
                     };
+                    let mut command = None;
                     let est: Vec<StampedPose> = match cfg.position_correction {
                         // What `objloc localize` runs: the one Localizer.
                         PositionCorrection::Model | PositionCorrection::None => {
                             let lc = localizer_config(cfg, &w, update, bias.as_ref());
+                            if let Some(dir) = &cfg.artifacts {
+                                let run =
+                                    format!("{name}-{}", format!("{update:?}").to_lowercase());
+                                std::fs::create_dir_all(dir.join("configs"))?;
+                                objloc_core::error::write_atomic(
+                                    &dir.join("configs").join(format!("{run}.toml")),
+                                    lc.to_toml().as_bytes(),
+                                )?;
+                                command = Some(format!(
+                                    "objloc localize --dataset datasets/{name} --models models \
+                                     --config configs/{run}.toml --seed {seed} --out {run}.tum"
+                                ));
+                            }
                             let bundle = map_bundle(&ds, library, cfg, bias.as_ref());
                             localize_dataset(&ds, bundle, lc, seed, |t, loc, e| {
                                 snapshot(t, loc.particles(), e.pose);
@@ -598,6 +651,8 @@ pub fn run_experiment_with(
                         position_m: e.final_position_error_m,
                         heading_deg: e.final_heading_error_deg,
                         steps_to_converge: e.steps_to_converge,
+                        final_pose: est.last().map(|s| s.pose).unwrap_or_default(),
+                        command,
                         per_step_position_m: e.per_step.iter().map(|s| s.position_m).collect(),
                         per_step_heading_deg: e.per_step.iter().map(|s| s.heading_deg).collect(),
                     });

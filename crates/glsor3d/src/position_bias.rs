@@ -207,6 +207,27 @@ impl PositionBias {
         self.offsets[class * OFFSET_BINS + bin_of(v)]
     }
 
+    /// The calibrated offsets of `class` in the form a model library stores them, the
+    /// footprint taken from the model's own table `model` (zero without one); `None` for a
+    /// class the calibration does not know.
+    #[must_use]
+    pub fn surface_offsets(
+        &self,
+        class: &str,
+        model: Option<&objloc_recognition::SurfaceOffsets>,
+    ) -> Option<objloc_recognition::SurfaceOffsets> {
+        let c = self.classes.iter().position(|k| k == class)?;
+        Some(objloc_recognition::SurfaceOffsets {
+            bins: OFFSET_BINS,
+            offsets: self.object_frame[c * OFFSET_BINS..(c + 1) * OFFSET_BINS].to_vec(),
+            residual_rms: self.residual_rms,
+            views: model.map_or(0, |m| m.views),
+            footprint_center: model.map_or([0.0, 0.0], |m| m.footprint_center),
+            footprint_half_extents: model.map_or([0.0, 0.0], |m| m.footprint_half_extents),
+            footprint_radius: model.map_or(0.0, |m| m.footprint_radius),
+        })
+    }
+
     /// The object-frame table for a filter whose classes are `map_classes` (in its order);
     /// classes without a calibration expect their objects at the centre.
     #[must_use]

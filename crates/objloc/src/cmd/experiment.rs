@@ -73,9 +73,16 @@ pub struct Glsor3dArgs {
     /// One seed per path instead of five (under two minutes).
     #[arg(long)]
     pub quick: bool,
-    /// Particles J.
-    #[arg(long, default_value_t = 2000)]
-    pub particles: usize,
+    /// The seeds, `A..B` inclusive (e.g. `6..10`, seeds no parameter was chosen on); the
+    /// protocol's 1..5 (`--quick`: 1) when omitted.
+    #[arg(long, value_parser = parse_seed_range)]
+    pub seeds: Option<Vec<u64>>,
+    /// The object sets to run, comma-separated: single, pairs, all.
+    #[arg(long, value_delimiter = ',', value_parser = parse_object_set)]
+    pub sets: Option<Vec<objloc_glsor3d::experiment::ObjectSet>>,
+    /// Particles J (the objloc preset's, 2000, when omitted).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..=10_000_000))]
+    pub particles: Option<u64>,
     /// ε: mix each appearance likelihood with its mean, (1 − ε)·p + ε·mean (0 = Eq. 7 as is);
     /// default the protocol's 0.3.
     #[arg(long, value_parser = super::localize::parse_probability)]
@@ -122,13 +129,51 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     }
 }
 
+/// Parses `A..B` (inclusive) or a single seed.
+pub fn parse_seed_range(s: &str) -> Result<Vec<u64>, String> {
+    let bad = || format!("`{s}` is not a seed range `A..B` (inclusive, A ≤ B) or a seed");
+    match s.split_once("..") {
+        Some((a, b)) => {
+            let (a, b): (u64, u64) = (a.parse().map_err(|_| bad())?, b.parse().map_err(|_| bad())?);
+            if a > b || b - a >= 10_000 {
+                return Err(bad());
+            }
+            Ok((a..=b).collect())
+        }
+        None => s.parse().map(|v| vec![v]).map_err(|_| bad()),
+    }
+}
+
+/// Parses an object set name.
+pub fn parse_object_set(s: &str) -> Result<objloc_glsor3d::experiment::ObjectSet, String> {
+    use objloc_glsor3d::experiment::ObjectSet;
+    match s {
+        "single" => Ok(ObjectSet::Single),
+        "pairs" => Ok(ObjectSet::Pairs),
+        "all" => Ok(ObjectSet::All),
+        _ => Err(format!(
+            "unknown object set `{s}`, expected single, pairs or all"
+        )),
+    }
+}
+
 fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
     let mut cfg = if a.quick {
         ExperimentConfig::quick()
     } else {
         ExperimentConfig::full()
     };
-    cfg.particles = a.particles;
+    if let Some(j) = a.particles {
+        cfg.particles = usize::try_from(j)?;
+    }
+    if let Some(seeds) = &a.seeds {
+        cfg.seeds.clone_from(seeds);
+    }
+    if let Some(sets) = &a.sets {
+        cfg.sets.clone_from(sets);
+    }
+    // Every run reproducible by `objloc localize`: models, datasets, configurations under --out.
+    cfg.artifacts = Some(a.out.clone());
     cfg.appearance.outlier = a.appearance_outlier.unwrap_or(cfg.appearance.outlier);
     cfg.appearance.view_blur_deg = a.view_blur_deg;
     cfg.appearance.class_blend = a.class_blend.unwrap_or(cfg.appearance.class_blend);
