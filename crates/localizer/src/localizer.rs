@@ -382,9 +382,10 @@ impl Localizer {
     ) -> Result<LocalizerEstimate, LocalizerError> {
         self.admit(DEPTH, stamp)?;
         check_positions(KIND_NAMES[DEPTH], stamp, objects.iter().map(|o| o.position))?;
+        self.admit(SCAN, stamp)?;
         let beams = self.check_scan(stamp, scan)?;
-        self.last_of_kind[SCAN] = Some(stamp);
         self.step(DEPTH, stamp, Some(objects), None, Some(&beams))
+            .inspect(|_| self.last_of_kind[SCAN] = Some(stamp))
     }
 
     /// Detections from an external detector: positions in the robot frame, classes or class
@@ -445,7 +446,8 @@ impl Localizer {
         self.step(DETECTIONS, stamp, Some(&objects), Some(appearance), None)
     }
 
-    /// Checks a sensor input's stamp against the inputs taken; records it.
+    /// Checks a sensor input's stamp against the inputs taken (recorded by [`Self::step`] once
+    /// every check has passed, so a refused input changes nothing).
     fn admit(&mut self, kind: usize, stamp: f64) -> Result<(), LocalizerError> {
         let input = KIND_NAMES[kind];
         check_stamp(input, stamp)?;
@@ -477,8 +479,6 @@ impl Localizer {
                 last: odom,
             });
         }
-        self.last_of_kind[kind] = Some(stamp);
-        self.last_input = Some((input, stamp));
         Ok(())
     }
 
@@ -570,6 +570,9 @@ impl Localizer {
             .iter()
             .map(|o| o.position)
             .collect();
+        // Every check has passed: from here on the input is taken.
+        self.last_of_kind[kind] = Some(stamp);
+        self.last_input = Some((KIND_NAMES[kind], stamp));
         let mut scan_used = false;
         let (evidence, gate, hypotheses_cfg) =
             (self.evidence, self.cfg.scan.gate, self.cfg.hypotheses);
@@ -629,7 +632,6 @@ impl Localizer {
             }
             _ => (report.estimate.pose, hypotheses),
         };
-        let _ = kind;
         Ok(LocalizerEstimate {
             stamp,
             pose,
