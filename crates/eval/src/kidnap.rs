@@ -9,7 +9,11 @@ use crate::trajectory_error::{StepError, SuccessBounds};
 use objloc_core::Se2;
 use objloc_core::dataset::Dataset;
 use objloc_core::rng::{label, stream};
-use objloc_pf::{Appearance, FilterConfig, ParticleFilter, StepReport};
+use objloc_localizer::{
+    Evidence, Localizer, LocalizerConfig, LocalizerError, LocalizerEstimate, MapBundle,
+    ObjectUpdate,
+};
+use objloc_pf::FilterConfig;
 use objloc_sim::World;
 use rand::RngExt;
 use serde::Serialize;
@@ -123,9 +127,9 @@ pub enum KidnapError {
     /// The world cannot be simulated.
     #[error(transparent)]
     Simulate(#[from] objloc_sim::simulate::SimulateError),
-    /// The map has no free space for the filter's uniform start.
+    /// The localizer refused the map (no free space for its uniform start) or an input.
     #[error(transparent)]
-    Init(#[from] objloc_pf::global_initialization::InitError),
+    Localizer(#[from] LocalizerError),
 }
 
 /// Runs `cfg.trials` kidnaps in `world` with the filter settings `filter` (its `particles` is
@@ -165,13 +169,22 @@ pub fn run_kidnap_with(
     Ok(summarize(cfg, runs))
 }
 
-/// The error of `report`'s estimate against `truth`.
-fn error_of(report: &StepReport, truth: &Se2) -> StepError {
+/// The error of the estimate against `truth`.
+fn error_of(estimate: &LocalizerEstimate, truth: &Se2) -> StepError {
     StepError {
         stamp: 0.0,
-        position_m: report.estimate.pose.distance(truth),
-        heading_deg: report.estimate.pose.heading_error(truth).to_degrees(),
+        position_m: estimate.pose.distance(truth),
+        heading_deg: estimate.pose.heading_error(truth).to_degrees(),
     }
+}
+
+/// The Localizer of a trial: the filter `fc`, the position-only update on object evidence.
+fn localizer_config(fc: FilterConfig) -> LocalizerConfig {
+    let mut lc = LocalizerConfig::default();
+    lc.evidence = Evidence::Objects;
+    lc.objects.update = ObjectUpdate::Position;
+    lc.filter = fc;
+    lc
 }
 
 /// One trial on a simulated run `ds`: converge, kidnap, recover.
@@ -186,9 +199,15 @@ fn run_trial(
         .as_ref()
         .map(|g| g.iter().map(|p| p.pose).collect())
         .unwrap_or_default();
-    let positions =
-        |i: usize| -> Vec<[f64; 2]> { ds.frames[i].objects.iter().map(|o| o.position).collect() };
-    let mut pf = ParticleFilter::new(&ds.map, fc, rng.random())?;
+    let map = MapBundle::objects(ds.map.clone());
+    let mut loc = Localizer::new(map, localizer_config(fc), rng.random())?;
+    // One step per frame on a clock of its own: the kidnap breaks the dataset's stamps.
+    let mut clock = 0.0;
+    let mut step = |loc: &mut Localizer, odometry: Se2, frame: usize| {
+        clock += 1.0;
+        loc.odometry(clock, odometry)?;
+        loc.observations(clock, &ds.frames[frame].objects)
+    };
     let mut trial = KidnapTrial {
         converged_at: None,
         kidnap_step: None,
@@ -207,7 +226,7 @@ fn run_trial(
     let mut t = 0;
     // Phase 1: from the uniform start to the kidnap.
     while t < truth.len() && kidnap_at.is_none_or(|k| t < k) {
-        let r = pf.step(ds.odometry[t].pose, &positions(t), &Appearance::None);
+        let r = step(&mut loc, ds.odometry[t].pose, t)?;
         let localized = cfg.bounds.holds(&error_of(&r, &truth[t]));
         streak = if localized { streak + 1 } else { 0 };
         if trial.converged_at.is_none() && streak == settle {
@@ -244,7 +263,7 @@ fn run_trial(
         if s > 0 {
             odometry = odometry * ds.odometry[src - 1].pose.between(&ds.odometry[src].pose);
         }
-        let r = pf.step(odometry, &positions(src), &Appearance::None);
+        let r = step(&mut loc, odometry, src)?;
         let localized = cfg.bounds.holds(&error_of(&r, &truth[src]));
         if r.health.failure && trial.steps_to_flag.is_none() && s < cfg.recovery_window {
             trial.steps_to_flag = Some(s);
