@@ -180,10 +180,12 @@ fn error_of(estimate: &LocalizerEstimate, truth: &Se2) -> StepError {
 
 /// The Localizer of a trial: the filter `fc`, the position-only update on object evidence.
 fn localizer_config(fc: FilterConfig) -> LocalizerConfig {
-    let mut lc = LocalizerConfig::default();
-    lc.evidence = Evidence::Objects;
+    let mut lc = LocalizerConfig {
+        evidence: Evidence::Objects,
+        filter: fc,
+        ..LocalizerConfig::default()
+    };
     lc.objects.update = ObjectUpdate::Position;
-    lc.filter = fc;
     lc
 }
 

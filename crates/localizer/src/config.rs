@@ -121,7 +121,7 @@ impl Default for ObjectEvidenceConfig {
 }
 
 /// How a depth frame becomes observations.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 #[serde(deny_unknown_fields, default)]
 pub struct PerceptionConfig {
     /// The segmentation (floor, walls, regions, `T̃`). Its `min_points` is for a 320 × 240
@@ -130,15 +130,6 @@ pub struct PerceptionConfig {
     pub segmentation: SegmentationConfig,
     /// Describe views that touch the image border (they may be cut off).
     pub describe_border_views: bool,
-}
-
-impl Default for PerceptionConfig {
-    fn default() -> Self {
-        PerceptionConfig {
-            segmentation: SegmentationConfig::default(),
-            describe_border_views: false,
-        }
-    }
 }
 
 /// The fewest pixels a segment keeps at any resolution.

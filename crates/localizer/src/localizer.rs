@@ -222,7 +222,7 @@ impl Localizer {
     /// The particles (x, y, θ, weight).
     #[must_use]
     pub fn particles(&self) -> &Particles {
-        &self.filter.particles()
+        self.filter.particles()
     }
 
     /// The update a depth frame or a detection list with descriptors is weighed by.
