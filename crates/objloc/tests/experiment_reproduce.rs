@@ -14,7 +14,8 @@ fn a_glsor3d_experiment_run_is_reproduced_by_its_localize_command() {
     common::objloc_ok(&[
         "experiment",
         "glsor3d",
-        "--quick",
+        "--seeds",
+        "1..1",
         "--sets",
         "pairs",
         "--particles",

@@ -76,7 +76,7 @@ pub struct Glsor3dArgs {
     /// The seeds, `A..B` inclusive (e.g. `6..10`, seeds no parameter was chosen on); the
     /// protocol's 1..5 (`--quick`: 1) when omitted.
     #[arg(long, value_parser = parse_seed_range)]
-    pub seeds: Option<Vec<u64>>,
+    pub seeds: Option<SeedRange>,
     /// The object sets to run, comma-separated: single, pairs, all.
     #[arg(long, value_delimiter = ',', value_parser = parse_object_set)]
     pub sets: Option<Vec<objloc_glsor3d::experiment::ObjectSet>>,
@@ -129,8 +129,12 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     }
 }
 
+/// Seeds `A..B`, inclusive.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SeedRange(pub Vec<u64>);
+
 /// Parses `A..B` (inclusive) or a single seed.
-pub fn parse_seed_range(s: &str) -> Result<Vec<u64>, String> {
+pub fn parse_seed_range(s: &str) -> Result<SeedRange, String> {
     let bad = || format!("`{s}` is not a seed range `A..B` (inclusive, A ≤ B) or a seed");
     match s.split_once("..") {
         Some((a, b)) => {
@@ -138,9 +142,9 @@ pub fn parse_seed_range(s: &str) -> Result<Vec<u64>, String> {
             if a > b || b - a >= 10_000 {
                 return Err(bad());
             }
-            Ok((a..=b).collect())
+            Ok(SeedRange((a..=b).collect()))
         }
-        None => s.parse().map(|v| vec![v]).map_err(|_| bad()),
+        None => s.parse().map(|v| SeedRange(vec![v])).map_err(|_| bad()),
     }
 }
 
@@ -167,7 +171,7 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
         cfg.particles = usize::try_from(j)?;
     }
     if let Some(seeds) = &a.seeds {
-        cfg.seeds.clone_from(seeds);
+        cfg.seeds.clone_from(&seeds.0);
     }
     if let Some(sets) = &a.sets {
         cfg.sets.clone_from(sets);
@@ -312,4 +316,18 @@ fn write_figures(out: &ExperimentOutput, dir: &Path) -> anyhow::Result<()> {
         )?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{SeedRange, parse_seed_range};
+
+    #[test]
+    fn seed_ranges_are_inclusive_and_bad_ones_refused() {
+        assert_eq!(parse_seed_range("6..10").unwrap(), SeedRange(vec![6, 7, 8, 9, 10]));
+        assert_eq!(parse_seed_range("3").unwrap(), SeedRange(vec![3]));
+        for bad in ["10..6", "a..b", "1..", "", "0..100000"] {
+            assert!(parse_seed_range(bad).is_err(), "{bad}");
+        }
+    }
 }
