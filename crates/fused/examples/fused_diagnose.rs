@@ -8,8 +8,6 @@ use objloc_fused::fused_dataset::simulate_run;
 use objloc_fused::fused_world::{build_world, willow_rooms};
 use objloc_fused::scan_refinement::ScanMap;
 use objloc_fused::{Mode, localize_run};
-use objloc_glsor3d::appearance::dataset_appearance;
-use objloc_pf::UpdateModel;
 use std::path::Path;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -33,9 +31,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let library = build_models(&cfg, &world)?;
     let map = ScanMap::new(&world.grid, Default::default(), Default::default())?;
     let run = simulate_run(&world, k, &cfg.sim, seed)?;
-    let tables = dataset_appearance(&run.dataset, &library, UpdateModel::Glsor3d, 0.0)?;
+    let models = objloc_recognition::BandedLibrary::single(library);
     let truth = run.dataset.ground_truth.clone().unwrap_or_default();
-    let mut lc = cfg.localizer;
+    let mut lc = cfg.localizer.clone();
     lc.filter.odometry = world.sim_world(k).odometry;
     for t in (0..truth.len()).step_by(10) {
         let g = truth[t].pose;
@@ -73,7 +71,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Ok(());
     }
     for mode in Mode::ALL {
-        let steps = localize_run(&run, &tables, &map, mode, &lc, seed)?;
+        let steps = localize_run(&run, &models, &world.grid, mode, &lc, seed)?;
         println!("== {mode:?}");
         for (t, s) in steps.iter().enumerate() {
             let g = truth[t].pose;

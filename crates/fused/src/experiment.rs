@@ -9,15 +9,11 @@
 use crate::FusedError;
 use crate::fused_dataset::{RunSimConfig, simulate_run};
 use crate::fused_world::{FusedWorld, build_world, path_prefix, willow_rooms};
-use crate::localizer::{LocalizerConfig, Mode, localize_run};
-use crate::scan_refinement::ScanMap;
+use crate::localizer::{Mode, localize_run};
 use objloc_core::tum::StampedPose;
 use objloc_eval::summary::stats;
 use objloc_eval::{SuccessBounds, trajectory_errors};
-use objloc_glsor3d::appearance::dataset_appearance;
-use objloc_pf::UpdateModel;
-use objloc_pf::scan_beam_model::BeamModelConfig;
-use objloc_pf::scan_likelihood_field::LikelihoodFieldConfig;
+use objloc_localizer::{LocalizerConfig, Preset};
 use objloc_pvhk::ModelLibrary;
 use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
 use serde::Serialize;
@@ -36,7 +32,8 @@ pub struct ExperimentConfig {
     pub paths: Vec<usize>,
     /// Seed of the furniture placement.
     pub world_seed: u64,
-    /// The localizer (particles, scan model, gate, refinement).
+    /// The localizer (particles, scan model, gate, refinement): the `fused` preset, whose
+    /// evidence each mode replaces.
     pub localizer: LocalizerConfig,
     /// The simulation.
     pub sim: RunSimConfig,
@@ -56,7 +53,7 @@ impl ExperimentConfig {
             seeds: (seed..seed + 3).collect(),
             paths: vec![0, 1, 2],
             world_seed: 1,
-            localizer: LocalizerConfig::default(),
+            localizer: LocalizerConfig::preset(Preset::Fused),
             sim: RunSimConfig::default(),
             max_steps: None,
             model_step_deg: 5.0,
@@ -206,12 +203,7 @@ pub fn run_experiment_with(
             *p = path_prefix(p, p.step_length * (n + 1) as f64);
         }
     }
-    let library = build_models(cfg, &world)?;
-    let map = ScanMap::new(
-        &world.grid,
-        LikelihoodFieldConfig::default(),
-        BeamModelConfig::default(),
-    )?;
+    let models = objloc_recognition::BandedLibrary::single(build_models(cfg, &world)?);
     progress.start(
         cfg.paths.len() * cfg.seeds.len() * Mode::ALL.len(),
         "runs (path × seed × mode)",
@@ -223,12 +215,11 @@ pub fn run_experiment_with(
             if let Some(n) = cfg.max_steps {
                 run.truncate(n);
             }
-            let tables = dataset_appearance(&run.dataset, &library, UpdateModel::Glsor3d, 0.0)?;
             let truth: &[StampedPose] = run.dataset.ground_truth.as_deref().unwrap_or_default();
             for mode in Mode::ALL {
-                let mut lc = cfg.localizer;
+                let mut lc = cfg.localizer.clone();
                 lc.filter.odometry = world.sim_world(k).odometry;
-                let steps = localize_run(&run, &tables, &map, mode, &lc, seed)?;
+                let steps = localize_run(&run, &models, &world.grid, mode, &lc, seed)?;
                 let est: Vec<StampedPose> = steps
                     .iter()
                     .zip(&run.dataset.frames)

@@ -61,7 +61,8 @@ pub mod localizer;
 pub use objloc_localizer::scan_refinement;
 
 pub use experiment::{ExperimentConfig, ExperimentOutput, Row, run_experiment};
-pub use localizer::{LocalizedStep, LocalizerConfig, Mode, ScanGate, ScanModel, localize_run};
+pub use localizer::{LocalizedStep, Mode, localize_run};
+pub use objloc_localizer::config::{ScanGate, ScanModel};
 
 /// Why a fused run could not be set up or completed.
 #[derive(Debug, thiserror::Error)]

@@ -380,11 +380,42 @@ impl Localizer {
         objects: &[ObjectObservation],
         scan: &PlanarScan,
     ) -> Result<LocalizerEstimate, LocalizerError> {
+        if let Some((field, what)) = scan.invalid_field() {
+            return Err(bad(KIND_NAMES[SCAN], stamp, field, what));
+        }
+        self.observations_and_beams(stamp, objects, &scan.beams())
+    }
+
+    /// [`Self::observations_and_scan`] with the scan's beams already in the robot frame
+    /// (bearing and range from the robot's origin; `None` = no return), as a simulator or a
+    /// scan already transformed gives them.
+    pub fn observations_and_beams(
+        &mut self,
+        stamp: f64,
+        objects: &[ObjectObservation],
+        beams: &BeamScan,
+    ) -> Result<LocalizerEstimate, LocalizerError> {
         self.admit(DEPTH, stamp)?;
         check_positions(KIND_NAMES[DEPTH], stamp, objects.iter().map(|o| o.position))?;
         self.admit(SCAN, stamp)?;
-        let beams = self.check_scan(stamp, scan)?;
-        self.step(DEPTH, stamp, Some(objects), None, Some(&beams))
+        for (b, r) in beams.bearings.iter().zip(&beams.ranges) {
+            if !b.is_finite() || r.is_some_and(|r| !(r.is_finite() && r >= 0.0)) {
+                return Err(bad(
+                    KIND_NAMES[SCAN],
+                    stamp,
+                    "beams",
+                    "holds a bearing or range that is not finite",
+                ));
+            }
+        }
+        if self.scan_map.is_none() && self.evidence != Evidence::Objects {
+            return Err(LocalizerError::Unusable {
+                input: KIND_NAMES[SCAN],
+                stamp,
+                what: "the map bundle has no occupancy grid to weigh it against".into(),
+            });
+        }
+        self.step(DEPTH, stamp, Some(objects), None, Some(beams))
             .inspect(|_| self.last_of_kind[SCAN] = Some(stamp))
     }
 

@@ -324,7 +324,10 @@ mod tests {
 
     #[test]
     fn seed_ranges_are_inclusive_and_bad_ones_refused() {
-        assert_eq!(parse_seed_range("6..10").unwrap(), SeedRange(vec![6, 7, 8, 9, 10]));
+        assert_eq!(
+            parse_seed_range("6..10").unwrap(),
+            SeedRange(vec![6, 7, 8, 9, 10])
+        );
         assert_eq!(parse_seed_range("3").unwrap(), SeedRange(vec![3]));
         for bad in ["10..6", "a..b", "1..", "", "0..100000"] {
             assert!(parse_seed_range(bad).is_err(), "{bad}");

@@ -24,6 +24,14 @@ pub struct Args {
     /// posterior to a few hypotheses) or always.
     #[arg(long, default_value = "narrowed", value_parser = parse_gate)]
     pub scan_gate: String,
+    /// ε of the object update's appearance (`objects.appearance.outlier`); the fused
+    /// preset's 0.3 when omitted.
+    #[arg(long, value_parser = super::localize::parse_probability)]
+    pub appearance_outlier: Option<f64>,
+    /// β of the view-robust Eq. 7 (`objects.appearance.class_blend`); the fused preset's 0.3
+    /// when omitted.
+    #[arg(long, value_parser = super::localize::parse_probability)]
+    pub class_blend: Option<f64>,
     /// The shared real data (maps/, meshes/).
     #[arg(long, default_value = "../shared/data")]
     pub data: PathBuf,
@@ -62,9 +70,15 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         ExperimentConfig::full(&a.data, &a.out, a.seed)
     };
     cfg.localizer.filter.particles = a.particles;
-    cfg.localizer.scan_model = a.scan_model;
+    cfg.localizer.scan.model = a.scan_model;
+    if let Some(e) = a.appearance_outlier {
+        cfg.localizer.objects.appearance.outlier = e;
+    }
+    if let Some(b) = a.class_blend {
+        cfg.localizer.objects.appearance.class_blend = b;
+    }
     if a.scan_gate == "always" {
-        cfg.localizer.gate = objloc_fused::ScanGate::Always;
+        cfg.localizer.scan.gate = objloc_fused::ScanGate::Always;
     }
     let out = run_experiment_with(&cfg, &super::progress::Bar::new())?;
     objloc_core::error::write_atomic(
