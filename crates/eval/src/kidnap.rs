@@ -42,12 +42,12 @@ pub struct KidnapConfig {
 }
 
 impl KidnapConfig {
-    /// The full experiment: 40 trials of 2000 particles.
+    /// The full experiment: 40 trials of the filter's default J (2000) particles.
     #[must_use]
     pub fn full(seed: u64) -> Self {
         KidnapConfig {
             trials: 40,
-            particles: 2000,
+            particles: FilterConfig::default().particles,
             seed,
             laps: 3,
             recovery_window: 60,
