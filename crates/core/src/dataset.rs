@@ -48,7 +48,7 @@ use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 mod frames;
-pub use frames::{CameraMounting, DepthCameraSpec, DepthFrames, FrameFiles, IntrinsicsSpec};
+pub use frames::{CameraMounting, DepthCameraSpec, DepthFrames, FrameFiles};
 use frames::{check_camera, frame_files};
 
 /// The dataset format version this build reads and writes.

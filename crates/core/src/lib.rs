@@ -35,6 +35,7 @@
 //! ```
 
 pub mod angle;
+pub mod camera;
 pub mod dataset;
 pub mod error;
 pub mod object_map;

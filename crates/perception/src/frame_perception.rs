@@ -7,10 +7,8 @@ use crate::partial_view::{FrameCamera, PartialView};
 use crate::segmentation::{SegmentationConfig, SegmentationError, segment_frame};
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion};
 use objloc_core::angle::angle_diff;
-use objloc_core::dataset::{
-    CameraMounting, DepthCameraSpec, IntrinsicsSpec, ObjectObservation, ObjectSensorSpec,
-};
-use objloc_mesh::{CameraIntrinsics, DepthImage};
+use objloc_core::dataset::{CameraMounting, DepthCameraSpec, ObjectObservation, ObjectSensorSpec};
+use objloc_mesh::DepthImage;
 use objloc_pvhk::{PvhkConfig, compute_descriptor};
 use objloc_render::DepthCamera;
 use serde::{Deserialize, Serialize};
@@ -85,16 +83,8 @@ pub fn perceive_frame(
 /// The `camera` entry of a dataset for a simulated camera.
 #[must_use]
 pub fn camera_spec(camera: &DepthCamera) -> DepthCameraSpec {
-    let k = camera.intrinsics;
     DepthCameraSpec {
-        intrinsics: IntrinsicsSpec {
-            width: k.width,
-            height: k.height,
-            fx: k.fx,
-            fy: k.fy,
-            cx: k.cx,
-            cy: k.cy,
-        },
+        intrinsics: camera.intrinsics,
         mounting: CameraMounting {
             height: Some(camera.height),
             tilt: Some(camera.tilt),
@@ -108,15 +98,7 @@ pub fn camera_spec(camera: &DepthCamera) -> DepthCameraSpec {
 /// transform, given as a 4×4 matrix or as a mounting height and tilt.
 #[must_use]
 pub fn frame_camera(spec: &DepthCameraSpec) -> FrameCamera {
-    let k = spec.intrinsics;
-    let intrinsics = CameraIntrinsics {
-        width: k.width,
-        height: k.height,
-        fx: k.fx,
-        fy: k.fy,
-        cx: k.cx,
-        cy: k.cy,
-    };
+    let intrinsics = spec.intrinsics;
     let m = spec.mounting;
     let robot_from_camera = match (m.robot_from_camera, m.height) {
         (Some(t), _) => robot_from_matrix(&t),

@@ -2,27 +2,10 @@
 //! step's image files (see the [dataset module docs](super)).
 
 use super::FrameRecord;
+use crate::camera::CameraIntrinsics;
 use crate::error::FormatError;
 use serde::{Deserialize, Serialize};
 use std::path::{Component, Path};
-
-/// Pinhole intrinsics of a frames dataset's depth images (pixels).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct IntrinsicsSpec {
-    /// Columns.
-    pub width: u32,
-    /// Rows.
-    pub height: u32,
-    /// Focal length along image x.
-    pub fx: f64,
-    /// Focal length along image y.
-    pub fy: f64,
-    /// Principal point, image x.
-    pub cx: f64,
-    /// Principal point, image y.
-    pub cy: f64,
-}
 
 /// Where the depth camera sits on the robot: `height` (and `tilt`), or `robot_from_camera`.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -44,7 +27,7 @@ pub struct CameraMounting {
 #[serde(deny_unknown_fields)]
 pub struct DepthCameraSpec {
     /// The frames' intrinsics.
-    pub intrinsics: IntrinsicsSpec,
+    pub intrinsics: CameraIntrinsics,
     /// The camera's mounting on the robot.
     pub mounting: CameraMounting,
 }
@@ -196,7 +179,7 @@ mod tests {
 
     fn camera() -> DepthCameraSpec {
         DepthCameraSpec {
-            intrinsics: IntrinsicsSpec {
+            intrinsics: CameraIntrinsics {
                 width: 160,
                 height: 120,
                 fx: 131.25,
