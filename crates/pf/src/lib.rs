@@ -57,33 +57,69 @@
 //! assert_eq!(ParticleFilter::new(&map, cfg, 7).unwrap().particles().x, first);
 //! ```
 
-pub mod anchor_estimate;
-pub mod assignment_permanent;
-pub mod augmented_mcl;
-mod block_gating;
-mod block_lanes;
-mod block_likelihood;
-mod block_plan;
+// The source is grouped by stage of the filter (one folder each); every module is also
+// reachable at the crate root, where the table above names it.
+
+/// Global initialization: the state space `S` and the uniform start.
+pub mod initialization {
+    pub mod free_space;
+    pub mod global_initialization;
+}
+/// Prediction by the odometry motion model.
+pub mod motion {
+    pub mod prediction;
+}
+/// The object update, Eq. 3–7 (the block fast path private inside).
+pub mod objects {
+    pub mod assignment_permanent;
+    pub(crate) mod block_gating;
+    pub(crate) mod block_lanes;
+    pub(crate) mod block_likelihood;
+    pub(crate) mod block_plan;
+    pub mod landmark_index;
+    pub mod landmark_likelihood;
+    pub mod linear_update;
+    pub mod object_update;
+    pub mod observation_offset;
+}
+/// The planar scan's measurement models.
+pub mod scan {
+    pub mod scan_beam_model;
+    pub mod scan_beams;
+    pub mod scan_distance_field;
+    pub mod scan_likelihood_field;
+}
+/// Resampling and the adaptive particle count.
+pub mod sampling {
+    pub mod kld_sampling;
+    pub mod resampling;
+}
+/// Recovery from a lost pose: augmented MCL and observation seeding.
+pub mod recovery {
+    pub mod augmented_mcl;
+    pub mod observation_seeding;
+}
+/// The estimate and the hypotheses.
+pub mod estimate {
+    pub mod anchor_estimate;
+    pub mod hypotheses;
+}
 pub mod filter;
-pub mod free_space;
-pub mod global_initialization;
 pub mod health;
-pub mod hypotheses;
-pub mod kld_sampling;
-pub mod landmark_index;
-pub mod landmark_likelihood;
-pub mod linear_update;
-pub mod object_update;
-pub mod observation_offset;
-pub mod observation_seeding;
 pub mod particles;
-pub mod prediction;
-pub mod resampling;
-pub mod scan_beam_model;
-pub mod scan_beams;
-pub mod scan_distance_field;
-pub mod scan_likelihood_field;
 pub mod synthetic_scene;
+
+pub use estimate::{anchor_estimate, hypotheses};
+pub use initialization::{free_space, global_initialization};
+pub use motion::prediction;
+pub use objects::{
+    assignment_permanent, landmark_index, landmark_likelihood, linear_update, object_update,
+    observation_offset,
+};
+use objects::{block_gating, block_lanes, block_plan};
+pub use recovery::{augmented_mcl, observation_seeding};
+pub use sampling::{kld_sampling, resampling};
+pub use scan::{scan_beam_model, scan_beams, scan_distance_field, scan_likelihood_field};
 
 pub use anchor_estimate::{Estimate, EstimateConfig};
 pub use assignment_permanent::Association;
