@@ -41,7 +41,7 @@
 //! [`Dataset::load_with_frames`] reads both kinds; [`Dataset::load`] returns the stored
 //! observations only (empty for a frames dataset).
 
-use crate::error::{FormatError, TEXT_LIMIT, read_text_limited, write_atomic};
+use crate::error::{FormatError, TEXT_LIMIT, from_json_str, read_text_limited, write_atomic};
 use crate::object_map::ObjectMap;
 use crate::tum::{StampedPose, read_tum, write_tum};
 use serde::{Deserialize, Serialize};
@@ -285,8 +285,8 @@ impl Dataset {
             ));
         }
         let meta_path = dir.join(files::META);
-        let stored: MetaFile = serde_json::from_str(&read_text_limited(&meta_path, TEXT_LIMIT)?)
-            .map_err(|e| FormatError::json(&meta_path, &e))?;
+        let stored: MetaFile =
+            from_json_str(&read_text_limited(&meta_path, TEXT_LIMIT)?, &meta_path)?;
         let camera = stored.camera;
         let meta = DatasetMeta {
             version: stored.version,
@@ -333,8 +333,7 @@ impl Dataset {
         };
         let obs_path = dir.join(files::OBSERVATIONS);
         let obs: ObservationsFile =
-            serde_json::from_str(&read_text_limited(&obs_path, TEXT_LIMIT * 4)?)
-                .map_err(|e| FormatError::json(&obs_path, &e))?;
+            from_json_str(&read_text_limited(&obs_path, TEXT_LIMIT * 4)?, &obs_path)?;
         if obs.version != DATASET_VERSION {
             return Err(FormatError::field(
                 &obs_path,

@@ -98,6 +98,23 @@ impl FormatError {
         }
     }
 
+    /// Converts a `serde_json` error that [`from_json_str`] tracked to a field: a wrong value
+    /// is named by its field path (`objects[2].theta`), as the TOML readers name it; a syntax
+    /// error, or one at the top level, keeps its line and column.
+    pub fn json_field(path: &Path, e: &serde_path_to_error::Error<serde_json::Error>) -> Self {
+        let field = e.path().to_string();
+        let inner = e.inner();
+        if field == "." || field.is_empty() || !inner.is_data() {
+            return FormatError::json(path, inner);
+        }
+        let msg = inner.to_string();
+        let problem = match msg.rfind(" at line ") {
+            Some(i) => msg[..i].to_string(),
+            None => msg,
+        };
+        FormatError::field(path, field, problem)
+    }
+
     /// Converts a `serde_json` error into a line/column error.
     pub fn json(path: &Path, e: &serde_json::Error) -> Self {
         // serde_json appends " at line L column C"; keep the message, move the place up front.
@@ -112,6 +129,29 @@ impl FormatError {
             problem,
         }
     }
+}
+
+/// Parses the JSON text of the file `path` as `T`, like `serde_json::from_str`, but a value of
+/// the wrong type or range is named by its field path:
+/// `map.json: field \`objects[2].theta\`: invalid type: string "x", expected f64`.
+pub fn from_json_str<T: serde::de::DeserializeOwned>(
+    text: &str,
+    path: &Path,
+) -> Result<T, FormatError> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    let value =
+        serde_path_to_error::deserialize(&mut de).map_err(|e| FormatError::json_field(path, &e))?;
+    // As serde_json::from_str: nothing but whitespace may follow the value.
+    de.end().map_err(|e| FormatError::json(path, &e))?;
+    Ok(value)
+}
+
+/// [`from_json_str`] for an already parsed JSON value of the file `path`.
+pub fn from_json_value<T: serde::de::DeserializeOwned>(
+    value: serde_json::Value,
+    path: &Path,
+) -> Result<T, FormatError> {
+    serde_path_to_error::deserialize(value).map_err(|e| FormatError::json_field(path, &e))
 }
 
 /// Reads a whole file as bytes, refusing files larger than `limit` before allocating.

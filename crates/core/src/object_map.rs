@@ -89,7 +89,7 @@ impl ObjectMap {
 
     /// Parses and validates map JSON; `path` is only used in error messages.
     pub fn from_json(text: &str, path: &Path) -> Result<Self, FormatError> {
-        let map: ObjectMap = serde_json::from_str(text).map_err(|e| FormatError::json(path, &e))?;
+        let map: ObjectMap = crate::error::from_json_str(text, path)?;
         map.validate(path)?;
         Ok(map)
     }

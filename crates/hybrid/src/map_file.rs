@@ -42,7 +42,7 @@ impl HybridMap {
         struct Head {
             version: Option<serde_json::Value>,
         }
-        let head: Head = serde_json::from_str(text).map_err(|e| FormatError::json(path, &e))?;
+        let head: Head = objloc_core::error::from_json_str(text, path)?;
         match head.version.as_ref().and_then(serde_json::Value::as_u64) {
             Some(v) if v == u64::from(MAP_FORMAT_VERSION) => {}
             Some(v) => {
@@ -60,7 +60,7 @@ impl HybridMap {
                 ));
             }
         }
-        let map: HybridMap = serde_json::from_str(text).map_err(|e| FormatError::json(path, &e))?;
+        let map: HybridMap = objloc_core::error::from_json_str(text, path)?;
         map.validate(path)?;
         Ok(map)
     }

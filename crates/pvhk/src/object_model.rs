@@ -180,7 +180,7 @@ impl ObjectModel {
     /// Reads a model from JSON and validates it.
     pub fn load(path: &Path) -> Result<Self, PvhkError> {
         let text = objloc_core::error::read_text_limited(path, objloc_core::error::TEXT_LIMIT)?;
-        let model: Self = serde_json::from_str(&text).map_err(|e| FormatError::json(path, &e))?;
+        let model: Self = objloc_core::error::from_json_str(&text, path)?;
         if model.version != MODEL_VERSION {
             return Err(FormatError::field(
                 path,

@@ -146,8 +146,7 @@ impl ModelLibrary {
     /// Reads a library file `{ "version": 1, "models": [...] }`.
     pub fn load(path: &Path) -> Result<Self, PvhkError> {
         let text = objloc_core::error::read_text_limited(path, objloc_core::error::TEXT_LIMIT)?;
-        let file: LibraryFile =
-            serde_json::from_str(&text).map_err(|e| FormatError::json(path, &e))?;
+        let file: LibraryFile = objloc_core::error::from_json_str(&text, path)?;
         if file.version != MODEL_VERSION {
             return Err(FormatError::field(
                 path,

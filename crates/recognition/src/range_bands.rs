@@ -205,14 +205,12 @@ impl BandedLibrary {
             serde_json::from_str(&text).map_err(|e| FormatError::json(path, &e))?;
         let invalid = |e: RecognitionError| FormatError::file(path, e.to_string());
         if value.get("bands").is_none() {
-            let f: PlainFile = serde_json::from_value(value)
-                .map_err(|e| FormatError::file(path, e.to_string()))?;
+            let f: PlainFile = objloc_core::error::from_json_value(value, path)?;
             check_version(path, f.version, MODEL_VERSION)?;
             let lib = ModelLibrary::new(f.models).map_err(|e| invalid(e.into()))?;
             return Ok(Self::single(lib));
         }
-        let f: BandedFile =
-            serde_json::from_value(value).map_err(|e| FormatError::file(path, e.to_string()))?;
+        let f: BandedFile = objloc_core::error::from_json_value(value, path)?;
         check_version(path, f.version, BANDED_VERSION)?;
         let bands = f
             .bands

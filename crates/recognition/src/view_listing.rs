@@ -73,8 +73,7 @@ pub fn read_listing(dir: &Path) -> Result<ViewListing, RecognitionError> {
     let csv = dir.join("views.csv");
     let listing = if json.is_file() || !csv.is_file() {
         let text = read_text_limited(&json, TEXT_LIMIT)?;
-        let l: ViewListing =
-            serde_json::from_str(&text).map_err(|e| FormatError::json(&json, &e))?;
+        let l: ViewListing = objloc_core::error::from_json_str(&text, &json)?;
         if l.version != VIEWS_VERSION {
             return Err(FormatError::field(
                 &json,

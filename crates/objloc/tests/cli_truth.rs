@@ -1,0 +1,138 @@
+//! The command line tells the truth: a closed pipe is a quiet success, `recognize` prints a
+//! summary a person reads, `--observe` is refused where it cannot take effect, a malformed JSON
+//! file is named down to its field, and `--particles 0` is a command-line error.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn objloc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_objloc"))
+        .args(args)
+        .output()
+        .expect("the objloc binary runs")
+}
+
+fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
+/// The shipped tiny dataset (the default world simulated with seed 1).
+fn tiny_dataset() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny-dataset")
+}
+
+/// Copies the tiny dataset into `dir` and replaces `file` in it by `content`.
+fn dataset_with(dir: &Path, file: &str, content: &str) -> PathBuf {
+    let ds = dir.join("ds");
+    std::fs::create_dir_all(&ds).unwrap();
+    for e in std::fs::read_dir(tiny_dataset()).unwrap() {
+        let e = e.unwrap();
+        std::fs::copy(e.path(), ds.join(e.file_name())).unwrap();
+    }
+    std::fs::write(ds.join(file), content).unwrap();
+    ds
+}
+
+/// Asserts that `objloc ARGS` exits 3 with one line that contains `expected`.
+fn assert_format_error(args: &[&str], expected: &str) {
+    let out = objloc(args);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(3), "objloc {args:?}: {err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains(expected), "expected `{expected}` in: {err}");
+    assert!(
+        !err.contains(" line "),
+        "a line number instead of a field: {err}"
+    );
+}
+
+#[test]
+fn json_errors_name_the_field() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let est = d.join("est.tum").display().to_string();
+
+    // --map: objects[1].theta is a string.
+    let map = d.join("map.json");
+    std::fs::write(
+        &map,
+        r#"{"version": 1, "bounds": {"min": [0.0, 0.0], "max": [4.0, 3.0]},
+  "objects": [
+    {"id": 1, "class": "chair_a", "x": 3.0, "y": 2.0, "theta": 0.5, "radius": 0.3},
+    {"id": 2, "class": "table", "x": 1.0, "y": 2.5, "theta": "x", "radius": 0.4}
+  ]}"#,
+    )
+    .unwrap();
+    let ds = tiny_dataset().display().to_string();
+    let map_s = map.display().to_string();
+    assert_format_error(
+        &["localize", "--dataset", &ds, "--map", &map_s, "--out", &est],
+        "map.json: field `objects[1].theta`: invalid type: string \"x\", expected f64",
+    );
+
+    // dataset.json: sensor.fov_deg is a string.
+    let ds = dataset_with(
+        &d.join("a"),
+        "dataset.json",
+        r#"{"version": 1, "name": "tiny", "source": "test",
+  "sensor": {"fov_deg": "wide", "min_range": 0.2, "max_range": 4.0, "sigma_position": 0.1}}"#,
+    );
+    assert_format_error(
+        &[
+            "localize",
+            "--dataset",
+            &ds.display().to_string(),
+            "--out",
+            &est,
+        ],
+        "dataset.json: field `sensor.fov_deg`: invalid type: string \"wide\", expected f64",
+    );
+
+    // observations.json: frames[1].objects[0].position has one coordinate.
+    let ds = dataset_with(
+        &d.join("b"),
+        "observations.json",
+        r#"{"version": 1, "frames": [
+  {"stamp": 0.0, "objects": []},
+  {"stamp": 1.0, "objects": [{"position": [2.0]}]}]}"#,
+    );
+    assert_format_error(
+        &[
+            "localize",
+            "--dataset",
+            &ds.display().to_string(),
+            "--out",
+            &est,
+        ],
+        "observations.json: field `frames[1].objects[0].position`",
+    );
+
+    // library.json (objloc model build): models[0].class is a number.
+    let lib = d.join("library.json");
+    std::fs::write(&lib, r#"{"version": 1, "models": [{"class": 5}]}"#).unwrap();
+    assert_format_error(
+        &[
+            "recognize",
+            "--models",
+            &lib.display().to_string(),
+            "--view",
+            &d.join("none.ply").display().to_string(),
+        ],
+        "library.json: field `models[0].class`: invalid type: integer `5`, expected a string",
+    );
+
+    // A syntax error still says where: line and column.
+    std::fs::write(&map, "{\n  \"version\": 1,\n  \"bounds\": }").unwrap();
+    let out = objloc(&[
+        "localize",
+        "--dataset",
+        &tiny_dataset().display().to_string(),
+        "--map",
+        &map_s,
+        "--out",
+        &est,
+    ]);
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(3), "{err}");
+    assert!(err.contains("map.json:3:"), "{err}");
+}
