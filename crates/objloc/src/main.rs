@@ -76,7 +76,11 @@ fn main() -> ExitCode {
         Command::ExportMap(a) => cmd::export_map::run(&a),
     };
     match result {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => {
+            // What `print!` left without a newline; a closed pipe here is a quiet exit 0 too.
+            cmd::out::flush();
+            ExitCode::SUCCESS
+        }
         Err(e) => {
             eprintln!("objloc: error: {}", cmd::one_line(&e));
             ExitCode::from(cmd::exit_code(&e))

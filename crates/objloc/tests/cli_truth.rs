@@ -2,8 +2,9 @@
 //! summary a person reads, `--observe` is refused where it cannot take effect, a malformed JSON
 //! file is named down to its field, and `--particles 0` is a command-line error.
 
+use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::{Command, Output, Stdio};
 
 fn objloc(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_objloc"))
@@ -19,6 +20,68 @@ fn stderr(out: &Output) -> String {
 /// The shipped tiny dataset (the default world simulated with seed 1).
 fn tiny_dataset() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/tiny-dataset")
+}
+
+/// Runs `objloc ARGS` with standard output a pipe whose reader goes away after `read` bytes
+/// (0: before the command prints anything), and returns its exit status and standard error.
+fn with_closed_pipe(args: &[&str], read: usize) -> (std::process::ExitStatus, String) {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_objloc"))
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("the objloc binary runs");
+    let mut stdout = child.stdout.take().unwrap();
+    if read > 0 {
+        let mut buf = vec![0u8; read];
+        stdout.read_exact(&mut buf).unwrap();
+    }
+    drop(stdout);
+    let mut err = String::new();
+    child
+        .stderr
+        .take()
+        .unwrap()
+        .read_to_string(&mut err)
+        .unwrap();
+    (child.wait().unwrap(), err)
+}
+
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    // `objloc demo | head -0`: demo computes before it prints, so the pipe is surely closed
+    // when it writes its first line.
+    for args in [
+        &["demo", "--particles", "300", "--quiet"][..],
+        &["demo", "--particles", "300", "--json", "--quiet"][..],
+    ] {
+        let (status, err) = with_closed_pipe(args, 0);
+        assert!(!err.contains("panicked"), "objloc {args:?}: {err}");
+        assert!(status.success(), "objloc {args:?}: {status:?}: {err}");
+        assert!(err.is_empty(), "objloc {args:?} said: {err}");
+    }
+    // `objloc config show | head -c 16`.
+    let (status, err) = with_closed_pipe(&["config", "show"], 16);
+    assert!(status.success() && err.is_empty(), "{status:?}: {err}");
+}
+
+#[test]
+fn a_full_disk_on_stdout_is_one_line_and_exit_1() {
+    let Ok(full) = std::fs::OpenOptions::new().write(true).open("/dev/full") else {
+        return; // not Linux
+    };
+    let out = Command::new(env!("CARGO_BIN_EXE_objloc"))
+        .args(["config", "show"])
+        .stdout(full)
+        .output()
+        .unwrap();
+    let err = stderr(&out);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        err.starts_with("objloc: error: writing standard output:") && err.lines().count() == 1,
+        "{err}"
+    );
 }
 
 /// Copies the tiny dataset into `dir` and replaces `file` in it by `content`.

@@ -102,7 +102,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     } else {
         let v = serde_json::to_value(&report)?;
         for (k, v) in v.as_object().into_iter().flatten() {
-            println!("{k}: {v}");
+            outln!("{k}: {v}");
         }
     }
     Ok(())

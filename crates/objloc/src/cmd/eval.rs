@@ -34,14 +34,14 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     if a.json {
         return super::print_json(&e);
     }
-    println!("matched steps          {}", e.steps);
-    println!("final position error   {:.3} m", e.final_position_error_m);
-    println!("final heading error    {:.2}°", e.final_heading_error_deg);
-    println!("RMSE position          {:.3} m", e.rmse_position_m);
-    println!("RMSE heading           {:.2}°", e.rmse_heading_deg);
+    outln!("matched steps          {}", e.steps);
+    outln!("final position error   {:.3} m", e.final_position_error_m);
+    outln!("final heading error    {:.2}°", e.final_heading_error_deg);
+    outln!("RMSE position          {:.3} m", e.rmse_position_m);
+    outln!("RMSE heading           {:.2}°", e.rmse_heading_deg);
     match e.steps_to_converge {
-        Some(s) => println!("converged from step    {s} (within 0.3 m and 10° from then on)"),
-        None => println!("converged from step    never (not within 0.3 m and 10° at the end)"),
+        Some(s) => outln!("converged from step    {s} (within 0.3 m and 10° from then on)"),
+        None => outln!("converged from step    never (not within 0.3 m and 10° at the end)"),
     }
     Ok(())
 }

@@ -152,15 +152,15 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
     if a.json {
         return super::print_json(&out.rows);
     }
-    println!(
+    outln!(
         "GLSOR-3D experiment ({} particles, {} seed(s) per path); figures in {}",
         cfg.particles,
         cfg.seeds.len(),
         a.out.display()
     );
-    println!("{}", objloc_glsor3d::experiment::Row::HEADER);
+    outln!("{}", objloc_glsor3d::experiment::Row::HEADER);
     for r in &out.rows {
-        println!("{r}");
+        outln!("{r}");
     }
     Ok(())
 }
@@ -184,22 +184,22 @@ fn hybrid(a: &HybridArgs) -> anyhow::Result<()> {
     if a.json {
         return super::print_json(&result);
     }
-    println!(
+    outln!(
         "hybrid maps, {} environment ({}), {} test positions, SSM {:?}",
         a.env,
         if a.dynamic { "dynamic" } else { "static" },
         result.trials,
         a.ssm
     );
-    println!(
+    outln!(
         "mean   |Δx| {:6.1} mm  |Δy| {:6.1} mm  |Δθ| {:5.2}°",
         result.mean_abs_x_mm, result.mean_abs_y_mm, result.mean_abs_theta_deg
     );
-    println!(
+    outln!(
         "median |Δx| {:6.1} mm  |Δy| {:6.1} mm  |Δθ| {:5.2}°",
         result.median_abs_x_mm, result.median_abs_y_mm, result.median_abs_theta_deg
     );
-    println!(
+    outln!(
         "success {:.1} %; figures: {}",
         100.0 * result.success_rate,
         figures

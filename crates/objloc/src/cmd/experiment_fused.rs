@@ -87,14 +87,14 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
 }
 
 fn print_table(out: &ExperimentOutput, cfg: &ExperimentConfig) {
-    println!(
+    outln!(
         "fused experiment: Willow Garage rooms, {} real-mesh objects, {} path(s) × {} seed(s), {} particles",
         out.objects,
         cfg.paths.len(),
         cfg.seeds.len(),
         cfg.localizer.filter.particles
     );
-    println!(
+    outln!(
         "{:<8} {:>5} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9}",
         "mode", "runs", "success", "steps", "median m", "median °", "mean m", "mean °"
     );
@@ -102,7 +102,7 @@ fn print_table(out: &ExperimentOutput, cfg: &ExperimentConfig) {
         let steps = r
             .median_steps_to_converge
             .map_or("-".to_string(), |s| format!("{s:.0}"));
-        println!(
+        outln!(
             "{:<8} {:>5} {:>7.0}% {:>7} {:>9.3} {:>9.2} {:>9.3} {:>9.2}",
             format!("{:?}", r.mode).to_lowercase(),
             r.runs,
@@ -115,6 +115,6 @@ fn print_table(out: &ExperimentOutput, cfg: &ExperimentConfig) {
         );
     }
     for p in &out.papers {
-        println!("paper: {}", p.source);
+        outln!("paper: {}", p.source);
     }
 }

@@ -56,23 +56,23 @@ pub fn run(a: &KidnapArgs) -> anyhow::Result<()> {
 
 fn print_table(world: &str, r: &KidnapResult) {
     let steps = |v: Option<f64>| v.map_or("-".to_string(), |s| format!("{s:.1}"));
-    println!(
+    outln!(
         "kidnapped robot, world `{world}`, {} particles: {} trials, {} kidnapped (jump ≥ {} m)",
         r.config.particles, r.trials, r.kidnapped, r.config.min_jump_m
     );
-    println!(
+    outln!(
         "success rate (re-converged within {} steps to {} m / {}°): {:.0} %",
         r.config.recovery_window,
         r.config.bounds.position_m,
         r.config.bounds.heading_deg,
         100.0 * r.success_rate
     );
-    println!(
+    outln!(
         "median steps to recover {}, to first converge {}",
         steps(r.median_steps_to_recover),
         steps(r.median_steps_to_converge)
     );
-    println!(
+    outln!(
         "failure flag: detection rate {:.0} % (median {} steps), false alarms {:.1} % of localized steps, missed {:.1} % of lost steps",
         100.0 * r.detection_rate,
         steps(r.median_steps_to_flag),

@@ -176,7 +176,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             }
             let w = r.pose_in_world;
             let n = r.pose_in_node;
-            println!(
+            outln!(
                 "node {} (id {}); pose in node ({:.3}, {:.3}, {:.2}°); in world ({:.3}, {:.3}, {:.2}°)",
                 r.node,
                 r.node_id,
@@ -187,7 +187,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                 w.y,
                 w.theta.to_degrees()
             );
-            println!(
+            outln!(
                 "confidence {:.3}{}; error against the true pose {:.3} m, {:.2}°",
                 r.confidence,
                 if r.fell_back {

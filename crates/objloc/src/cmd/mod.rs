@@ -1,5 +1,24 @@
 //! One module per subcommand; shared helpers for output and errors.
 
+// First, so that its macros are in scope in every module below.
+#[macro_use]
+pub mod out;
+
+/// `println!` in every module below goes through [`out::write_fmt`] (a closed pipe is a quiet
+/// exit 0, not a panic), even where it was not spelled `outln!`.
+macro_rules! println {
+    ($($arg:tt)*) => {
+        outln!($($arg)*)
+    };
+}
+
+/// `print!` in every module below goes through [`out::write_fmt`].
+macro_rules! print {
+    ($($arg:tt)*) => {
+        out!($($arg)*)
+    };
+}
+
 pub mod bench;
 pub mod config;
 pub mod demo;
@@ -43,6 +62,6 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
 
 /// Prints a value as pretty JSON on standard output.
 pub fn print_json<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
-    println!("{}", serde_json::to_string_pretty(value)?);
+    outln!("{}", serde_json::to_string_pretty(value)?);
     Ok(())
 }

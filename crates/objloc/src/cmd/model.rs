@@ -236,9 +236,9 @@ pub fn run_eval(a: &EvalArgs) -> anyhow::Result<()> {
     if a.json {
         return super::print_json(&report);
     }
-    println!("{}", serde_json::to_string_pretty(&report.overall)?);
+    outln!("{}", serde_json::to_string_pretty(&report.overall)?);
     for c in &report.per_class {
-        println!("{}", serde_json::to_string(c)?);
+        outln!("{}", serde_json::to_string(c)?);
     }
     Ok(())
 }

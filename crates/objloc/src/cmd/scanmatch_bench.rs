@@ -125,7 +125,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         return super::print_json(&rows);
     }
     for r in &rows {
-        println!("{r}");
+        outln!("{r}");
     }
     Ok(())
 }

@@ -244,20 +244,20 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             "matches": score.as_ref().map(|(_, m)| m),
         }))?;
     } else {
-        println!(
+        outln!(
             "floor offset {:+.3} m, {} walls, {} views",
             seg.floor.c,
             seg.walls.len(),
             views.len()
         );
         for v in &views {
-            println!(
+            outln!(
                 "  segment {:3}: {:6} px at ({:.2}, {:.2}) m, range {:.2} m",
                 v.segment, v.pixels, v.position[0], v.position[1], v.range
             );
         }
         if let Some((s, _)) = &score {
-            println!(
+            outln!(
                 "objects {} found {} | precision {:.3} recall {:.3} mean IoU {:.3} | over {} under {}",
                 s.objects,
                 s.found,
@@ -309,9 +309,9 @@ fn segment_dataset(a: &Args, dir: &Path, cfg: &SegmentationConfig) -> anyhow::Re
         .iter()
         .map(|f| f["views"].as_array().map_or(0, Vec::len))
         .sum();
-    println!("{} frames, {views} partial views", report.len());
+    outln!("{} frames, {views} partial views", report.len());
     if let Some(p) = &a.ply {
-        println!("point clouds in {}", p.display());
+        outln!("point clouds in {}", p.display());
     }
     Ok(())
 }
@@ -337,7 +337,7 @@ fn evaluate(a: &Args) -> anyhow::Result<()> {
         return super::print_json(&ev);
     }
     let s = &ev.score;
-    println!(
+    outln!(
         "{} frames {}×{}: objects {} segments {} found {} | precision {:.3} recall {:.3} mean IoU {:.3} | over-seg {} under-seg {} | walls/frame {:.2}",
         ev.frames,
         ev.image[0],
@@ -353,7 +353,7 @@ fn evaluate(a: &Args) -> anyhow::Result<()> {
         ev.walls_per_frame
     );
     for p in &ev.position {
-        println!(
+        outln!(
             "  {:12} {:28} n={:4} mean {:.3} m median {:.3} m range bias {:+.3} m",
             p.views,
             format!("{:?}", p.estimator),
