@@ -2,6 +2,9 @@
 //! summary a person reads, `--observe` is refused where it cannot take effect, a malformed JSON
 //! file is named down to its field, and `--particles 0` is a command-line error.
 
+#[allow(dead_code)] // Only objloc_ok() is used here.
+mod common;
+
 use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -81,6 +84,92 @@ fn a_full_disk_on_stdout_is_one_line_and_exit_1() {
     assert!(
         err.starts_with("objloc: error: writing standard output:") && err.lines().count() == 1,
         "{err}"
+    );
+}
+
+#[test]
+fn recognize_prints_a_readable_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |s: &str| dir.path().join(s).display().to_string();
+    let world = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sim/worlds/default.toml");
+    common::objloc_ok(&[
+        "model",
+        "build",
+        "--builtin",
+        "chair_a,sofa,table",
+        "--step",
+        "30",
+        "--out",
+        &p("models"),
+        "--quiet",
+    ]);
+    // Three metres in front of the default world's chair_a #2 at (2.0, 6.5), looking at it.
+    common::objloc_ok(&[
+        "render",
+        "--world",
+        &world.display().to_string(),
+        "--pose",
+        "2.0,3.5,1.5708",
+        "--out",
+        &p("depth.png"),
+        "--labels",
+        &p("labels.png"),
+        "--quiet",
+    ]);
+    let args = [
+        "recognize",
+        "--models",
+        &p("models"),
+        "--view",
+        &p("depth.png"),
+        "--labels",
+        &p("labels.png"),
+        "--label",
+        "2",
+    ];
+    let text = String::from_utf8(common::objloc_ok(&args)).unwrap();
+    assert!(!text.contains("RecognitionResult"), "a debug dump:\n{text}");
+    assert!(!text.contains('{'), "not a summary:\n{text}");
+    let mut lines = text.lines();
+    let best = lines.next().unwrap();
+    assert!(
+        best.starts_with("best class: ") && best.contains("(p = ") && best.contains("view angle"),
+        "{text}"
+    );
+    assert!(lines.next().unwrap().starts_with("class"), "{text}");
+    let rows: Vec<(&str, f64)> = lines
+        .map(|l| {
+            let mut f = l.split_whitespace();
+            (f.next().unwrap(), f.next().unwrap().parse().unwrap())
+        })
+        .collect();
+    let classes: Vec<&str> = rows.iter().map(|r| r.0).collect();
+    assert_eq!(classes.len(), 3, "{text}");
+    for c in ["chair_a", "sofa", "table"] {
+        assert!(classes.contains(&c), "{c} missing:\n{text}");
+    }
+    assert!(
+        rows.windows(2).all(|w| w[0].1 >= w[1].1),
+        "posterior not sorted:\n{text}"
+    );
+    assert!(
+        best.contains(&format!("best class: {} ", rows[0].0)),
+        "{text}"
+    );
+    let sum: f64 = rows.iter().map(|r| r.1).sum();
+    assert!((sum - 1.0).abs() < 0.01, "posterior sums to {sum}:\n{text}");
+    assert!(
+        text.matches('°').count() >= 3,
+        "no view angles in degrees:\n{text}"
+    );
+
+    // --json stays what it was: the full result.
+    let mut json_args = args.to_vec();
+    json_args.push("--json");
+    let v: serde_json::Value = serde_json::from_slice(&common::objloc_ok(&json_args)).unwrap();
+    assert!(
+        v["best_class"].is_string() && v["class_posterior"].is_array(),
+        "{v}"
     );
 }
 

@@ -178,8 +178,71 @@ pub fn run_recognize(a: &RecognizeArgs) -> anyhow::Result<()> {
     if a.json {
         return super::print_json(&r);
     }
-    println!("{r:#?}");
+    out!("{}", recognition_summary(&r));
     Ok(())
+}
+
+/// A likelihood density to read: three decimals, or three significant digits when tiny or huge.
+fn likelihood(x: f64) -> String {
+    if x == 0.0 || (0.01..10_000.0).contains(&x.abs()) {
+        format!("{x:.3}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+/// `recognize`'s answer for a reader: the best class and its probability, then every class by
+/// descending posterior with its refined view angle and its most likely stored views.
+fn recognition_summary(r: &objloc_recognition::RecognitionResult) -> String {
+    use std::fmt::Write;
+    let p_of = |class: &str| {
+        r.class_posterior
+            .iter()
+            .find(|c| c.class == class)
+            .map_or(0.0, |c| c.p)
+    };
+    let views_of = |class: &str| r.most_likely_views.iter().find(|v| v.class == class);
+    let angle = |v: Option<f64>| v.map_or("symmetric".to_string(), |a| format!("{a:.1}°"));
+    let mut s = String::new();
+    let best_views = views_of(&r.best_class);
+    let _ = writeln!(
+        s,
+        "best class: {} (p = {:.3}), view angle {} (object frame)",
+        r.best_class,
+        p_of(&r.best_class),
+        angle(best_views.and_then(|v| v.view_angle_deg))
+    );
+    let mut posterior: Vec<_> = r.class_posterior.iter().collect();
+    posterior.sort_by(|a, b| b.p.total_cmp(&a.p).then_with(|| a.class.cmp(&b.class)));
+    let width = posterior
+        .iter()
+        .map(|c| c.class.len())
+        .max()
+        .unwrap_or(5)
+        .max(5);
+    let _ = writeln!(
+        s,
+        "{:<width$}  {:>7}  {:>10}  most likely stored views (p(d | c, v))",
+        "class", "p(c|d)", "view angle"
+    );
+    for c in posterior {
+        let views = views_of(&c.class);
+        let top = views.map_or(String::new(), |v| {
+            v.views
+                .iter()
+                .map(|w| format!("{:.1}° ({})", w.angle_deg, likelihood(w.likelihood)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        });
+        let _ = writeln!(
+            s,
+            "{:<width$}  {:>7.3}  {:>10}  {top}",
+            c.class,
+            c.p,
+            angle(views.and_then(|v| v.view_angle_deg))
+        );
+    }
+    s
 }
 
 /// Runs `recognize-eval`.
