@@ -173,6 +173,36 @@ fn recognize_prints_a_readable_summary() {
     );
 }
 
+#[test]
+fn observe_with_frames_is_refused_not_ignored() {
+    let dir = tempfile::tempdir().unwrap();
+    let out_dir = dir.path().join("ds");
+    for observe in ["segmentation", "labels"] {
+        let out = objloc(&[
+            "simulate",
+            "--depth-camera",
+            "--frames",
+            "--observe",
+            observe,
+            "--out",
+            &out_dir.display().to_string(),
+        ]);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "--observe {observe}: {err}");
+        assert!(
+            err.contains("--observe") && err.contains("--frames"),
+            "--observe {observe}: {err}"
+        );
+        assert!(
+            !out_dir.exists(),
+            "a refused run wrote {}",
+            out_dir.display()
+        );
+    }
+    let help = String::from_utf8(common::objloc_ok(&["simulate", "--help"])).unwrap();
+    assert!(help.contains("Not with `--frames`"), "{help}");
+}
+
 /// Copies the tiny dataset into `dir` and replaces `file` in it by `content`.
 fn dataset_with(dir: &Path, file: &str, content: &str) -> PathBuf {
     let ds = dir.join("ds");

@@ -27,12 +27,16 @@ pub struct Args {
     pub depth_camera: bool,
     /// With `--depth-camera`: write a frames dataset — each step's depth PNG (TUM) and
     /// ground-truth label PNG, the camera in dataset.json, no objects — for `objloc localize`
-    /// to perceive itself.
+    /// to perceive itself (always by segmenting the depth: the label PNGs are ground truth for
+    /// scoring, which the localizer never reads; so not with `--observe`).
     #[arg(long, requires = "depth_camera")]
     pub frames: bool,
     /// With `--depth-camera`: cut views by the labels (`labels`, perfect segmentation) or by
     /// segmenting the depth alone (`segmentation`, real errors; labels only fill `truth`).
-    #[arg(long, default_value = "labels", value_parser = ["labels", "segmentation"], requires = "depth_camera")]
+    /// Not with `--frames`: a frames dataset records no views to cut — perception is the
+    /// localizer's, which always segments the depth — so the flag could not take effect and is
+    /// refused (exit 2) rather than ignored.
+    #[arg(long, default_value = "labels", value_parser = ["labels", "segmentation"], requires = "depth_camera", conflicts_with = "frames")]
     pub observe: String,
     /// Image size as a share of 640×480.
     #[arg(long, default_value_t = 0.5)]
