@@ -318,3 +318,26 @@ fn json_errors_name_the_field() {
     assert_eq!(out.status.code(), Some(3), "{err}");
     assert!(err.contains("map.json:3:"), "{err}");
 }
+
+#[test]
+fn zero_particles_is_a_command_line_error() {
+    for args in [
+        &["experiment", "kidnap", "--quick", "--particles", "0"][..],
+        &["experiment", "glsor3d", "--quick", "--particles", "0"][..],
+        &["experiment", "fused", "--quick", "--particles", "0"][..],
+        &[
+            "localize",
+            "--dataset",
+            "x",
+            "--out",
+            "y",
+            "--particles",
+            "0",
+        ][..],
+    ] {
+        let out = objloc(args);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "objloc {args:?}: {err}");
+        assert!(err.contains("--particles"), "objloc {args:?}: {err}");
+    }
+}

@@ -74,7 +74,7 @@ pub struct Glsor3dArgs {
     #[arg(long)]
     pub quick: bool,
     /// Particles J.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, value_parser = super::particle_count())]
     pub particles: usize,
     /// ε: mix each appearance likelihood with its mean, (1 − ε)·p + ε·mean (0 = Eq. 7 as is);
     /// default the protocol's 0.3.

@@ -15,7 +15,7 @@ pub struct Args {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Particles J.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, value_parser = super::particle_count())]
     pub particles: usize,
     /// Scan model: field (likelihood field) or beam.
     #[arg(long, default_value = "field", value_parser = parse_scan_model)]

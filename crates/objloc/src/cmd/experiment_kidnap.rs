@@ -12,7 +12,7 @@ pub struct KidnapArgs {
     #[arg(long)]
     pub quick: bool,
     /// Particles J.
-    #[arg(long, default_value_t = 2000)]
+    #[arg(long, default_value_t = 2000, value_parser = super::particle_count())]
     pub particles: usize,
     /// World file (TOML); the embedded default world when omitted.
     #[arg(long)]

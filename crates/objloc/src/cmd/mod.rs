@@ -65,3 +65,12 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
     outln!("{}", serde_json::to_string_pretty(value)?);
     Ok(())
 }
+
+/// The parser of every `--particles J` that is a `usize`: 1 to 10 000 000, as `localize` and
+/// `demo` take it, so that `--particles 0` is a command-line error (exit 2), not a failed run.
+pub fn particle_count() -> impl clap::builder::TypedValueParser<Value = usize> {
+    use clap::builder::TypedValueParser;
+    clap::value_parser!(u64)
+        .range(1..=10_000_000)
+        .map(|j| usize::try_from(j).unwrap_or(usize::MAX))
+}
