@@ -193,11 +193,15 @@ fn hybrid(a: &HybridArgs) -> anyhow::Result<()> {
     );
     outln!(
         "mean   |Δx| {:6.1} mm  |Δy| {:6.1} mm  |Δθ| {:5.2}°",
-        result.mean_abs_x_mm, result.mean_abs_y_mm, result.mean_abs_theta_deg
+        result.mean_abs_x_mm,
+        result.mean_abs_y_mm,
+        result.mean_abs_theta_deg
     );
     outln!(
         "median |Δx| {:6.1} mm  |Δy| {:6.1} mm  |Δθ| {:5.2}°",
-        result.median_abs_x_mm, result.median_abs_y_mm, result.median_abs_theta_deg
+        result.median_abs_x_mm,
+        result.median_abs_y_mm,
+        result.median_abs_theta_deg
     );
     outln!(
         "success {:.1} %; figures: {}",

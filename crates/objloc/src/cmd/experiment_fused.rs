@@ -96,7 +96,14 @@ fn print_table(out: &ExperimentOutput, cfg: &ExperimentConfig) {
     );
     outln!(
         "{:<8} {:>5} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9}",
-        "mode", "runs", "success", "steps", "median m", "median °", "mean m", "mean °"
+        "mode",
+        "runs",
+        "success",
+        "steps",
+        "median m",
+        "median °",
+        "mean m",
+        "mean °"
     );
     for r in &out.rows {
         let steps = r

@@ -58,7 +58,10 @@ fn print_table(world: &str, r: &KidnapResult) {
     let steps = |v: Option<f64>| v.map_or("-".to_string(), |s| format!("{s:.1}"));
     outln!(
         "kidnapped robot, world `{world}`, {} particles: {} trials, {} kidnapped (jump ≥ {} m)",
-        r.config.particles, r.trials, r.kidnapped, r.config.min_jump_m
+        r.config.particles,
+        r.trials,
+        r.kidnapped,
+        r.config.min_jump_m
     );
     outln!(
         "success rate (re-converged within {} steps to {} m / {}°): {:.0} %",

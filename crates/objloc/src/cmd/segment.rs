@@ -253,7 +253,11 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         for v in &views {
             outln!(
                 "  segment {:3}: {:6} px at ({:.2}, {:.2}) m, range {:.2} m",
-                v.segment, v.pixels, v.position[0], v.position[1], v.range
+                v.segment,
+                v.pixels,
+                v.position[0],
+                v.position[1],
+                v.range
             );
         }
         if let Some((s, _)) = &score {
