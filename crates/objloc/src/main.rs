@@ -43,11 +43,13 @@ enum Command {
     Model(cmd::model::ModelArgs),
     /// Recognize one partial view: class posterior and most likely view angles.
     ///
-    /// Example: `objloc recognize --models models/ --view view.ply --json`
+    /// Example: `objloc recognize --models models/ --view depth.png --labels labels.png --label 2`
+    ///
+    /// Example: `objloc recognize --models models/ --view depth.png --labels labels.png --label 2 --json`
     Recognize(cmd::model::RecognizeArgs),
     /// Evaluate recognition on held-out rendered views: class accuracy, view-angle errors.
     ///
-    /// Example: `objloc recognize-eval --models models/ --views 100 --json --out results/recognition`
+    /// Example: `objloc recognize-eval --models models/ --views 20 --json --out results/recognition`
     RecognizeEval(cmd::model::EvalArgs),
     Report(cmd::report::Args),
     Bench(cmd::bench::Args),

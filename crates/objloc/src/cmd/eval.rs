@@ -6,7 +6,8 @@ use std::path::PathBuf;
 
 /// Compare an estimated trajectory with ground truth (both TUM files, matched by time stamp).
 ///
-/// Example: `objloc eval --gt data/lab-7/groundtruth.tum --est est.tum --json`
+/// Example: `objloc eval --gt crates/objloc/tests/data/tiny-dataset/groundtruth.tum --est est.tum --json`
+/// (`est.tum`: `objloc localize`'s example)
 #[derive(clap::Args)]
 pub struct Args {
     /// Ground-truth trajectory (TUM).

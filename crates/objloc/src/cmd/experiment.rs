@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 /// Run one of the papers' experiments (figures and JSON go to --out; see `objloc report`).
 ///
-/// Example: `objloc experiment glsor3d --quick --json`
+/// Example: `objloc experiment kidnap --quick --json`
 #[derive(clap::Args)]
 pub struct Args {
     #[command(subcommand)]

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 /// Write a world's walls and object outlines as a ROS map_server map (YAML + PGM), for AMCL,
 /// nav2, RViz, or objloc's own scan update.
 ///
-/// Example: `objloc export-map --world worlds/default.toml --resolution 0.05 --out maps/default.yaml`
+/// Example: `objloc export-map --world crates/sim/worlds/default.toml --resolution 0.05 --out maps/default.yaml`
 #[derive(clap::Args)]
 pub struct Args {
     /// World file (TOML); the embedded default world when omitted.

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 /// Object models: PVHK descriptors of an object's partial views indexed by view angle.
 ///
-/// Example: `objloc model build --builtin chair_a,sofa --step 5 --out models/`
+/// Example: `objloc model build --builtin chair_a,sofa,trash_square --step 10 --out models/`
 #[derive(clap::Args)]
 pub struct ModelArgs {
     #[command(subcommand)]
@@ -24,8 +24,9 @@ pub enum ModelAction {
     /// (with sensor noise), and write `library.json` plus one descriptor image per model
     /// (rows = views ordered by view angle, like GLSOR-3D's Fig. 4(b)).
     ///
-    /// Example: `objloc model build --builtin chair_a,sofa,trash_square --out models/`
-    /// Example: `objloc model build --mesh-dir ../shared/data/meshes --meshes ChairA_01,Sofa_01 --out models/`
+    /// Example: `objloc model build --builtin chair_a,sofa,trash_square --step 10 --out models/`
+    ///
+    /// Example: `objloc model build --mesh-dir fuzz/corpus/ply --meshes valid_binary --step 30 --out mesh-models/`
     Build(BuildArgs),
 }
 
@@ -58,9 +59,7 @@ pub struct BuildArgs {
     pub out: PathBuf,
 }
 
-/// Options of `recognize`.
-///
-/// Example: `objloc recognize --models models/ --view chair.png --json`
+/// Options of `recognize` (its help and example are on the subcommand, in main.rs).
 #[derive(clap::Args)]
 pub struct RecognizeArgs {
     /// A models directory or library file (from `objloc model build`).
@@ -83,9 +82,7 @@ pub struct RecognizeArgs {
     pub json: bool,
 }
 
-/// Options of `recognize-eval`.
-///
-/// Example: `objloc recognize-eval --models models/ --json`
+/// Options of `recognize-eval` (its help and example are on the subcommand, in main.rs).
 #[derive(clap::Args)]
 pub struct EvalArgs {
     /// A models directory (from `objloc model build`); built from every built-in when omitted.

@@ -8,7 +8,8 @@ use std::path::PathBuf;
 
 /// Render the depth camera's view of a world as a 16-bit PNG (TUM: metres × 5000, 0 = none).
 ///
-/// Example: `objloc render --world lab.toml --pose 2.0,1.5,0.3 --height 0.8 --out depth.png --labels labels.png`
+/// Example: `objloc render --world crates/sim/worlds/default.toml --pose 2.0,3.5,1.5708 --height 0.8 --out depth.png --labels labels.png`
+/// (three metres in front of the default world's chair #2)
 #[derive(clap::Args)]
 pub struct Args {
     /// World file (TOML); the embedded default world when omitted.

@@ -11,9 +11,11 @@ use std::path::{Path, PathBuf};
 
 /// Write an HTML report of a localization run or of an experiment's output directory.
 ///
-/// Examples:
-/// `objloc report --dataset data/lab-7 --est est.tum --particles particles/ --out report/`;
-/// `objloc report --experiment results/glsor3d --out report-glsor3d/`
+/// Example: `objloc report --dataset crates/objloc/tests/data/tiny-dataset --est est.tum --out report/`
+/// (`est.tum`: `objloc localize`'s example; add `--particles DIR` of `localize --particles-ply DIR`)
+///
+/// Example: `objloc report --experiment results/glsor3d --out report-glsor3d/` (the output of
+/// `objloc experiment glsor3d`'s example)
 #[derive(clap::Args)]
 #[command(group(clap::ArgGroup::new("input").required(true).args(["dataset", "experiment"])))]
 pub struct Args {

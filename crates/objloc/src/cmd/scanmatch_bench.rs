@@ -10,7 +10,10 @@ use std::path::{Path, PathBuf};
 /// Scan-match consecutive pairs of a CARMEN log from perturbed starts (Table 4 of the
 /// hybrid-map paper): success = error under 0.1 m and 2° against the corrected relative pose.
 ///
-/// Example: `objloc scanmatch-bench --log ../shared/data/laser/intel-corrected.log.gz --trials 500 --max-init 0.4,45 --methods ssm-tuned,icp-p2p --seed 1 --json`
+/// Example: `objloc scanmatch-bench --log fuzz/corpus/carmen/valid.clf --trials 20 --methods ssm-tuned,icp-p2p --seed 1 --json`
+///
+/// The paper's protocol runs on the shared real data (not in the repository):
+/// `--log ../shared/data/laser/intel-corrected.log.gz --trials 500`.
 #[derive(clap::Args)]
 pub struct Args {
     /// CARMEN log (`.log` or `.log.gz`).

@@ -20,9 +20,13 @@ use std::path::{Path, PathBuf};
 
 /// Segment a depth frame into object partial views, or evaluate segmentation on a world.
 ///
-/// Example: `objloc segment --depth depth.png --labels labels.png --height 0.8 --json`
-/// Example: `objloc segment --dataset ds --ply views` (every frame; one PLY per partial view)
-/// Example: `objloc segment --evaluate --frames 40 --height 1.2 --tilt 0.35 --json`
+/// Example: `objloc segment --depth depth.png --labels labels.png --height 0.8 --json` (`depth.png`,
+/// `labels.png`: `objloc render`'s example)
+///
+/// Example: `objloc segment --dataset data/frames-1 --ply views` (every frame of `objloc
+/// simulate`'s frames example; one PLY per partial view)
+///
+/// Example: `objloc segment --evaluate --frames 10 --height 1.2 --tilt 0.35 --json`
 #[derive(clap::Args)]
 pub struct Args {
     /// Depth PNG (16-bit, TUM: metres × 5000, 0 = no data).

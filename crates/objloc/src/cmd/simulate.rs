@@ -9,7 +9,9 @@ use std::path::PathBuf;
 
 /// Simulate a robot in a world and write a dataset directory.
 ///
-/// Example: `objloc simulate --world worlds/lab.toml --seed 7 --out data/lab-7`
+/// Example: `objloc simulate --world crates/sim/worlds/default.toml --seed 7 --out data/default-7`
+///
+/// Example: `objloc simulate --depth-camera --frames --scale 0.25 --seed 1 --out data/frames-1`
 #[derive(clap::Args)]
 pub struct Args {
     /// World file (TOML); the embedded default world when omitted.
