@@ -14,9 +14,9 @@ pub struct Args {
     /// First seed (the full protocol uses N, N+1, N+2).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Particles J.
-    #[arg(long, default_value_t = 2000)]
-    pub particles: usize,
+    /// Particles J (the filter's default, 2000, when omitted).
+    #[arg(long, value_parser = super::particle_count())]
+    pub particles: Option<usize>,
     /// Scan model: field (likelihood field) or beam.
     #[arg(long, default_value = "field", value_parser = parse_scan_model)]
     pub scan_model: ScanModel,
@@ -69,7 +69,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     } else {
         ExperimentConfig::full(&a.data, &a.out, a.seed)
     };
-    cfg.localizer.filter.particles = a.particles;
+    if let Some(j) = a.particles {
+        cfg.localizer.filter.particles = j;
+    }
     cfg.localizer.scan.model = a.scan_model;
     if let Some(e) = a.appearance_outlier {
         cfg.localizer.objects.appearance.outlier = e;
@@ -101,22 +103,29 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
 }
 
 fn print_table(out: &ExperimentOutput, cfg: &ExperimentConfig) {
-    println!(
+    outln!(
         "fused experiment: Willow Garage rooms, {} real-mesh objects, {} path(s) × {} seed(s), {} particles",
         out.objects,
         cfg.paths.len(),
         cfg.seeds.len(),
         cfg.localizer.filter.particles
     );
-    println!(
+    outln!(
         "{:<8} {:>5} {:>8} {:>7} {:>9} {:>9} {:>9} {:>9}",
-        "mode", "runs", "success", "steps", "median m", "median °", "mean m", "mean °"
+        "mode",
+        "runs",
+        "success",
+        "steps",
+        "median m",
+        "median °",
+        "mean m",
+        "mean °"
     );
     for r in &out.rows {
         let steps = r
             .median_steps_to_converge
             .map_or("-".to_string(), |s| format!("{s:.0}"));
-        println!(
+        outln!(
             "{:<8} {:>5} {:>7.0}% {:>7} {:>9.3} {:>9.2} {:>9.3} {:>9.2}",
             format!("{:?}", r.mode).to_lowercase(),
             r.runs,
@@ -129,6 +138,6 @@ fn print_table(out: &ExperimentOutput, cfg: &ExperimentConfig) {
         );
     }
     for p in &out.papers {
-        println!("paper: {}", p.source);
+        outln!("paper: {}", p.source);
     }
 }

@@ -10,7 +10,7 @@ use std::path::PathBuf;
 
 /// Object models: PVHK descriptors of an object's partial views indexed by view angle.
 ///
-/// Example: `objloc model build --builtin chair_a,sofa --step 5 --out models/`
+/// Example: `objloc model build --builtin chair_a,sofa,trash_square --step 10 --out models/`
 #[derive(clap::Args)]
 pub struct ModelArgs {
     #[command(subcommand)]
@@ -24,8 +24,9 @@ pub enum ModelAction {
     /// (with sensor noise), and write `library.json` plus one descriptor image per model
     /// (rows = views ordered by view angle, like GLSOR-3D's Fig. 4(b)).
     ///
-    /// Example: `objloc model build --builtin chair_a,sofa,trash_square --out models/`
-    /// Example: `objloc model build --mesh-dir ../shared/data/meshes --meshes ChairA_01,Sofa_01 --out models/`
+    /// Example: `objloc model build --builtin chair_a,sofa,trash_square --step 10 --out models/`
+    ///
+    /// Example: `objloc model build --mesh-dir fuzz/corpus/ply --meshes valid_binary --step 30 --out mesh-models/`
     Build(BuildArgs),
 }
 
@@ -58,9 +59,7 @@ pub struct BuildArgs {
     pub out: PathBuf,
 }
 
-/// Options of `recognize`.
-///
-/// Example: `objloc recognize --models models/ --view chair.png --json`
+/// Options of `recognize` (its help and example are on the subcommand, in main.rs).
 #[derive(clap::Args)]
 pub struct RecognizeArgs {
     /// A models directory or library file (from `objloc model build`).
@@ -83,9 +82,7 @@ pub struct RecognizeArgs {
     pub json: bool,
 }
 
-/// Options of `recognize-eval`.
-///
-/// Example: `objloc recognize-eval --models models/ --json`
+/// Options of `recognize-eval` (its help and example are on the subcommand, in main.rs).
 #[derive(clap::Args)]
 pub struct EvalArgs {
     /// A models directory (from `objloc model build`); built from every built-in when omitted.
@@ -178,8 +175,71 @@ pub fn run_recognize(a: &RecognizeArgs) -> anyhow::Result<()> {
     if a.json {
         return super::print_json(&r);
     }
-    println!("{r:#?}");
+    out!("{}", recognition_summary(&r));
     Ok(())
+}
+
+/// A likelihood density to read: three decimals, or three significant digits when tiny or huge.
+fn likelihood(x: f64) -> String {
+    if x == 0.0 || (0.01..10_000.0).contains(&x.abs()) {
+        format!("{x:.3}")
+    } else {
+        format!("{x:.2e}")
+    }
+}
+
+/// `recognize`'s answer for a reader: the best class and its probability, then every class by
+/// descending posterior with its refined view angle and its most likely stored views.
+fn recognition_summary(r: &objloc_recognition::RecognitionResult) -> String {
+    use std::fmt::Write;
+    let p_of = |class: &str| {
+        r.class_posterior
+            .iter()
+            .find(|c| c.class == class)
+            .map_or(0.0, |c| c.p)
+    };
+    let views_of = |class: &str| r.most_likely_views.iter().find(|v| v.class == class);
+    let angle = |v: Option<f64>| v.map_or("symmetric".to_string(), |a| format!("{a:.1}°"));
+    let mut s = String::new();
+    let best_views = views_of(&r.best_class);
+    let _ = writeln!(
+        s,
+        "best class: {} (p = {:.3}), view angle {} (object frame)",
+        r.best_class,
+        p_of(&r.best_class),
+        angle(best_views.and_then(|v| v.view_angle_deg))
+    );
+    let mut posterior: Vec<_> = r.class_posterior.iter().collect();
+    posterior.sort_by(|a, b| b.p.total_cmp(&a.p).then_with(|| a.class.cmp(&b.class)));
+    let width = posterior
+        .iter()
+        .map(|c| c.class.len())
+        .max()
+        .unwrap_or(5)
+        .max(5);
+    let _ = writeln!(
+        s,
+        "{:<width$}  {:>7}  {:>10}  most likely stored views (p(d | c, v))",
+        "class", "p(c|d)", "view angle"
+    );
+    for c in posterior {
+        let views = views_of(&c.class);
+        let top = views.map_or(String::new(), |v| {
+            v.views
+                .iter()
+                .map(|w| format!("{:.1}° ({})", w.angle_deg, likelihood(w.likelihood)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        });
+        let _ = writeln!(
+            s,
+            "{:<width$}  {:>7.3}  {:>10}  {top}",
+            c.class,
+            c.p,
+            angle(views.and_then(|v| v.view_angle_deg))
+        );
+    }
+    s
 }
 
 /// Runs `recognize-eval`.
@@ -236,9 +296,9 @@ pub fn run_eval(a: &EvalArgs) -> anyhow::Result<()> {
     if a.json {
         return super::print_json(&report);
     }
-    println!("{}", serde_json::to_string_pretty(&report.overall)?);
+    outln!("{}", serde_json::to_string_pretty(&report.overall)?);
     for c in &report.per_class {
-        println!("{}", serde_json::to_string(c)?);
+        outln!("{}", serde_json::to_string(c)?);
     }
     Ok(())
 }

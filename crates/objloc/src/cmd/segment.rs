@@ -20,9 +20,13 @@ use std::path::{Path, PathBuf};
 
 /// Segment a depth frame into object partial views, or evaluate segmentation on a world.
 ///
-/// Example: `objloc segment --depth depth.png --labels labels.png --height 0.8 --json`
-/// Example: `objloc segment --dataset ds --ply views` (every frame; one PLY per partial view)
-/// Example: `objloc segment --evaluate --frames 40 --height 1.2 --tilt 0.35 --json`
+/// Example: `objloc segment --depth depth.png --labels labels.png --height 0.8 --json` (`depth.png`,
+/// `labels.png`: `objloc render`'s example)
+///
+/// Example: `objloc segment --dataset data/frames-1 --ply views` (every frame of `objloc
+/// simulate`'s frames example; one PLY per partial view)
+///
+/// Example: `objloc segment --evaluate --frames 10 --height 1.2 --tilt 0.35 --json`
 #[derive(clap::Args)]
 pub struct Args {
     /// Depth PNG (16-bit, TUM: metres × 5000, 0 = no data).
@@ -244,20 +248,24 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             "matches": score.as_ref().map(|(_, m)| m),
         }))?;
     } else {
-        println!(
+        outln!(
             "floor offset {:+.3} m, {} walls, {} views",
             seg.floor.c,
             seg.walls.len(),
             views.len()
         );
         for v in &views {
-            println!(
+            outln!(
                 "  segment {:3}: {:6} px at ({:.2}, {:.2}) m, range {:.2} m",
-                v.segment, v.pixels, v.position[0], v.position[1], v.range
+                v.segment,
+                v.pixels,
+                v.position[0],
+                v.position[1],
+                v.range
             );
         }
         if let Some((s, _)) = &score {
-            println!(
+            outln!(
                 "objects {} found {} | precision {:.3} recall {:.3} mean IoU {:.3} | over {} under {}",
                 s.objects,
                 s.found,
@@ -309,9 +317,9 @@ fn segment_dataset(a: &Args, dir: &Path, cfg: &SegmentationConfig) -> anyhow::Re
         .iter()
         .map(|f| f["views"].as_array().map_or(0, Vec::len))
         .sum();
-    println!("{} frames, {views} partial views", report.len());
+    outln!("{} frames, {views} partial views", report.len());
     if let Some(p) = &a.ply {
-        println!("point clouds in {}", p.display());
+        outln!("point clouds in {}", p.display());
     }
     Ok(())
 }
@@ -337,7 +345,7 @@ fn evaluate(a: &Args) -> anyhow::Result<()> {
         return super::print_json(&ev);
     }
     let s = &ev.score;
-    println!(
+    outln!(
         "{} frames {}×{}: objects {} segments {} found {} | precision {:.3} recall {:.3} mean IoU {:.3} | over-seg {} under-seg {} | walls/frame {:.2}",
         ev.frames,
         ev.image[0],
@@ -353,7 +361,7 @@ fn evaluate(a: &Args) -> anyhow::Result<()> {
         ev.walls_per_frame
     );
     for p in &ev.position {
-        println!(
+        outln!(
             "  {:12} {:28} n={:4} mean {:.3} m median {:.3} m range bias {:+.3} m",
             p.views,
             format!("{:?}", p.estimator),

@@ -9,7 +9,9 @@ use std::path::PathBuf;
 
 /// Simulate a robot in a world and write a dataset directory.
 ///
-/// Example: `objloc simulate --world worlds/lab.toml --seed 7 --out data/lab-7`
+/// Example: `objloc simulate --world crates/sim/worlds/default.toml --seed 7 --out data/default-7`
+///
+/// Example: `objloc simulate --depth-camera --frames --scale 0.25 --seed 1 --out data/frames-1`
 #[derive(clap::Args)]
 pub struct Args {
     /// World file (TOML); the embedded default world when omitted.
@@ -27,12 +29,16 @@ pub struct Args {
     pub depth_camera: bool,
     /// With `--depth-camera`: write a frames dataset — each step's depth PNG (TUM) and
     /// ground-truth label PNG, the camera in dataset.json, no objects — for `objloc localize`
-    /// to perceive itself.
+    /// to perceive itself (always by segmenting the depth: the label PNGs are ground truth for
+    /// scoring, which the localizer never reads; so not with `--observe`).
     #[arg(long, requires = "depth_camera")]
     pub frames: bool,
     /// With `--depth-camera`: cut views by the labels (`labels`, perfect segmentation) or by
     /// segmenting the depth alone (`segmentation`, real errors; labels only fill `truth`).
-    #[arg(long, default_value = "labels", value_parser = ["labels", "segmentation"], requires = "depth_camera")]
+    /// Not with `--frames`: a frames dataset records no views to cut — perception is the
+    /// localizer's, which always segments the depth — so the flag could not take effect and is
+    /// refused (exit 2) rather than ignored.
+    #[arg(long, default_value = "labels", value_parser = ["labels", "segmentation"], requires = "depth_camera", conflicts_with = "frames")]
     pub observe: String,
     /// Image size as a share of 640×480.
     #[arg(long, default_value_t = 0.5)]
