@@ -100,11 +100,13 @@ impl FormatError {
 
     /// Converts a `serde_json` error that [`from_json_str`] tracked to a field: a wrong value
     /// is named by its field path (`objects[2].theta`), as the TOML readers name it; a syntax
-    /// error, or one at the top level, keeps its line and column.
+    /// error, or one at the top level, keeps its line and column. So does a path that starts
+    /// with an index (`[1]`): objloc's files are objects, and a top-level array read as a
+    /// struct field by field names no field the user wrote.
     pub fn json_field(path: &Path, e: &serde_path_to_error::Error<serde_json::Error>) -> Self {
         let field = e.path().to_string();
         let inner = e.inner();
-        if field == "." || field.is_empty() || !inner.is_data() {
+        if field == "." || field.is_empty() || field.starts_with('[') || !inner.is_data() {
             return FormatError::json(path, inner);
         }
         let msg = inner.to_string();
@@ -227,6 +229,39 @@ pub const TEXT_LIMIT: u64 = 64 << 20;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn json_value_errors_name_the_field() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Item {
+            theta: f64,
+        }
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct File {
+            objects: Vec<Item>,
+        }
+        let p = Path::new("m.json");
+        let text = "{\"objects\": [{\"theta\": 1.0}, {\"theta\": \"x\"}]}";
+        let e = from_json_str::<File>(text, p).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            "m.json: field `objects[1].theta`: invalid type: string \"x\", expected f64"
+        );
+        let v: serde_json::Value = serde_json::from_str(text).unwrap();
+        let e = from_json_value::<File>(v, p).unwrap_err().to_string();
+        assert!(e.starts_with("m.json: field `objects[1].theta`: "), "{e}");
+        // Syntax errors, trailing characters and a wrong top level keep line and column.
+        for (bad, at) in [
+            ("{\n  \"objects\": }", "m.json:2:"),
+            ("{\"objects\": []} x", "m.json:1:"),
+            ("[1]", "m.json:1:"),
+        ] {
+            let e = from_json_str::<File>(bad, p).unwrap_err().to_string();
+            assert!(e.starts_with(at), "{bad}: {e}");
+        }
+    }
 
     #[test]
     fn json_errors_carry_line_and_column() {
