@@ -218,7 +218,7 @@ fn malformed_inputs_give_one_clear_line() {
             "--out",
             &p("e.tum"),
         ],
-        &["map.json:1:", "expected f64"],
+        &["map.json: field `objects[0].x`", "expected f64"],
     );
     std::fs::write(
         p("map2.json"),
