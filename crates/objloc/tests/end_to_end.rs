@@ -259,7 +259,10 @@ fn malformed_inputs_give_one_clear_line() {
     .unwrap();
     assert_input_error(
         &["localize", "--dataset", &ds, "--out", &p("e.tum")],
-        &["observations.json:1:", "missing field `objects`"],
+        &[
+            "observations.json: field `frames[0]`",
+            "missing field `objects`",
+        ],
     );
     assert_input_error(
         &["localize", "--dataset", &p("nowhere"), "--out", &p("e.tum")],
