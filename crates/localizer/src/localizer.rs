@@ -380,10 +380,8 @@ impl Localizer {
         objects: &[ObjectObservation],
         scan: &PlanarScan,
     ) -> Result<LocalizerEstimate, LocalizerError> {
-        if let Some((field, what)) = scan.invalid_field() {
-            return Err(bad(KIND_NAMES[SCAN], stamp, field, what));
-        }
-        self.observations_and_beams(stamp, objects, &scan.beams())
+        let beams = self.check_scan(stamp, scan)?;
+        self.observations_and_beams(stamp, objects, &beams)
     }
 
     /// [`Self::observations_and_scan`] with the scan's beams already in the robot frame
@@ -408,13 +406,7 @@ impl Localizer {
                 ));
             }
         }
-        if self.scan_map.is_none() && self.evidence != Evidence::Objects {
-            return Err(LocalizerError::Unusable {
-                input: KIND_NAMES[SCAN],
-                stamp,
-                what: "the map bundle has no occupancy grid to weigh it against".into(),
-            });
-        }
+        self.require_grid(stamp)?;
         self.step(DEPTH, stamp, Some(objects), None, Some(beams))
             .inspect(|_| self.last_of_kind[SCAN] = Some(stamp))
     }
@@ -517,6 +509,12 @@ impl Localizer {
         if let Some((field, what)) = scan.invalid_field() {
             return Err(bad(KIND_NAMES[SCAN], stamp, field, what));
         }
+        self.require_grid(stamp)?;
+        Ok(scan.beams())
+    }
+
+    /// A scan needs a grid to weigh it against, unless the evidence ignores scans.
+    fn require_grid(&self, stamp: f64) -> Result<(), LocalizerError> {
         if self.scan_map.is_none() && self.evidence != Evidence::Objects {
             return Err(LocalizerError::Unusable {
                 input: KIND_NAMES[SCAN],
@@ -524,7 +522,7 @@ impl Localizer {
                 what: "the map bundle has no occupancy grid to weigh it against".into(),
             });
         }
-        Ok(scan.beams())
+        Ok(())
     }
 
     /// The appearance rows of a detection list: descriptors through the models (Eq. 7), class
