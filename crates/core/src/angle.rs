@@ -29,6 +29,38 @@ pub fn angle_diff(a: f64, b: f64) -> f64 {
     wrap_pi(a - b)
 }
 
+/// A table of `b = row.len()` values over the view angle, value `i` at the centre of bin `i`,
+/// `(i + ½)·2π/b`, read at any angle `view` (wrapped to `[0, 2π)`): linear interpolation on the
+/// circle between the two nearest centres, so that bin `b − 1` and bin 0 are neighbours:
+///
+/// `f = v·b/2π − ½`, `i = ⌊f⌋ mod b`, `t = f − ⌊f⌋`, `value = (1 − t)·row[i] + t·row[(i + 1) mod b]`.
+///
+/// An empty table reads `[0, 0]`. The observation offsets of the filter and the calibrated
+/// surface offsets of the model library both read their tables through this.
+#[inline]
+#[must_use]
+pub fn interpolate_circular_bins(row: &[[f64; 2]], view: f64) -> [f64; 2] {
+    let b = row.len();
+    if b == 0 {
+        return [0.0, 0.0];
+    }
+    // The hot path (a filter's per-particle prediction) is already in range.
+    let view = if (0.0..TAU).contains(&view) {
+        view
+    } else {
+        wrap_2pi(view)
+    };
+    let f = view * (b as f64 / TAU) - 0.5;
+    let (i, t) = if f < 0.0 {
+        (b - 1, f + 1.0)
+    } else {
+        let i = (f as usize).min(b - 1);
+        (i, f - i as f64)
+    };
+    let (a, c) = (row[i], row[(i + 1) % b]);
+    [a[0] + t * (c[0] - a[0]), a[1] + t * (c[1] - a[1])]
+}
+
 /// Weighted circular mean `atan2(Σ wᵢ sin θᵢ, Σ wᵢ cos θᵢ)`.
 ///
 /// Returns `None` when the weights sum to zero or the resultant vector vanishes (e.g. two

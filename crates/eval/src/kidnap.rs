@@ -134,16 +134,9 @@ pub enum KidnapError {
 
 /// Runs `cfg.trials` kidnaps in `world` with the filter settings `filter` (its `particles` is
 /// replaced by `cfg.particles`).
+///
+/// Tells `progress` as each trial is done.
 pub fn run_kidnap(
-    world: &World,
-    filter: FilterConfig,
-    cfg: &KidnapConfig,
-) -> Result<KidnapResult, KidnapError> {
-    run_kidnap_with(world, filter, cfg, &objloc_core::progress::Silent)
-}
-
-/// [`run_kidnap`], telling `progress` as each trial is done.
-pub fn run_kidnap_with(
     world: &World,
     filter: FilterConfig,
     cfg: &KidnapConfig,

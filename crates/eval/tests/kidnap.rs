@@ -16,7 +16,13 @@ fn small(seed: u64) -> KidnapConfig {
 #[test]
 fn kidnapped_runs_recover_and_raise_the_flag() {
     let world = World::default_world();
-    let r = run_kidnap(&world, FilterConfig::default(), &small(3)).unwrap();
+    let r = run_kidnap(
+        &world,
+        FilterConfig::default(),
+        &small(3),
+        &objloc_core::progress::Silent,
+    )
+    .unwrap();
     assert_eq!(r.trials, 3);
     assert!(r.kidnapped >= 2, "{r:?}");
     for t in r.runs.iter().filter(|t| t.kidnap_step.is_some()) {
@@ -29,19 +35,31 @@ fn kidnapped_runs_recover_and_raise_the_flag() {
     assert!(r.false_alarm_rate < 0.2, "{r:?}");
     assert_eq!(
         r,
-        run_kidnap(&world, FilterConfig::default(), &small(3)).unwrap()
+        run_kidnap(
+            &world,
+            FilterConfig::default(),
+            &small(3),
+            &objloc_core::progress::Silent
+        )
+        .unwrap()
     );
 }
 
 #[test]
 fn without_recovery_the_filter_stays_lost_more_often() {
     let world = World::default_world();
-    let with = run_kidnap(&world, FilterConfig::default(), &small(5)).unwrap();
+    let with = run_kidnap(
+        &world,
+        FilterConfig::default(),
+        &small(5),
+        &objloc_core::progress::Silent,
+    )
+    .unwrap();
     let off = FilterConfig {
         recovery: None,
         ..FilterConfig::default()
     };
-    let without = run_kidnap(&world, off, &small(5)).unwrap();
+    let without = run_kidnap(&world, off, &small(5), &objloc_core::progress::Silent).unwrap();
     assert!(without.kidnapped > 0, "{without:?}");
     assert!(
         without.success_rate < with.success_rate,

@@ -3,7 +3,7 @@
 //! first, for every tenth step, the pose offset that maximises the scan's score (a check that
 //! the scan and the floor plan agree).
 
-use objloc_fused::experiment::{ExperimentConfig, build_models};
+use objloc_fused::experiment::{FusedExperimentConfig, build_models};
 use objloc_fused::fused_dataset::simulate_run;
 use objloc_fused::fused_world::{build_world, willow_rooms};
 use objloc_fused::scan_refinement::ScanMap;
@@ -16,7 +16,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let seed: u64 = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(1);
     let data = Path::new("../shared/data");
     let work = std::env::temp_dir().join("objloc-fused-diagnose");
-    let cfg = ExperimentConfig::quick(data, &work, seed);
+    let cfg = FusedExperimentConfig::quick(data, &work, seed);
     let world = build_world(&willow_rooms(data), &work, cfg.world_seed)?;
     for o in &world.map.objects {
         println!(

@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 
 /// Settings of the experiment.
 #[derive(Debug, Clone)]
-pub struct ExperimentConfig {
+pub struct FusedExperimentConfig {
     /// `../shared/data` (maps/ and meshes/ inside).
     pub data_dir: PathBuf,
     /// Where the rooms' map_server files are written.
@@ -43,11 +43,11 @@ pub struct ExperimentConfig {
     pub model_step_deg: f64,
 }
 
-impl ExperimentConfig {
+impl FusedExperimentConfig {
     /// Three paths × three seeds, 2000 particles.
     #[must_use]
     pub fn full(data_dir: &Path, work_dir: &Path, seed: u64) -> Self {
-        ExperimentConfig {
+        FusedExperimentConfig {
             data_dir: data_dir.to_path_buf(),
             work_dir: work_dir.to_path_buf(),
             seeds: (seed..seed + 3).collect(),
@@ -63,10 +63,10 @@ impl ExperimentConfig {
     /// Two paths, one seed.
     #[must_use]
     pub fn quick(data_dir: &Path, work_dir: &Path, seed: u64) -> Self {
-        ExperimentConfig {
+        FusedExperimentConfig {
             seeds: vec![seed],
             paths: vec![0, 1],
-            ..ExperimentConfig::full(data_dir, work_dir, seed)
+            ..FusedExperimentConfig::full(data_dir, work_dir, seed)
         }
     }
 }
@@ -157,7 +157,7 @@ pub struct ExperimentOutput {
 /// The five prototype meshes as object models, seen as the experiment's camera sees them,
 /// in one range band (2.1 m, the middle of the default bands).
 pub fn build_models(
-    cfg: &ExperimentConfig,
+    cfg: &FusedExperimentConfig,
     world: &FusedWorld,
 ) -> Result<ModelLibrary, FusedError> {
     let mut names: Vec<&str> = world.map.objects.iter().map(|o| o.class.as_str()).collect();
@@ -173,19 +173,20 @@ pub fn build_models(
     };
     let mut build = build;
     build.sensor.resolution_scale = cfg.sim.depth.resolution_scale;
-    Ok(build_library(&sources, &build)?.library.bands()[0]
-        .library
-        .clone())
+    Ok(
+        build_library(&sources, &build, &objloc_core::progress::Silent)?
+            .library
+            .bands()[0]
+            .library
+            .clone(),
+    )
 }
 
 /// Runs the protocol.
-pub fn run_experiment(cfg: &ExperimentConfig) -> Result<ExperimentOutput, FusedError> {
-    run_experiment_with(cfg, &objloc_core::progress::Silent)
-}
-
-/// [`run_experiment`], telling `progress` as each (path, seed, mode) run is done.
-pub fn run_experiment_with(
-    cfg: &ExperimentConfig,
+///
+/// Tells `progress` as each (path, seed, mode) run is done.
+pub fn run_experiment(
+    cfg: &FusedExperimentConfig,
     progress: &dyn objloc_core::progress::Progress,
 ) -> Result<ExperimentOutput, FusedError> {
     let spec = willow_rooms(&cfg.data_dir);

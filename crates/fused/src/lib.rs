@@ -60,7 +60,7 @@ pub mod localizer;
 /// The scan's fine stage lives with the runtime localizer.
 pub use objloc_localizer::scan_refinement;
 
-pub use experiment::{ExperimentConfig, ExperimentOutput, Row, run_experiment};
+pub use experiment::{ExperimentOutput, FusedExperimentConfig, Row, run_experiment};
 pub use localizer::{LocalizedStep, Mode, localize_run};
 pub use objloc_localizer::config::{ScanGate, ScanModel};
 

@@ -2,7 +2,7 @@
 //! a shortened run of every mode. Skipped, with a note, when ../shared/data is absent.
 
 use objloc_core::Se2;
-use objloc_fused::experiment::{ExperimentConfig, run_experiment};
+use objloc_fused::experiment::{FusedExperimentConfig, run_experiment};
 use objloc_fused::fused_world::{build_world, willow_rooms};
 use objloc_fused::scan_refinement::{RefineConfig, ScanMap};
 use objloc_fused::{FusedError, Mode};
@@ -90,12 +90,12 @@ fn the_scan_fits_the_walls_at_the_true_pose_and_icp_recovers_an_offset() {
 fn a_shortened_quick_protocol_gives_one_row_per_mode() {
     let Some(data) = data_dir() else { return };
     let dir = tempfile::tempdir().unwrap();
-    let mut cfg = ExperimentConfig::quick(&data, dir.path(), 1);
+    let mut cfg = FusedExperimentConfig::quick(&data, dir.path(), 1);
     cfg.paths = vec![0];
     cfg.max_steps = Some(8);
     cfg.localizer.filter.particles = 400;
     cfg.model_step_deg = 30.0;
-    let out = run_experiment(&cfg).unwrap();
+    let out = run_experiment(&cfg, &objloc_core::progress::Silent).unwrap();
     let modes: Vec<Mode> = out.rows.iter().map(|r| r.mode).collect();
     assert_eq!(modes, Mode::ALL.to_vec());
     for r in &out.rows {

@@ -11,7 +11,7 @@
 use objloc_core::Se2;
 use objloc_glsor3d::appearance::dataset_appearance_banded;
 use objloc_glsor3d::experiment::{
-    ExperimentConfig, build_models, calibrate_position_bias, filter_config, layouts, world,
+    Glsor3dExperimentConfig, build_models, calibrate_position_bias, filter_config, layouts, world,
 };
 use objloc_glsor3d::simulate_depth;
 use objloc_pf::landmark_index::LandmarkIndex;
@@ -29,7 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let prefix = std::env::args().nth(1).unwrap_or_else(|| "pair".into());
     let seeds: u64 = std::env::args().nth(2).map_or(Ok(5), |s| s.parse())?;
     let oracle = std::env::args().nth(3).is_some_and(|a| a == "oracle");
-    let mut cfg = ExperimentConfig::full();
+    let mut cfg = Glsor3dExperimentConfig::full();
     if let Ok(b) = std::env::var("GLSOR_BLUR") {
         cfg.appearance.view_blur_deg = b.parse()?;
     }

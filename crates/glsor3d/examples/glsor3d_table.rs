@@ -10,7 +10,7 @@
 //!
 //! `GLSOR_BLUR=10 cargo run --release -p objloc-glsor3d --example glsor3d_table`
 
-use objloc_glsor3d::experiment::{ExperimentConfig, build_models, run_experiment};
+use objloc_glsor3d::experiment::{Glsor3dExperimentConfig, build_models, run_experiment};
 use objloc_glsor3d::position_bias::PositionCorrection;
 
 fn env(name: &str) -> Option<f64> {
@@ -19,9 +19,9 @@ fn env(name: &str) -> Option<f64> {
 
 fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let mut cfg = if std::env::var_os("GLSOR_FULL").is_some() {
-        ExperimentConfig::full()
+        Glsor3dExperimentConfig::full()
     } else {
-        ExperimentConfig::quick()
+        Glsor3dExperimentConfig::quick()
     };
     if let Some(b) = env("GLSOR_BLUR") {
         cfg.appearance.view_blur_deg = b;
@@ -79,7 +79,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         let b = objloc_glsor3d::experiment::calibrate_position_bias(&cfg.sensor)?;
         eprintln!("calibrated σ_p: {:.3} m", b.residual_rms);
     }
-    let out = run_experiment(&library, &cfg)?;
+    let out = run_experiment(&library, &cfg, &objloc_core::progress::Silent)?;
     println!("{}", objloc_glsor3d::experiment::Row::HEADER);
     for r in &out.rows {
         println!("{r}");

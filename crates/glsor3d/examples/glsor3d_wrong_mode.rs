@@ -16,7 +16,8 @@
 use objloc_core::Se2;
 use objloc_glsor3d::appearance::dataset_appearance_banded;
 use objloc_glsor3d::experiment::{
-    ExperimentConfig, build_models, calibrate_position_bias, layouts, run_filter_config, world,
+    Glsor3dExperimentConfig, build_models, calibrate_position_bias, layouts, run_filter_config,
+    world,
 };
 use objloc_glsor3d::position_bias::run_corrected;
 use objloc_glsor3d::simulate_depth;
@@ -66,7 +67,7 @@ struct Ratio {
 
 fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let prefix = std::env::args().nth(1).unwrap_or_else(|| "all".into());
-    let mut cfg = ExperimentConfig::full();
+    let mut cfg = Glsor3dExperimentConfig::full();
     if let Ok(r) = std::env::var("GLSOR_SEEDS") {
         let (a, b) = r.split_once('-').ok_or("GLSOR_SEEDS is a range a-b")?;
         cfg.seeds = (a.parse()?..=b.parse()?).collect();

@@ -160,7 +160,7 @@ pub fn world(layout: &Layout, path: &PathSpec) -> World {
 
 /// Settings of the experiment.
 #[derive(Debug, Clone, Serialize)]
-pub struct ExperimentConfig {
+pub struct Glsor3dExperimentConfig {
     /// Seeds per path.
     pub seeds: Vec<u64>,
     /// Particles J.
@@ -198,7 +198,7 @@ pub struct ExperimentConfig {
     pub artifacts: Option<std::path::PathBuf>,
 }
 
-impl ExperimentConfig {
+impl Glsor3dExperimentConfig {
     /// The full protocol: 5 seeds per path.
     ///
     /// The camera is hand-held at 1.2 m and tilted 0.35 rad down towards the objects, as the
@@ -213,7 +213,7 @@ impl ExperimentConfig {
             ..DepthSimConfig::default()
         };
         let preset = LocalizerConfig::preset(Preset::Objloc);
-        ExperimentConfig {
+        Glsor3dExperimentConfig {
             seeds: (1..=5).collect(),
             particles: preset.filter.particles,
             sensor,
@@ -239,9 +239,9 @@ impl ExperimentConfig {
     /// The quick protocol: one seed per path.
     #[must_use]
     pub fn quick() -> Self {
-        ExperimentConfig {
+        Glsor3dExperimentConfig {
             seeds: vec![1],
-            ..ExperimentConfig::full()
+            ..Glsor3dExperimentConfig::full()
         }
     }
 }
@@ -268,7 +268,7 @@ pub struct Run {
     /// The estimate at the last step.
     pub final_pose: objloc_core::Se2,
     /// The `objloc localize` command that reproduces this run bit for bit (with
-    /// [`ExperimentConfig::artifacts`]; paths relative to that directory).
+    /// [`Glsor3dExperimentConfig::artifacts`]; paths relative to that directory).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub command: Option<String>,
     /// Position error per step (metres), for Fig. 7.
@@ -354,7 +354,7 @@ pub struct Snapshot {
 /// (each observation is compared with the band nearest its range; one band: every descriptor
 /// against one model per class).
 pub fn build_models(
-    cfg: &ExperimentConfig,
+    cfg: &Glsor3dExperimentConfig,
 ) -> Result<BandedLibrary, objloc_recognition::RecognitionError> {
     let sources = CLASSES
         .iter()
@@ -365,13 +365,13 @@ pub fn build_models(
     build.height_m = cfg.sensor.camera_height;
     build.pvhk = cfg.sensor.pvhk.clone();
     build.band_ranges_m.clone_from(&cfg.band_ranges_m);
-    Ok(build_library(&sources, &build)?.library)
+    Ok(build_library(&sources, &build, &objloc_core::progress::Silent)?.library)
 }
 
 /// The filter of one run: J particles, the world's odometry noise, recovery and τ as `cfg`
 /// says, the rest as [`FilterConfig::default`].
 #[must_use]
-pub fn filter_config(cfg: &ExperimentConfig, w: &World) -> FilterConfig {
+pub fn filter_config(cfg: &Glsor3dExperimentConfig, w: &World) -> FilterConfig {
     let mut fc = FilterConfig {
         particles: cfg.particles,
         odometry: w.odometry,
@@ -389,7 +389,7 @@ pub fn filter_config(cfg: &ExperimentConfig, w: &World) -> FilterConfig {
 /// filter of every run of [`run_experiment`].
 #[must_use]
 pub fn run_filter_config(
-    cfg: &ExperimentConfig,
+    cfg: &Glsor3dExperimentConfig,
     w: &World,
     bias: Option<&PositionBias>,
 ) -> FilterConfig {
@@ -462,7 +462,7 @@ pub fn save_models(
 /// ([`filter_config`]), update, appearance adjustments and Eq. 4's precise component.
 #[must_use]
 pub fn localizer_config(
-    cfg: &ExperimentConfig,
+    cfg: &Glsor3dExperimentConfig,
     w: &World,
     update: UpdateModel,
     bias: Option<&PositionBias>,
@@ -498,7 +498,7 @@ pub fn localizer_config(
 pub fn map_bundle(
     ds: &Dataset,
     library: &BandedLibrary,
-    cfg: &ExperimentConfig,
+    cfg: &Glsor3dExperimentConfig,
     bias: Option<&PositionBias>,
 ) -> MapBundle {
     let mut bundle = MapBundle::objects(ds.map.clone()).with_models(library.clone());
@@ -531,17 +531,11 @@ pub const SNAPSHOT_STEPS: [usize; 3] = [1, 5, 15];
 type ExperimentError = Box<dyn std::error::Error + Send + Sync>;
 
 /// Runs the protocol with the object models `library`.
+///
+/// Tells `progress` as each (map, path, seed) is done with every update.
 pub fn run_experiment(
     library: &BandedLibrary,
-    cfg: &ExperimentConfig,
-) -> Result<ExperimentOutput, ExperimentError> {
-    run_experiment_with(library, cfg, &objloc_core::progress::Silent)
-}
-
-/// [`run_experiment`], telling `progress` as each (map, path, seed) is done with every update.
-pub fn run_experiment_with(
-    library: &BandedLibrary,
-    cfg: &ExperimentConfig,
+    cfg: &Glsor3dExperimentConfig,
     progress: &dyn objloc_core::progress::Progress,
 ) -> Result<ExperimentOutput, ExperimentError> {
     let chosen = layouts().into_iter().filter(|l| cfg.sets.contains(&l.set));

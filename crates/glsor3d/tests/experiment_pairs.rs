@@ -2,17 +2,20 @@
 //! particles. Checks the rows' JSON shape and the paper's claim on pairs (Tables I, II): the
 //! view-aware update ends nearer the truth than positions alone.
 
-use objloc_glsor3d::experiment::{ExperimentConfig, ObjectSet, build_models, run_experiment};
+use objloc_glsor3d::experiment::{
+    Glsor3dExperimentConfig, ObjectSet, build_models, run_experiment,
+};
 use objloc_pf::UpdateModel;
 
 #[test]
 fn glsor3d_beats_position_on_pairs() {
-    let mut cfg = ExperimentConfig::quick();
+    let mut cfg = Glsor3dExperimentConfig::quick();
     cfg.sets = vec![ObjectSet::Pairs];
     cfg.updates = vec![UpdateModel::Position, UpdateModel::Glsor3d];
     cfg.particles = 1000;
     let library = build_models(&cfg).expect("models of the five built-in classes");
-    let out = run_experiment(&library, &cfg).expect("the pair maps run");
+    let out =
+        run_experiment(&library, &cfg, &objloc_core::progress::Silent).expect("the pair maps run");
     assert_eq!(
         out.runs.len(),
         2 * 6,

@@ -3,7 +3,7 @@
 //! `cargo run --release -p objloc-hybrid --example experiment -- home [dynamic] [quick] [paper|tuned|fast] [n=<positions>] [figures=<dir>] [trials]`
 
 use objloc_hybrid::environments::Environment;
-use objloc_hybrid::experiment::{ExperimentConfig, run_experiment_with, write_figures};
+use objloc_hybrid::experiment::{HybridExperimentConfig, run_experiment, write_figures};
 use objloc_hybrid::localize::SsmPreset;
 
 fn main() {
@@ -14,7 +14,7 @@ fn main() {
     } else {
         Environment::Home
     };
-    let mut cfg = ExperimentConfig::new(env, has("dynamic"), has("quick"), 1);
+    let mut cfg = HybridExperimentConfig::new(env, has("dynamic"), has("quick"), 1);
     cfg.ssm = if has("paper") {
         SsmPreset::Paper
     } else if has("fast") {
@@ -29,7 +29,7 @@ fn main() {
         cfg.min_inlier_share = x.parse().expect("share=<fraction>");
     }
     let t = std::time::Instant::now();
-    let (mut result, artifacts) = run_experiment_with(&cfg);
+    let (mut result, artifacts) = run_experiment(&cfg, &objloc_core::progress::Silent);
     if let Some(dir) = args.iter().find_map(|a| a.strip_prefix("figures=")) {
         for p in
             write_figures(&result, &artifacts, std::path::Path::new(dir)).expect("figures written")

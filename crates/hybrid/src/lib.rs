@@ -38,34 +38,57 @@
 //! assert!(r.pose_in_world.heading_error(&robot).to_degrees() < 2.0);
 //! ```
 
-pub mod candidate_nodes;
-pub mod coarse_pose;
-pub mod environments;
-pub mod experiment;
-pub mod experiment_trials;
-pub mod features;
-pub mod figures;
-pub mod kabsch3d;
-pub mod localize;
-pub mod map_builder;
-pub mod map_file;
-pub mod node;
-pub mod node_alignment;
-pub mod observation;
-pub mod raster;
-pub mod recognition;
-pub mod spectral;
-pub mod stereo;
-pub mod topological_map;
+/// What the robot perceives at a place: simulated stereo, visual features, the observation, and
+/// object recognition with its spectral geometric check (Sec. 4.1).
+pub mod perception {
+    pub mod features;
+    pub mod observation;
+    pub mod recognition;
+    pub mod spectral;
+    pub mod stereo;
+}
+
+/// The hybrid map: nodes with their depth maps and object models, aligned by odometry, built and
+/// stored (Sec. 3).
+pub mod map {
+    pub mod map_builder;
+    pub mod map_file;
+    pub mod node;
+    pub mod node_alignment;
+    pub mod topological_map;
+}
+
+/// Localization in the map (Sec. 4): candidate nodes, the coarse pose by SVD, the 3D rigid fit,
+/// and the whole pipeline.
+pub mod localization {
+    pub mod candidate_nodes;
+    pub mod coarse_pose;
+    pub mod kabsch3d;
+    pub mod localize;
+}
+
+/// The paper's experiments in simulation: its two environments, the protocol and the figures
+/// (above the runtime stages).
+pub mod experiments {
+    pub mod environments;
+    pub mod experiment;
+    pub mod experiment_trials;
+    pub mod figures;
+    pub mod raster;
+}
+
+pub use experiments::{environments, experiment, experiment_trials, figures, raster};
+pub use localization::{candidate_nodes, coarse_pose, kabsch3d, localize};
+pub use map::{map_builder, map_file, node, node_alignment, topological_map};
+pub use perception::{features, observation, recognition, spectral, stereo};
 
 pub use environments::Environment;
 pub use experiment::{
-    ExperimentArtifacts, ExperimentConfig, ExperimentResult, run_experiment, run_experiment_with,
-    write_figures,
+    ExperimentArtifacts, ExperimentResult, HybridExperimentConfig, run_experiment, write_figures,
 };
 pub use experiment_trials::TrialRecord;
 pub use localize::{HybridResult, LocalizeConfig, LocalizeError, SsmPreset, localize};
 pub use map_builder::{BuildConfig, build_hybrid_map};
-pub use node::{ModelFeature, Node, ObjectModel};
+pub use node::{ModelFeature, Node, NodeObject};
 pub use observation::{Observation, SensorConfig, observe};
 pub use topological_map::{HybridMap, MapArc, Route};

@@ -2,7 +2,7 @@
 
 use objloc_core::{FormatError, Se2};
 use objloc_hybrid::topological_map::{HybridMap, MAP_FORMAT_VERSION, MapArc};
-use objloc_hybrid::{ModelFeature, Node, ObjectModel};
+use objloc_hybrid::{ModelFeature, Node, NodeObject};
 use objloc_scanmatch::DepthMap360;
 use std::path::Path;
 
@@ -16,7 +16,7 @@ fn tiny() -> HybridMap {
         world_pose: Se2::new(k as f64, 0.5, 0.25),
         aligned_pose: Se2::new(k as f64 + 0.01, 0.5, 0.25),
         depth_map: DepthMap360::from_ranges(&ranges),
-        objects: vec![ObjectModel {
+        objects: vec![NodeObject {
             id: 7,
             class: "sofa".into(),
             features: vec![

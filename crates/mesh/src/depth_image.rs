@@ -1,4 +1,5 @@
-//! Depth images, instance label images, pinhole intrinsics and back-projection.
+//! Depth images, instance label images and pinhole intrinsics. Back-projection to an organized
+//! cloud is `objloc_pvhk::OrganizedCloud::from_depth`, the one organized-cloud type.
 //!
 //! Pixel `(u, v)` is column `u` (to the right) and row `v` (down), stored row-major; its
 //! centre sits at integer coordinates, so `cx = 319.5` puts the optical axis at the middle of
@@ -17,14 +18,6 @@ pub enum ImageError {
         height: u32,
         /// Values given.
         len: usize,
-    },
-    /// An image and the intrinsics it is used with differ in size.
-    #[error("image is {image:?} pixels but the intrinsics are for {camera:?}")]
-    SizeMismatch {
-        /// Image width, height.
-        image: (u32, u32),
-        /// Intrinsics width, height.
-        camera: (u32, u32),
     },
 }
 
@@ -76,57 +69,6 @@ impl DepthImage {
     #[must_use]
     pub fn valid_count(&self) -> usize {
         self.data.iter().filter(|&&z| is_valid(z)).count()
-    }
-
-    /// Back-projects every pixel into the optical frame: the organized point grid.
-    ///
-    /// # Errors
-    /// [`ImageError::SizeMismatch`] when the intrinsics are for another image size.
-    pub fn back_project(&self, k: &CameraIntrinsics) -> Result<OrganizedCloud, ImageError> {
-        if (k.width, k.height) != (self.width, self.height) {
-            return Err(ImageError::SizeMismatch {
-                image: (self.width, self.height),
-                camera: (k.width, k.height),
-            });
-        }
-        let w = self.width as usize;
-        let points = self
-            .data
-            .iter()
-            .enumerate()
-            .map(|(i, &z)| {
-                if !is_valid(z) {
-                    return [f32::NAN; 3];
-                }
-                let p = k.back_project((i % w) as f64, (i / w) as f64, f64::from(z));
-                p.map(|c| c as f32)
-            })
-            .collect();
-        Ok(OrganizedCloud {
-            width: self.width,
-            height: self.height,
-            points,
-        })
-    }
-}
-
-/// One 3D point per pixel in the optical frame (metres); NaN where the depth had no data.
-#[derive(Debug, Clone, PartialEq)]
-pub struct OrganizedCloud {
-    /// Columns.
-    pub width: u32,
-    /// Rows.
-    pub height: u32,
-    /// Row-major points.
-    pub points: Vec<[f32; 3]>,
-}
-
-impl OrganizedCloud {
-    /// The point at `(u, v)`, or `None` outside the image or where there is no data.
-    #[must_use]
-    pub fn point(&self, u: u32, v: u32) -> Option<[f32; 3]> {
-        let p = *self.points.get(index(self.width, self.height, u, v)?)?;
-        p[2].is_finite().then_some(p)
     }
 }
 
@@ -225,24 +167,13 @@ mod tests {
     }
 
     #[test]
-    fn back_projection_keeps_the_grid_and_marks_holes() {
-        let k = CameraIntrinsics {
-            width: 4,
-            height: 2,
-            fx: 2.0,
-            fy: 2.0,
-            cx: 1.5,
-            cy: 0.5,
-        };
+    fn valid_pixels_are_counted_and_a_short_buffer_is_refused() {
         let mut d = DepthImage::new(4, 2);
         d.data[5] = 2.0; // u = 1, v = 1
         d.data[6] = f32::NAN;
-        let c = d.back_project(&k).unwrap();
-        assert_eq!(c.point(1, 1), Some([-0.5, 0.5, 2.0]));
-        assert_eq!(c.point(2, 1), None);
-        assert_eq!(c.point(0, 0), None);
+        assert_eq!(d.depth(1, 1), Some(2.0));
+        assert_eq!(d.depth(2, 1), None);
         assert_eq!(d.valid_count(), 1);
-        assert!(d.back_project(&CameraIntrinsics::default()).is_err());
         assert!(DepthImage::from_data(2, 2, vec![0.0; 3]).is_err());
     }
 

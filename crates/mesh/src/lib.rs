@@ -6,8 +6,7 @@
 //!   the file extension. Every reader checks header counts against the file size before it
 //!   allocates, and returns [`FormatError`] naming file, line or element, and what was wrong.
 //! - [`furniture`]: a built-in library of parametric furniture with known symmetry orders.
-//! - [`depth_image`]: depth and label images, camera intrinsics, back-projection to an organized
-//!   point grid; [`png16`]: 16-bit PNG files in the TUM convention (metres × 5000).
+//! - [`depth_image`]: depth and label images, camera intrinsics; [`png16`]: 16-bit PNG files in the TUM convention (metres × 5000).
 //!
 //! # Example
 //!
@@ -36,7 +35,7 @@ pub mod stl;
 pub mod topology;
 pub mod trimesh;
 
-pub use depth_image::{CameraIntrinsics, DepthImage, LabelImage, OrganizedCloud};
+pub use depth_image::{CameraIntrinsics, DepthImage, LabelImage};
 pub use load::{MESH_FILE_LIMIT, load_mesh};
 pub use objloc_core::FormatError;
 pub use trimesh::{Aabb, TriMesh};

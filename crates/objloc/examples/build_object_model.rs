@@ -25,7 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         step_deg: 10.0,
         ..ModelBuildConfig::default()
     };
-    let built = build_library(&sources, &cfg)?;
+    let built = build_library(&sources, &cfg, &objloc_core::progress::Silent)?;
     let saved = save_library(&built.library, &out)?;
     println!(
         "saved {} ({} figures)",
@@ -47,7 +47,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         views_per_class: 20,
         ..EvalConfig::default()
     };
-    let report = evaluate(&library, &sources, &eval)?;
+    let report = evaluate(&library, &sources, &eval, &objloc_core::progress::Silent)?;
     println!(
         "held-out views: class accuracy {:.1} %, median view error {:?}°",
         100.0 * report.overall.class_accuracy,

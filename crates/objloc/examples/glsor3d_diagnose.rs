@@ -4,12 +4,12 @@
 //!
 //! `cargo run --release -p objloc --example glsor3d_diagnose`
 
-use objloc_glsor3d::experiment::{ExperimentConfig, build_models, layouts, world};
+use objloc_glsor3d::experiment::{Glsor3dExperimentConfig, build_models, layouts, world};
 use objloc_glsor3d::simulate_depth;
 use objloc_pvhk::Pvhk;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut cfg = ExperimentConfig::quick();
+    let mut cfg = Glsor3dExperimentConfig::quick();
     let arg = |i: usize| std::env::args().nth(i);
     if let Some(h) = arg(1) {
         cfg.sensor.camera_height = h.parse()?;

@@ -1,7 +1,8 @@
 //! objloc's TUM trajectories and errors against the `evo` tool (PyPI `evo`), the ecosystem's
 //! trajectory evaluator: `evo_ape` must read the files objloc writes and find the same
 //! position and heading RMSE as `objloc eval`. Without `evo_ape` on PATH the test says so and
-//! passes, unless `OBJLOC_REQUIRE_EVO=1` (set by `.ci/reference-checks`, which installs it).
+//! passes, unless `OBJLOC_REQUIRE_EVO=1` (set by `.ci/run`, which installs it from
+//! `.ci/reference-requirements.txt`).
 
 mod common;
 

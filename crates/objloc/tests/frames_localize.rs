@@ -48,7 +48,7 @@ fn build_models(path: &Path) {
         ..ModelBuildConfig::default()
     };
     cfg.sensor.resolution_scale = 0.25;
-    let built = build_library(&sources, &cfg).unwrap();
+    let built = build_library(&sources, &cfg, &objloc_core::progress::Silent).unwrap();
     built.library.bands()[0].library.save(path).unwrap();
 }
 

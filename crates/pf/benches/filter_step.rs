@@ -4,13 +4,13 @@
 //! particles, 1 000 objects, 3 observations < 100 ms; 2 000 particles < 0.5 ms.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use objloc_pf::synthetic_scene::{Scene, build_scene};
+use objloc_pf::synthetic_scene::{SyntheticScene, build_scene};
 use objloc_pf::{FilterConfig, ParticleFilter};
 use std::time::Duration;
 
 /// A filter on `scene` that always resamples (the worst case of a step), driven through
 /// `warmup` frames so that it has converged.
-fn warm_filter(scene: &Scene, particles: usize, warmup: usize) -> ParticleFilter {
+fn warm_filter(scene: &SyntheticScene, particles: usize, warmup: usize) -> ParticleFilter {
     let cfg = FilterConfig {
         particles,
         resample_threshold: 1.0,

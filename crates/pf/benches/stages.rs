@@ -5,7 +5,7 @@
 //! per frame (1–10). Run: `cargo bench -p objloc-pf --bench stages`.
 
 use criterion::{BatchSize, BenchmarkId, Criterion, criterion_group, criterion_main};
-use objloc_pf::synthetic_scene::{Scene, build_scene};
+use objloc_pf::synthetic_scene::{SyntheticScene, build_scene};
 use objloc_pf::{
     Appearance, FilterConfig, ParticleFilter, Particles, anchor_estimate, object_update,
     prediction, resampling,
@@ -14,7 +14,7 @@ use std::hint::black_box;
 use std::time::Duration;
 
 /// The particles of a filter converged on `scene`, and the filter (for its index and config).
-fn converged(scene: &Scene, particles: usize) -> ParticleFilter {
+fn converged(scene: &SyntheticScene, particles: usize) -> ParticleFilter {
     let cfg = FilterConfig {
         particles,
         ..FilterConfig::default()

@@ -33,7 +33,7 @@ pub struct SceneFrame {
 
 /// The map and a closed loop of [`FRAMES`] frames.
 #[derive(Debug, Clone)]
-pub struct Scene {
+pub struct SyntheticScene {
     /// The object map.
     pub map: ObjectMap,
     /// The frames, to be replayed cyclically (the path is closed).
@@ -43,7 +43,7 @@ pub struct Scene {
 /// A scene with `objects` map objects and up to `observations` objects seen per frame (the
 /// nearest ones within 6 m of the robot).
 #[must_use]
-pub fn build_scene(objects: usize, observations: usize, seed: u64) -> Scene {
+pub fn build_scene(objects: usize, observations: usize, seed: u64) -> SyntheticScene {
     let side = ((objects.max(1) as f64) * 9.0).sqrt().max(6.0);
     let mut rng = stream(seed, &[0x5CE7E]);
     let objs: Vec<MapObject> = (0..objects)
@@ -77,7 +77,7 @@ pub fn build_scene(objects: usize, observations: usize, seed: u64) -> Scene {
             observe(&map, pose, observations)
         })
         .collect();
-    Scene { map, frames }
+    SyntheticScene { map, frames }
 }
 
 /// What a robot at `pose` sees of `map`: the `observations` nearest objects within 6 m, and

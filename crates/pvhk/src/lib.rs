@@ -32,26 +32,55 @@
 //! assert!(rho(&a, &b, &dist) < rho(&a, &c, &dist));
 //! ```
 
-pub mod bank_scan;
-mod bank_tail;
-pub mod boundary;
-pub mod cloud;
-pub mod cloud_io;
+/// Stage 1, the input: organized and unorganized clouds, their files, synthetic views.
+pub mod input {
+    pub mod cloud;
+    pub mod cloud_io;
+    pub mod synthetic;
+}
+
+/// Stage 2: the partial view as a triangle mesh and its outer boundary (the heat source).
+pub mod meshing {
+    pub mod boundary;
+    pub mod partial_view_mesh;
+}
+
+/// Stage 3: the cotangent Laplace–Beltrami operator and mass matrix, the elimination order of
+/// its sparse Cholesky factor, and the heat kernel steps.
+pub mod diffusion {
+    pub mod grid_ordering;
+    pub mod heat;
+    pub mod heat_operator;
+    pub mod laplacian;
+}
+
+/// Stage 5, after the descriptor itself ([`crate::descriptor`], Eq. 1–3 of GLSOR-3D): comparing
+/// descriptors, the modified Hausdorff distance ρ and the scans of a descriptor bank.
+pub mod matching {
+    pub mod bank_scan;
+    pub(crate) mod bank_tail;
+    pub mod descriptor_bank;
+    pub mod distance;
+    pub mod lane_ops;
+}
+
+/// Stage 6: object models (descriptors by view angle), building them, and the soft classifier
+/// over a library of them.
+pub mod models {
+    pub mod model_builder;
+    pub mod object_model;
+    pub mod soft_classifier;
+}
+
+pub use diffusion::{grid_ordering, heat, heat_operator, laplacian};
+pub use input::{cloud, cloud_io, synthetic};
+pub(crate) use matching::bank_tail;
+pub use matching::{bank_scan, descriptor_bank, distance, lane_ops};
+pub use meshing::{boundary, partial_view_mesh};
+pub use models::{model_builder, object_model, soft_classifier};
 pub mod descriptor;
-pub mod descriptor_bank;
-pub mod distance;
 pub mod error;
 pub mod figure;
-pub mod grid_ordering;
-pub mod heat;
-pub mod heat_operator;
-pub mod lane_ops;
-pub mod laplacian;
-pub mod model_builder;
-pub mod object_model;
-pub mod partial_view_mesh;
-pub mod soft_classifier;
-pub mod synthetic;
 mod vec3;
 
 pub use boundary::{BoundaryLoop, LoopPoint};

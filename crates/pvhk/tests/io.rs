@@ -168,3 +168,30 @@ fn the_real_binary_ply_meshes_read_as_vertex_clouds() {
         "z range {bottom} … {top}"
     );
 }
+
+/// A dense unorganized cloud (100 489 points, a sensor's full-resolution view of a large
+/// object) is gridded, meshed at a stride above 1 and described; its virtual grid has no image
+/// border, so it is never refused as "touching the border" (it was, above ~20 000 points).
+#[test]
+fn a_dense_unorganized_cloud_is_described_not_refused_at_the_border() {
+    use objloc_pvhk::UnorganizedCloud;
+    let n = 317;
+    let mut points = Vec::with_capacity(n * n);
+    for j in 0..n {
+        for i in 0..n {
+            let (x, y) = (
+                -0.4 + 0.8 * i as f64 / (n - 1) as f64,
+                -0.3 + 0.6 * j as f64 / (n - 1) as f64,
+            );
+            // A bump on a slanted board, 2 m in front of the camera.
+            let z = 2.0 + 0.3 * y - 0.15 * (-(x * x + y * y) / 0.02).exp();
+            points.push([x, y, z]);
+        }
+    }
+    assert!(points.len() > 100_000);
+    let cloud = UnorganizedCloud { points }.to_organized(None).unwrap();
+    let cfg = PvhkConfig::default();
+    let d = compute_descriptor(&cloud, &cfg).expect("a dense cloud is described");
+    assert!(d.values.iter().all(|v| v.is_finite()));
+    assert!(d.values.iter().any(|&v| v > 0.0));
+}

@@ -1,6 +1,8 @@
 //! Writes meshes and objloc's L, M, outer loop and heat to a directory and runs
 //! `tests/reference/check_against_libigl.py` on them. Skips (with a message) when python3 with
-//! libigl and scipy is absent; install: `pip install libigl==2.6.1 scipy==1.16.3 numpy==2.3.5`.
+//! libigl and scipy is absent, unless `OBJLOC_REQUIRE_LIBIGL=1` (set by `.ci/run`, which installs
+//! the pinned wheels of `.ci/reference-requirements.txt`); install them with
+//! `pip install -r .ci/reference-requirements.txt`.
 
 mod common;
 use common::{flat_cloud, full_mesh};
@@ -49,6 +51,10 @@ fn python_has_igl() -> bool {
 #[test]
 fn laplacian_mass_boundary_and_heat_match_libigl_and_scipy() {
     if !python_has_igl() {
+        assert!(
+            std::env::var("OBJLOC_REQUIRE_LIBIGL").as_deref() != Ok("1"),
+            "OBJLOC_REQUIRE_LIBIGL=1 but python3 cannot import igl, scipy and numpy"
+        );
         eprintln!(
             "skipped: python3 with libigl + scipy not present (pip install libigl==2.6.1 scipy==1.16.3 numpy==2.3.5)"
         );

@@ -62,7 +62,9 @@ fn classify(c: &mut Criterion) {
         lambda_rule: objloc_pvhk::LambdaRule::NeighbourViews,
         ..ModelBuildConfig::default()
     };
-    let lib = build_library(&sources, &cfg).unwrap().library;
+    let lib = build_library(&sources, &cfg, &objloc_core::progress::Silent)
+        .unwrap()
+        .library;
     let d = lib.models()[0].views[3].descriptor.clone();
     c.bench_function("recognize_descriptor_7_classes_5deg", |b| {
         b.iter(|| recognize_descriptor(&lib, black_box(&d), None).unwrap())

@@ -148,7 +148,8 @@ fn main() {
             _ => ObjectSource::from_mesh_dir(&mesh_dir, PROTOTYPE_MESHES).expect("meshes"),
         };
         let t = Instant::now();
-        let built = build_library(&sources, &build).expect("library");
+        let built =
+            build_library(&sources, &build, &objloc_core::progress::Silent).expect("library");
         let build_s = t.elapsed().as_secs_f64();
         if let Some(dir) = &args.out {
             save_library(&built.library, &dir.join(set)).expect("save");

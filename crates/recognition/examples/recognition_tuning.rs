@@ -120,7 +120,7 @@ fn main() {
             sensor,
             ..EvalConfig::default()
         };
-        let lib = build_library(&sources, &build)
+        let lib = build_library(&sources, &build, &objloc_core::progress::Silent)
             .expect("library")
             .library
             .bands()[0]

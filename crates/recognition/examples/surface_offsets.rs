@@ -22,7 +22,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         lambda_rule: LambdaRule::NeighbourViews,
         ..ModelBuildConfig::default()
     };
-    let built = build_library(&sources, &cfg)?;
+    let built = build_library(&sources, &cfg, &objloc_core::progress::Silent)?;
     println!(
         "class         views  mean|δ|  max|δ|  rms    δ(0°)            δ(90°)           δ(180°)          half-extents     radius"
     );

@@ -37,7 +37,7 @@
 //! // Models of two built-ins, one view every 10°, saved as JSON with a Fig. 4(b) per class.
 //! let sources = vec![ObjectSource::builtin("chair_a")?, ObjectSource::builtin("sofa")?];
 //! let cfg = ModelBuildConfig { step_deg: 10.0, ..ModelBuildConfig::default() };
-//! let built = build_library(&sources, &cfg)?;
+//! let built = build_library(&sources, &cfg, &objloc_core::progress::Silent)?;
 //! save_library(&built.library, Path::new("models"))?;
 //! // Recognize a partial view from a point cloud (PLY/PCD) or a depth PNG.
 //! let view = ViewSource::from_path(Path::new("view.ply"))?;
@@ -66,8 +66,7 @@ pub mod view_sampling;
 pub use error::RecognitionError;
 pub use lambda_readings::{LambdaComparison, LambdaReading, compare_lambda_readings};
 pub use library::{
-    BuiltLibrary, LIBRARY_FILE, SavedLibrary, build_library, build_library_with, library_of,
-    load_library, save_library,
+    BuiltLibrary, LIBRARY_FILE, SavedLibrary, build_library, library_of, load_library, save_library,
 };
 pub use model_from_depth_folder::{FolderModelConfig, build_model_from_folder};
 pub use model_from_mesh::{
@@ -77,8 +76,7 @@ pub use model_from_mesh::{
 pub use object_source::{ObjectSource, PROTOTYPE_MESHES, SHARED_MESH_SYMMETRY, sources_for};
 pub use range_bands::{BandSelection, BandedLibrary, RangeBand};
 pub use recognition_eval::{
-    ConfusionMatrix, EvalConfig, EvalReport, TestSet, evaluate, evaluate_with, sample_test_views,
-    score,
+    ConfusionMatrix, EvalConfig, EvalReport, TestSet, evaluate, sample_test_views, score,
 };
 pub use recognition_stats::ClassStats;
 pub use recognize::{

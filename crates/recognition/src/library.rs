@@ -87,15 +87,9 @@ pub fn band_config(cfg: &ModelBuildConfig, b: usize) -> ModelBuildConfig {
 /// of all bands (at the defaults 3 × 72 views of an asymmetric object, 6 per 10° bin, at 1.6,
 /// 2.1 and 2.7 m): the offset changes little with the range, and a robot sees objects over that
 /// whole interval. No view is rendered for them beyond the models' own.
+///
+/// Tells `progress` as each model of each band is built.
 pub fn build_library(
-    sources: &[ObjectSource],
-    cfg: &ModelBuildConfig,
-) -> Result<BuiltLibrary, RecognitionError> {
-    build_library_with(sources, cfg, &objloc_core::progress::Silent)
-}
-
-/// [`build_library`], telling `progress` as each model of each band is built.
-pub fn build_library_with(
     sources: &[ObjectSource],
     cfg: &ModelBuildConfig,
     progress: &dyn objloc_core::progress::Progress,

@@ -124,16 +124,9 @@ pub struct ConfusionMatrix {
 }
 
 /// Renders and describes the test views of `sources` and scores them against `library`.
+///
+/// Tells `progress` as each class's test views are rendered and described.
 pub fn evaluate(
-    library: &BandedLibrary,
-    sources: &[ObjectSource],
-    cfg: &EvalConfig,
-) -> Result<EvalReport, RecognitionError> {
-    evaluate_with(library, sources, cfg, &objloc_core::progress::Silent)
-}
-
-/// [`evaluate`], telling `progress` as each class's test views are rendered and described.
-pub fn evaluate_with(
     library: &BandedLibrary,
     sources: &[ObjectSource],
     cfg: &EvalConfig,

@@ -45,7 +45,7 @@
 
 use crate::RecognitionError;
 use nalgebra::{Isometry3, Point3};
-use objloc_core::angle::wrap_2pi;
+use objloc_core::angle::{interpolate_circular_bins, wrap_2pi};
 use objloc_mesh::TriMesh;
 use objloc_pvhk::OrganizedCloud;
 use serde::{Deserialize, Serialize};
@@ -145,19 +145,10 @@ impl SurfaceOffsets {
     /// `objloc_pf::ObservationOffsets::offset` reads its table.
     #[must_use]
     pub fn offset(&self, view: f64) -> [f64; 2] {
-        let b = self.bins;
-        if b == 0 || self.offsets.len() != b {
+        if self.offsets.len() != self.bins {
             return [0.0, 0.0];
         }
-        let f = wrap_2pi(view) * (b as f64 / TAU) - 0.5;
-        let (i, t) = if f < 0.0 {
-            (b - 1, f + 1.0)
-        } else {
-            let i = (f as usize).min(b - 1);
-            (i, f - i as f64)
-        };
-        let (a, c) = (self.offsets[i], self.offsets[(i + 1) % b]);
-        [a[0] + t * (c[0] - a[0]), a[1] + t * (c[1] - a[1])]
+        interpolate_circular_bins(&self.offsets, view)
     }
 
     /// The bin a view angle falls in, `⌊v / (2π / bins)⌋` with `v` wrapped to `[0, 2π)`.

@@ -1,8 +1,16 @@
 //! A partial view from files: a depth PNG (16-bit, TUM convention: metres × 5000, 0 = no data)
-//! with an optional instance-label PNG and label id, or a mask PNG; or a PLY / PCD point cloud
-//! in the sensor frame (x right, y down, z forward). Every error names the file.
+//! with an optional instance-label PNG and label id, or a mask PNG; or a PLY / PCD point cloud.
+//! Every error names the file.
+//!
+//! **objloc's point-cloud frame**: a cloud file holds metres in the camera's *optical* frame —
+//! x right, y down, z forward, the camera at the origin — as a depth-camera driver publishes
+//! `sensor_msgs/PointCloud2` in `*_optical_frame`, and as `objloc segment --ply` writes its views.
+//! A cloud in another frame is read with the transform that takes its points into the optical
+//! frame ([`ViewSource::PointCloud::optical_from_cloud`]); [`optical_from_camera_link`] is the
+//! one for a ROS body frame at the camera (`camera_link`: x forward, y left, z up, REP 103).
 
 use crate::RecognitionError;
+use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion};
 use objloc_core::FormatError;
 use objloc_mesh::CameraIntrinsics;
 use objloc_mesh::png16::read_depth_png;
@@ -46,11 +54,39 @@ pub enum ViewSource {
         /// The object's pixels.
         selection: PixelSelection,
     },
-    /// A PLY or PCD point cloud (by extension), sensor frame.
+    /// A PLY or PCD point cloud (by extension).
     PointCloud {
         /// The cloud file.
         path: PathBuf,
+        /// The rigid transform `T` that takes the file's points into the camera's optical frame,
+        /// `p_optical = T · p_file`; `None`: the file is in the optical frame already (objloc's
+        /// convention, see the module documentation).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        optical_from_cloud: Option<Isometry3<f64>>,
     },
+}
+
+/// The transform from a ROS body frame at the camera (`camera_link`: x forward, y left, z up) to
+/// the camera's optical frame (x right, y down, z forward): `x_o = −y_b`, `y_o = −z_b`,
+/// `z_o = x_b`. Its inverse is the `rpy = (−π/2, 0, −π/2)` static transform that ROS camera
+/// drivers publish from `camera_link` to `camera_optical_frame`.
+#[must_use]
+pub fn optical_from_camera_link() -> Isometry3<f64> {
+    let m = nalgebra::Matrix3::new(0.0, -1.0, 0.0, 0.0, 0.0, -1.0, 1.0, 0.0, 0.0);
+    Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(m)),
+    )
+}
+
+/// The transform `[x, y, z, roll, pitch, yaw]` (metres, radians; ROS's fixed-axis convention,
+/// `R = Rz(yaw)·Ry(pitch)·Rx(roll)`) as an isometry, as `--optical-from-cloud` takes it.
+#[must_use]
+pub fn isometry_from_xyz_rpy(v: [f64; 6]) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(v[0], v[1], v[2]),
+        UnitQuaternion::from_euler_angles(v[3], v[4], v[5]),
+    )
 }
 
 impl ViewSource {
@@ -65,6 +101,7 @@ impl ViewSource {
             }),
             "ply" | "pcd" => Ok(Self::PointCloud {
                 path: path.to_path_buf(),
+                optical_from_cloud: None,
             }),
             e => Err(FormatError::file(
                 path,
@@ -79,7 +116,7 @@ impl ViewSource {
     pub fn file(&self) -> &Path {
         match self {
             Self::DepthPng { depth, .. } => depth,
-            Self::PointCloud { path } => path,
+            Self::PointCloud { path, .. } => path,
         }
     }
 
@@ -100,11 +137,20 @@ impl ViewSource {
                 intrinsics,
                 selection,
             } => load_depth_view(depth, intrinsics.as_ref(), selection, focal_px),
-            Self::PointCloud { path } => {
-                let cloud = match extension(path).as_str() {
+            Self::PointCloud {
+                path,
+                optical_from_cloud,
+            } => {
+                let mut cloud = match extension(path).as_str() {
                     "pcd" => read_pcd_cloud(path)?,
                     _ => read_ply_cloud(path)?,
                 };
+                if let Some(t) = optical_from_cloud {
+                    for p in &mut cloud.points {
+                        let q = t * Point3::new(p[0], p[1], p[2]);
+                        *p = [q.x, q.y, q.z];
+                    }
+                }
                 cloud
                     .to_organized(
                         focal_px

@@ -187,7 +187,10 @@ pub fn entry_source(dir: &Path, e: &ViewEntry, intrinsics: Option<CameraIntrinsi
         .extension()
         .is_some_and(|x| x.eq_ignore_ascii_case("png"));
     if !is_png {
-        return ViewSource::PointCloud { path: file };
+        return ViewSource::PointCloud {
+            path: file,
+            optical_from_cloud: None,
+        };
     }
     let selection = match (&e.label, e.label_id, &e.mask) {
         (Some(l), Some(id), _) => PixelSelection::Label {

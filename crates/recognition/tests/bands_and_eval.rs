@@ -28,7 +28,9 @@ fn all_bands_takes_the_smaller_rho_and_nearest_depth_the_matching_band() {
         ObjectSource::builtin("chair_a").unwrap(),
         ObjectSource::builtin("sofa").unwrap(),
     ];
-    let mut lib = build_library(&sources, &two_band_config()).unwrap().library;
+    let mut lib = build_library(&sources, &two_band_config(), &objloc_core::progress::Silent)
+        .unwrap()
+        .library;
     assert_eq!(lib.bands().len(), 2);
     let far = lib.bands()[1].view_depth_m[0];
     let near = lib.bands()[0].view_depth_m[0];
@@ -58,7 +60,9 @@ fn all_bands_takes_the_smaller_rho_and_nearest_depth_the_matching_band() {
 #[test]
 fn banded_and_plain_library_files_both_load() {
     let sources = [ObjectSource::builtin("trash_square").unwrap()];
-    let lib = build_library(&sources, &two_band_config()).unwrap().library;
+    let lib = build_library(&sources, &two_band_config(), &objloc_core::progress::Silent)
+        .unwrap()
+        .library;
     let dir = tempfile::tempdir().unwrap();
     save_library(&lib, dir.path()).unwrap();
     let back = load_library(dir.path()).unwrap();
@@ -134,13 +138,15 @@ fn the_evaluation_report_adds_up() {
         ObjectSource::builtin("chair_a").unwrap(),
         ObjectSource::builtin("trash_square").unwrap(),
     ];
-    let lib = build_library(&sources, &coarse_build()).unwrap().library;
+    let lib = build_library(&sources, &coarse_build(), &objloc_core::progress::Silent)
+        .unwrap()
+        .library;
     let cfg = EvalConfig {
         views_per_class: 6,
         sensor: small_sensor(),
         ..EvalConfig::default()
     };
-    let report = evaluate(&lib, &sources, &cfg).unwrap();
+    let report = evaluate(&lib, &sources, &cfg, &objloc_core::progress::Silent).unwrap();
     let c = &report.confusion;
     assert_eq!(c.counts.len(), 2);
     for (k, row) in c.counts.iter().enumerate() {
@@ -160,14 +166,22 @@ fn the_evaluation_report_adds_up() {
     assert!(bin.median_view_error_mod_symmetry_deg <= bin.median_view_error_deg);
     let json = serde_json::to_value(&report).unwrap();
     assert!(json["overall"]["median_view_error_mod_180_deg"].is_number());
-    assert!(evaluate(&lib, &[ObjectSource::builtin("robot").unwrap()], &cfg).is_err());
+    assert!(
+        evaluate(
+            &lib,
+            &[ObjectSource::builtin("robot").unwrap()],
+            &cfg,
+            &objloc_core::progress::Silent
+        )
+        .is_err()
+    );
     // Test views at another resolution than the library's are refused.
     let fine = EvalConfig {
         sensor: SensorConfig::default(),
         ..cfg.clone()
     };
     assert!(matches!(
-        evaluate(&lib, &sources, &fine),
+        evaluate(&lib, &sources, &fine, &objloc_core::progress::Silent),
         Err(objloc_recognition::RecognitionError::InvalidConfig(_))
     ));
     // The sources of a library's classes, for `recognize-eval --models DIR`.

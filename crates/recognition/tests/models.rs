@@ -88,7 +88,7 @@ fn a_library_round_trips_through_its_directory_with_one_figure_per_model() {
         ObjectSource::builtin("chair_a").unwrap(),
         ObjectSource::builtin("trash_square").unwrap(),
     ];
-    let built = build_library(&sources, &coarse_build()).unwrap();
+    let built = build_library(&sources, &coarse_build(), &objloc_core::progress::Silent).unwrap();
     assert_eq!(built.reports.len(), 2);
     let dir = tempfile::tempdir().unwrap();
     let saved = save_library(&built.library, dir.path()).unwrap();

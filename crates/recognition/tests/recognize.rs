@@ -24,7 +24,9 @@ fn library() -> &'static BandedLibrary {
             .map(|n| ObjectSource::builtin(n).unwrap())
             .collect();
         sources.push(asymmetric_object());
-        build_library(&sources, &medium_build()).unwrap().library
+        build_library(&sources, &medium_build(), &objloc_core::progress::Silent)
+            .unwrap()
+            .library
     })
 }
 

@@ -131,7 +131,7 @@ fn bits(t: &SurfaceOffsets) -> Vec<u64> {
 #[test]
 fn the_library_pools_its_bands_and_keeps_the_offsets_bit_for_bit_through_its_file() {
     let sources = [long_box(1), ObjectSource::builtin("trash_square").unwrap()];
-    let built = build_library(&sources, &two_band_build()).unwrap();
+    let built = build_library(&sources, &two_band_build(), &objloc_core::progress::Silent).unwrap();
     let lib = &built.library;
     let t = lib.surface_offsets("long_box").unwrap();
     // Both bands' 12 ring views.
@@ -164,7 +164,12 @@ fn the_library_pools_its_bands_and_keeps_the_offsets_bit_for_bit_through_its_fil
 
 #[test]
 fn a_library_file_without_offsets_still_loads_and_one_naming_an_unknown_class_does_not() {
-    let built = build_library(&[long_box(1)], &coarse_build()).unwrap();
+    let built = build_library(
+        &[long_box(1)],
+        &coarse_build(),
+        &objloc_core::progress::Silent,
+    )
+    .unwrap();
     let dir = tempfile::tempdir().unwrap();
     let saved = save_library(&built.library, dir.path()).unwrap();
     let text = std::fs::read_to_string(&saved.library).unwrap();

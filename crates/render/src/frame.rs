@@ -10,7 +10,7 @@ use objloc_core::Se2;
 use objloc_core::error::FormatError;
 use objloc_core::rng::{label, stream};
 use objloc_mesh::png16::{write_depth_png, write_label_png};
-use objloc_mesh::{DepthImage, LabelImage, OrganizedCloud};
+use objloc_mesh::{DepthImage, LabelImage};
 use serde::Serialize;
 use std::path::Path;
 
@@ -28,16 +28,6 @@ pub struct Frame {
 }
 
 impl Frame {
-    /// The organized point grid in the optical frame.
-    #[must_use]
-    pub fn points(&self, camera: &DepthCamera) -> OrganizedCloud {
-        let mut k = camera.intrinsics;
-        (k.width, k.height) = (self.depth.width, self.depth.height);
-        self.depth
-            .back_project(&k)
-            .expect("intrinsics resized to the image")
-    }
-
     /// What the frame shows, for reports: valid pixels, depth range, pixels per instance.
     #[must_use]
     pub fn summary(&self, scene: &Scene) -> FrameSummary {

@@ -38,4 +38,4 @@ pub use frame::{Frame, FrameSummary, InstancePixels, Renderer, render_frame, ren
 pub use horizontal_scan::{HorizontalScan, ScanConfig, render_scan};
 pub use noise::{NoiseModel, Quantization};
 pub use scene::{NO_INSTANCE, Scene, SceneObject, Wall};
-pub use world::{ModelLibrary, WorldError, scene_from_map};
+pub use world::{ClassMeshes, WorldError, scene_from_map};

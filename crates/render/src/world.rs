@@ -1,7 +1,7 @@
 //! Scenes from objloc object maps: every map object `o_k = (c_k, [x_k, y_k], θ_k)` stands on
 //! the floor as the model of its class, inside walls along the map bounds.
 //!
-//! Models come from a [`ModelLibrary`]: a mesh file `<class>.{ply,obj,off,stl}` in an optional
+//! Models come from a [`ClassMeshes`]: a mesh file `<class>.{ply,obj,off,stl}` in an optional
 //! directory (e.g. `../shared/data/meshes` with classes such as `ChairA_01`), else the
 //! built-in furniture of that name (`chair_a`, `sofa`, …; see
 //! [`objloc_mesh::furniture::CATALOG`]).
@@ -47,22 +47,22 @@ pub enum WorldError {
 
 /// Object models by class, loaded once and shared by every instance.
 #[derive(Debug, Default)]
-pub struct ModelLibrary {
+pub struct ClassMeshes {
     dir: Option<PathBuf>,
     cache: HashMap<String, Arc<TriMesh>>,
 }
 
-impl ModelLibrary {
+impl ClassMeshes {
     /// The built-in furniture only.
     #[must_use]
     pub fn builtin() -> Self {
-        ModelLibrary::default()
+        ClassMeshes::default()
     }
 
     /// Mesh files in `dir` first, then the built-ins.
     #[must_use]
     pub fn with_dir(dir: impl Into<PathBuf>) -> Self {
-        ModelLibrary {
+        ClassMeshes {
             dir: Some(dir.into()),
             cache: HashMap::new(),
         }
@@ -112,7 +112,7 @@ impl ModelLibrary {
 /// unreadable mesh file.
 pub fn scene_from_map(
     map: &ObjectMap,
-    models: &mut ModelLibrary,
+    models: &mut ClassMeshes,
     wall_height: f64,
 ) -> Result<Scene, WorldError> {
     let (min, max) = (map.bounds.min, map.bounds.max);
@@ -243,7 +243,7 @@ mod tests {
             objloc_mesh::ply::PlyEncoding::Ascii,
         )
         .unwrap();
-        let mut lib = ModelLibrary::with_dir(dir.path());
+        let mut lib = ClassMeshes::with_dir(dir.path());
         let scene = scene_from_map(
             &map(vec![
                 object(3, "sofa"),
@@ -270,7 +270,7 @@ mod tests {
 
     #[test]
     fn unknown_classes_and_bad_ids_are_reported() {
-        let mut lib = ModelLibrary::builtin();
+        let mut lib = ClassMeshes::builtin();
         let e = scene_from_map(&map(vec![object(1, "wardrobe")]), &mut lib, 2.5)
             .unwrap_err()
             .to_string();

@@ -44,7 +44,11 @@ fn distance_to_triangle(mesh: &TriMesh, t: usize, p: Vector3<f64>) -> f64 {
 /// Checks every labelled pixel of a noiseless frame; returns the labelled pixel count per id.
 fn check_labels(scene: &Scene, cam: &DepthCamera, pose: Se2) -> Vec<(u16, usize)> {
     let f = render_frame(scene, cam, pose, &NoiseModel::noiseless(), 3);
-    let points = f.points(cam);
+    // The optical-frame point of each pixel (the back-projection of the depth).
+    let k = cam.intrinsics;
+    let w = f.depth.width as usize;
+    let point =
+        |i: usize| k.back_project((i % w) as f64, (i / w) as f64, f64::from(f.depth.data[i]));
     let world_from_camera = cam.world_from_camera(pose);
     let mut counts = Vec::new();
     for id in f.labels.instances() {
@@ -56,7 +60,7 @@ fn check_labels(scene: &Scene, cam: &DepthCamera, pose: Se2) -> Vec<(u16, usize)
                 continue;
             }
             n += 1;
-            let p = points.points[i].map(f64::from);
+            let p = point(i);
             assert!(p[2] > 0.0, "labelled pixel {i} has no depth");
             let local = o.pose.inverse() * (world_from_camera * Point3::from(p));
             assert!(

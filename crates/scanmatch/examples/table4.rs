@@ -65,7 +65,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ),
             None => {
                 let mine: Vec<_> = trials.iter().filter(|t| t.log == name).cloned().collect();
-                run_trials(name, &scans, &mine, &methods, seed)
+                run_trials(
+                    name,
+                    &scans,
+                    &mine,
+                    &methods,
+                    seed,
+                    &objloc_core::progress::Silent,
+                )
             }
         };
         for r in &new {

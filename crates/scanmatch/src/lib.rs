@@ -51,25 +51,54 @@
 //! }
 //! ```
 
-pub mod benchmark;
-pub mod carmen;
-pub mod correlative;
-pub mod depth_map;
-pub mod icp_point_to_line;
-pub mod icp_point_to_point;
-pub mod kabsch;
-pub mod likelihood_grid;
-pub mod matcher;
-pub mod methods;
-pub mod nearest;
-pub mod polar_lookup;
-pub mod render;
-pub mod scan;
-pub mod similarity;
-pub mod ssm_config;
-mod ssm_sampling;
-pub mod stochastic_scan_matching;
-pub mod trials;
+/// Scans as sensors give them: bearings and ranges, point sets, the 360-bin depth map,
+/// sampling a polyline at whole degrees, CARMEN logs.
+pub mod scans {
+    pub mod carmen;
+    pub mod depth_map;
+    pub mod render;
+    pub mod scan;
+}
+
+/// What the matchers share: nearest neighbours, the closed-form rigid fit, the likelihood grid.
+pub mod correspondence {
+    pub mod kabsch;
+    pub mod likelihood_grid;
+    pub mod nearest;
+}
+
+/// The scan matchers behind one trait: ICP point-to-point and point-to-line, correlative
+/// search, and the named configurations.
+pub mod matchers {
+    pub mod correlative;
+    pub mod icp_point_to_line;
+    pub mod icp_point_to_point;
+    pub mod matcher;
+    pub mod methods;
+}
+
+/// Stochastic scan matching of the hybrid-map paper: the similarity of Eq. 20–22 and 28, its
+/// polar lookup, the sampling and the search.
+pub mod ssm {
+    pub mod polar_lookup;
+    pub mod similarity;
+    pub mod ssm_config;
+    pub(crate) mod ssm_sampling;
+    pub mod stochastic_scan_matching;
+}
+
+/// The Table 4 protocol on real logs: trials and their runner.
+pub mod evaluation {
+    pub mod benchmark;
+    pub mod trials;
+}
+
+pub use correspondence::{kabsch, likelihood_grid, nearest};
+pub use evaluation::{benchmark, trials};
+pub use matchers::{correlative, icp_point_to_line, icp_point_to_point, matcher, methods};
+pub use scans::{carmen, depth_map, render, scan};
+pub(crate) use ssm::ssm_sampling;
+pub use ssm::{polar_lookup, similarity, ssm_config, stochastic_scan_matching};
 
 pub use carmen::{CarmenLog, CarmenOptions, CarmenScan, read_carmen};
 pub use correlative::{Correlative, CorrelativeConfig};

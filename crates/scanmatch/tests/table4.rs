@@ -68,6 +68,7 @@ fn correlative_search_nears_the_ceiling_on_real_pairs() {
         &trials,
         &[Method::IcpAtReference, Method::CorrelativeIcp],
         11,
+        &objloc_core::progress::Silent,
     );
     let (ceiling, correlative) = (&rows[0], &rows[1]);
     assert_eq!(

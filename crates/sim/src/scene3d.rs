@@ -16,7 +16,7 @@ use objloc_core::FormatError;
 use objloc_core::Se2;
 use objloc_core::occupancy_grid::{Cell, OccupancyGrid};
 use objloc_mesh::furniture::primitives::cylinder;
-use objloc_render::{ModelLibrary, Scene, SceneObject, Wall, WorldError, scene_from_map};
+use objloc_render::{ClassMeshes, Scene, SceneObject, Wall, WorldError, scene_from_map};
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::sync::Arc;
@@ -120,8 +120,8 @@ pub fn build_scene(world: &World, base: &Path) -> Result<Scene, SceneError> {
         .ok_or_else(|| SceneError::NoMap(world.name.clone()))?;
     let spec = world.scene.clone().unwrap_or_default();
     let mut models = match &spec.models_dir {
-        Some(dir) => ModelLibrary::with_dir(base.join(dir)),
-        None => ModelLibrary::builtin(),
+        Some(dir) => ClassMeshes::with_dir(base.join(dir)),
+        None => ClassMeshes::builtin(),
     };
     let mut scene = scene_from_map(map, &mut models, spec.wall_height)?;
     for w in &spec.walls {

@@ -2,7 +2,7 @@
 
 use objloc_eval::figures::{Series, error_per_step, particle_snapshot};
 use objloc_glsor3d::experiment::{
-    ExperimentConfig, ExperimentOutput, build_models, run_experiment_with,
+    ExperimentOutput, Glsor3dExperimentConfig, build_models, run_experiment,
 };
 use std::path::{Path, PathBuf};
 
@@ -163,9 +163,9 @@ pub fn parse_object_set(s: &str) -> Result<objloc_glsor3d::experiment::ObjectSet
 
 fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
     let mut cfg = if a.quick {
-        ExperimentConfig::quick()
+        Glsor3dExperimentConfig::quick()
     } else {
-        ExperimentConfig::full()
+        Glsor3dExperimentConfig::full()
     };
     if let Some(j) = a.particles {
         cfg.particles = usize::try_from(j)?;
@@ -190,7 +190,7 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
         cfg.position_correction = objloc_glsor3d::position_bias::PositionCorrection::None;
     }
     let library = build_models(&cfg)?;
-    let out = run_experiment_with(&library, &cfg, &super::progress::Bar::new())
+    let out = run_experiment(&library, &cfg, &super::progress::Bar::new())
         .map_err(|e| anyhow::anyhow!("{e}"))?;
     std::fs::create_dir_all(&a.out)?;
     write_figures(&out, &a.out)?;
@@ -220,10 +220,10 @@ fn hybrid(a: &HybridArgs) -> anyhow::Result<()> {
         "office" => objloc_hybrid::Environment::Office,
         other => anyhow::bail!("--env is `{other}`, expected home or office"),
     };
-    let mut cfg = objloc_hybrid::ExperimentConfig::new(env, a.dynamic, a.quick, a.seed);
+    let mut cfg = objloc_hybrid::HybridExperimentConfig::new(env, a.dynamic, a.quick, a.seed);
     cfg.ssm = a.ssm;
     let (result, artifacts) =
-        objloc_hybrid::experiment::run_experiment_with_progress(&cfg, &super::progress::Bar::new());
+        objloc_hybrid::experiment::run_experiment(&cfg, &super::progress::Bar::new());
     let dir = a.out.join(format!(
         "{}-{}",
         a.env,

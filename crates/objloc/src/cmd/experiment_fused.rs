@@ -1,7 +1,7 @@
 //! `objloc experiment fused`: objects only, scan only and both in one filter, in rooms of the
 //! real Willow Garage floor plan furnished with real meshes.
 
-use objloc_fused::experiment::{ExperimentConfig, run_experiment_with};
+use objloc_fused::experiment::{FusedExperimentConfig, run_experiment};
 use objloc_fused::{ExperimentOutput, ScanModel};
 use std::path::PathBuf;
 
@@ -65,9 +65,9 @@ pub fn parse_gate(s: &str) -> Result<String, String> {
 /// Runs the subcommand.
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let mut cfg = if a.quick {
-        ExperimentConfig::quick(&a.data, &a.out, a.seed)
+        FusedExperimentConfig::quick(&a.data, &a.out, a.seed)
     } else {
-        ExperimentConfig::full(&a.data, &a.out, a.seed)
+        FusedExperimentConfig::full(&a.data, &a.out, a.seed)
     };
     if let Some(j) = a.particles {
         cfg.localizer.filter.particles = j;
@@ -82,7 +82,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     if a.scan_gate == "always" {
         cfg.localizer.scan.gate = objloc_fused::ScanGate::Always;
     }
-    let out = run_experiment_with(&cfg, &super::progress::Bar::new())?;
+    let out = run_experiment(&cfg, &super::progress::Bar::new())?;
     objloc_core::error::write_atomic(
         &a.out.join("runs.json"),
         serde_json::to_string_pretty(&out)?.as_bytes(),
@@ -102,7 +102,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn print_table(out: &ExperimentOutput, cfg: &ExperimentConfig) {
+fn print_table(out: &ExperimentOutput, cfg: &FusedExperimentConfig) {
     outln!(
         "fused experiment: Willow Garage rooms, {} real-mesh objects, {} path(s) × {} seed(s), {} particles",
         out.objects,

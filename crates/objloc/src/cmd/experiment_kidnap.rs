@@ -1,6 +1,6 @@
 //! `objloc experiment kidnap`: the kidnapped-robot experiment (recovery and the failure flag).
 
-use objloc_eval::kidnap::{KidnapConfig, KidnapResult, run_kidnap_with};
+use objloc_eval::kidnap::{KidnapConfig, KidnapResult, run_kidnap};
 use objloc_pf::FilterConfig;
 use objloc_sim::World;
 use std::path::PathBuf;
@@ -48,7 +48,7 @@ pub fn run(a: &KidnapArgs) -> anyhow::Result<()> {
     };
     // The failure flag's negative evidence judges what should be in view by this world's sensor.
     filter.health.view.sensor = world.sensor.spec();
-    let result = run_kidnap_with(&world, filter, &cfg, &super::progress::Bar::new())?;
+    let result = run_kidnap(&world, filter, &cfg, &super::progress::Bar::new())?;
     if a.json {
         return super::print_json(&result);
     }

@@ -2,9 +2,10 @@
 //! descriptors indexed by view angle, and soft recognition of class and view angle (GLSOR-3D
 //! Sec. IV-B, Eq. 7).
 
+use objloc_recognition::view_input::{isometry_from_xyz_rpy, optical_from_camera_link};
 use objloc_recognition::{
     EvalConfig, ModelBuildConfig, ObjectSource, PixelSelection, ViewSource, build_library,
-    build_library_with, evaluate_with, load_library, recognize, save_library,
+    evaluate, load_library, recognize, save_library,
 };
 use std::path::PathBuf;
 
@@ -65,9 +66,18 @@ pub struct RecognizeArgs {
     /// A models directory or library file (from `objloc model build`).
     #[arg(long)]
     pub models: PathBuf,
-    /// The partial view: a 16-bit depth PNG (TUM), or a PLY / PCD point cloud.
+    /// The partial view: a 16-bit depth PNG (TUM), or a PLY / PCD point cloud in the camera's
+    /// optical frame (x right, y down, z forward, metres), as `objloc segment --ply` writes it.
     #[arg(long)]
     pub view: PathBuf,
+    /// The frame of a point-cloud view: `optical` (objloc's convention) or `camera-link` (ROS
+    /// body frame at the camera: x forward, y left, z up).
+    #[arg(long, value_enum, default_value_t = CloudFrame::Optical, conflicts_with = "optical_from_cloud")]
+    pub cloud_frame: CloudFrame,
+    /// Any other frame: the transform `x,y,z,roll,pitch,yaw` (metres, radians, ROS fixed-axis
+    /// convention) that takes the cloud's points into the camera's optical frame.
+    #[arg(long, value_name = "X,Y,Z,ROLL,PITCH,YAW", value_parser = parse_xyz_rpy, allow_hyphen_values = true)]
+    pub optical_from_cloud: Option<[f64; 6]>,
     /// With a depth PNG: an instance-label PNG selecting the object's pixels (with --label).
     #[arg(long, requires = "label")]
     pub labels: Option<PathBuf>,
@@ -146,7 +156,7 @@ pub fn run_model(a: &ModelArgs) -> anyhow::Result<()> {
         seed: b.seed,
         ..ModelBuildConfig::default()
     };
-    let built = build_library_with(&srcs, &cfg, &super::progress::Bar::new())?;
+    let built = build_library(&srcs, &cfg, &super::progress::Bar::new())?;
     let saved = save_library(&built.library, &b.out)?;
     super::progress::note(format_args!(
         "wrote {} models to {} ({} figures)",
@@ -155,6 +165,30 @@ pub fn run_model(a: &ModelArgs) -> anyhow::Result<()> {
         saved.figures.len()
     ));
     Ok(())
+}
+
+/// The frame a point-cloud view's file is in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum CloudFrame {
+    /// The camera's optical frame (x right, y down, z forward): objloc's convention.
+    Optical,
+    /// A ROS body frame at the camera (x forward, y left, z up).
+    CameraLink,
+}
+
+/// `x,y,z,roll,pitch,yaw`, six finite numbers.
+fn parse_xyz_rpy(s: &str) -> Result<[f64; 6], String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|p| p.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("`{s}` is not `x,y,z,roll,pitch,yaw` (six numbers)"))?;
+    match <[f64; 6]>::try_from(v.as_slice()) {
+        Ok(t) if t.iter().all(|c| c.is_finite()) => Ok(t),
+        _ => Err(format!(
+            "`{s}` is not `x,y,z,roll,pitch,yaw` (six finite numbers)"
+        )),
+    }
 }
 
 /// Runs `recognize`.
@@ -170,6 +204,21 @@ pub fn run_recognize(a: &RecognizeArgs) -> anyhow::Result<()> {
             (_, _, Some(file)) => PixelSelection::Mask { file: file.clone() },
             _ => PixelSelection::All,
         };
+    }
+    if let ViewSource::PointCloud {
+        optical_from_cloud, ..
+    } = &mut view
+    {
+        *optical_from_cloud = match (a.optical_from_cloud, a.cloud_frame) {
+            (Some(v), _) => Some(isometry_from_xyz_rpy(v)),
+            (None, CloudFrame::CameraLink) => Some(optical_from_camera_link()),
+            (None, CloudFrame::Optical) => None,
+        };
+    } else if a.optical_from_cloud.is_some() || a.cloud_frame != CloudFrame::Optical {
+        anyhow::bail!(
+            "{}: --cloud-frame and --optical-from-cloud apply to a PLY or PCD view, not a depth image",
+            a.view.display()
+        );
     }
     let r = recognize(&library, &view)?;
     if a.json {
@@ -263,7 +312,12 @@ pub fn run_eval(a: &EvalArgs) -> anyhow::Result<()> {
         None => {
             let srcs = ObjectSource::all_builtins()?;
             (
-                build_library(&srcs, &ModelBuildConfig::default())?.library,
+                build_library(
+                    &srcs,
+                    &ModelBuildConfig::default(),
+                    &objloc_core::progress::Silent,
+                )?
+                .library,
                 srcs,
             )
         }
@@ -273,7 +327,7 @@ pub fn run_eval(a: &EvalArgs) -> anyhow::Result<()> {
         seed: a.seed,
         ..EvalConfig::default()
     };
-    let report = evaluate_with(&library, &srcs, &cfg, &super::progress::Bar::new())?;
+    let report = evaluate(&library, &srcs, &cfg, &super::progress::Bar::new())?;
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir)?;
         let c = &report.confusion;

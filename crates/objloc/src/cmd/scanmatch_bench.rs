@@ -1,7 +1,7 @@
 //! `objloc scanmatch-bench`: the hybrid-map paper's Table 4 protocol on pairs of real scans.
 
 use objloc_scanmatch::benchmark::{
-    Method, Row, Table4Config, run_table4_with, run_trials_with, scans_of,
+    Method, Row, Table4Config, run_table4_with, run_trials, scans_of,
 };
 use objloc_scanmatch::trials::load_trials;
 use objloc_scanmatch::{CarmenOptions, read_carmen};
@@ -109,7 +109,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             if trials.is_empty() {
                 anyhow::bail!("{}: no trials for log `{name}`", csv.display());
             }
-            run_trials_with(&name, &scans, &trials, &methods, a.seed, &bar)
+            run_trials(&name, &scans, &trials, &methods, a.seed, &bar)
         }
         None => {
             let cfg = Table4Config {

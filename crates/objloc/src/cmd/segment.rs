@@ -37,10 +37,16 @@ pub struct Args {
     #[arg(long, conflicts_with_all = ["evaluate", "labels", "segments_out", "intrinsics"])]
     pub dataset: Option<PathBuf>,
     /// Write each partial view's 3-D points as a binary PLY point cloud
-    /// `DIR/<frame>_segment<NNN>.ply` (`<frame>`: the depth PNG's file stem; robot frame, x
-    /// forward, y left, z up, metres; channels `u`, `v`: the pixel).
+    /// `DIR/<frame>_segment<NNN>.ply` (`<frame>`: the depth PNG's file stem; metres, in the
+    /// frame --ply-frame names; channels `u`, `v`: the pixel). `recognize --view` reads them as
+    /// they are.
     #[arg(long, value_name = "DIR", conflicts_with = "evaluate")]
     pub ply: Option<PathBuf>,
+    /// The frame of the --ply clouds: `optical` (the camera's optical frame, x right, y down,
+    /// z forward: objloc's point-cloud convention) or `robot` (x forward, y left, z up, origin on
+    /// the floor below the robot's centre).
+    #[arg(long, value_enum, default_value_t = PlyFrame::Optical, requires = "ply")]
+    pub ply_frame: PlyFrame,
     /// Ground-truth instance-label PNG of the same frame, to score against.
     #[arg(long, conflicts_with = "evaluate")]
     pub labels: Option<PathBuf>,
@@ -112,6 +118,15 @@ struct ViewReport {
     ply: Option<PathBuf>,
 }
 
+/// The frame `segment --ply` writes its clouds in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlyFrame {
+    /// The camera's optical frame (x right, y down, z forward): objloc's convention.
+    Optical,
+    /// The robot frame (x forward, y left, z up).
+    Robot,
+}
+
 /// The views of `seg` as reported, each written as `dir/<stem>_segment<NNN>.ply` when `ply`
 /// names a directory.
 fn report_views(
@@ -119,12 +134,13 @@ fn report_views(
     camera: &FrameCamera,
     stem: &str,
     ply: Option<&Path>,
+    frame: PlyFrame,
 ) -> anyhow::Result<Vec<ViewReport>> {
     seg.views
         .iter()
         .map(|v| {
             let file = ply
-                .map(|dir| write_view_ply(dir, stem, v, camera))
+                .map(|dir| write_view_ply(dir, stem, v, camera, frame))
                 .transpose()?;
             Ok(ViewReport {
                 segment: v.instance,
@@ -139,18 +155,23 @@ fn report_views(
         .collect()
 }
 
-/// Writes the view's points (robot frame) with their pixel as `u`, `v`; atomic, like every
+/// Writes the view's points (in `frame`) with their pixel as `u`, `v`; atomic, like every
 /// file the CLI writes, so a viewer never opens half a cloud.
 fn write_view_ply(
     dir: &Path,
     stem: &str,
     view: &PartialView,
     camera: &FrameCamera,
+    frame: PlyFrame,
 ) -> anyhow::Result<PathBuf> {
     std::fs::create_dir_all(dir)?;
     let width = view.depth.width as usize;
     let (mut points, mut u, mut v) = (Vec::new(), Vec::new(), Vec::new());
-    for (i, p) in robot_points(&view.depth, camera).into_iter().enumerate() {
+    let in_frame = match frame {
+        PlyFrame::Robot => robot_points(&view.depth, camera),
+        PlyFrame::Optical => optical_points(&view.depth, camera),
+    };
+    for (i, p) in in_frame.into_iter().enumerate() {
         if let Some(p) = p {
             points.push(p);
             u.push((i % width) as f64);
@@ -160,6 +181,24 @@ fn write_view_ply(
     let path = dir.join(format!("{stem}_segment{:03}.ply", view.instance));
     write_point_cloud_ply(&path, &points, &[("u", &u), ("v", &v)])?;
     Ok(path)
+}
+
+/// Each pixel's point in the camera's optical frame (the back-projection itself), `None` where
+/// the pixel has no depth.
+fn optical_points(depth: &objloc_mesh::DepthImage, camera: &FrameCamera) -> Vec<Option<[f64; 3]>> {
+    let w = depth.width as usize;
+    depth
+        .data
+        .iter()
+        .enumerate()
+        .map(|(i, &z)| {
+            objloc_mesh::depth_image::is_valid(z).then(|| {
+                camera
+                    .intrinsics
+                    .back_project((i % w) as f64, (i / w) as f64, f64::from(z))
+            })
+        })
+        .collect()
 }
 
 /// The file stem of a depth PNG, which names its views' PLY files.
@@ -235,7 +274,13 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         }
         None => None,
     };
-    let views = report_views(&seg, &camera, &frame_stem(path), a.ply.as_deref())?;
+    let views = report_views(
+        &seg,
+        &camera,
+        &frame_stem(path),
+        a.ply.as_deref(),
+        a.ply_frame,
+    )?;
     if a.json {
         super::print_json(&serde_json::json!({
             "floor": seg.floor,
@@ -305,7 +350,13 @@ fn segment_dataset(a: &Args, dir: &Path, cfg: &SegmentationConfig) -> anyhow::Re
         }
         let seg = segment_frame(&depth, &camera, cfg)
             .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-        let views = report_views(&seg, &camera, &frame_stem(&path), a.ply.as_deref())?;
+        let views = report_views(
+            &seg,
+            &camera,
+            &frame_stem(&path),
+            a.ply.as_deref(),
+            a.ply_frame,
+        )?;
         report.push(serde_json::json!({ "depth": files.depth, "views": views }));
         bar.inc(1);
     }

@@ -10,8 +10,7 @@
 //! evidence or by the belief, this gives each particle's hypothesis its own prediction, so a
 //! wrong early mode cannot pull the correction towards itself.
 
-use objloc_core::angle::wrap_2pi;
-use std::f64::consts::TAU;
+use objloc_core::angle::interpolate_circular_bins;
 
 /// Offsets `δ_c(v)` in the object's frame (metres), tabulated per class on `bins` view angles
 /// at the bin centres `(b + ½)·2π/bins`, interpolated linearly on the circle between them.
@@ -85,22 +84,7 @@ impl ObservationOffsets {
     #[must_use]
     pub fn offset(&self, class: usize, view: f64) -> [f64; 2] {
         let b = self.bins;
-        let row = &self.offsets[class * b..(class + 1) * b];
-        let view = if (0.0..TAU).contains(&view) {
-            view
-        } else {
-            wrap_2pi(view)
-        };
-        // Tables hold bin centres: shift by half a bin so that `f` counts from centre 0.
-        let f = view * (b as f64 / TAU) - 0.5;
-        let (i, t) = if f < 0.0 {
-            (b - 1, f + 1.0)
-        } else {
-            let i = (f as usize).min(b - 1);
-            (i, f - i as f64)
-        };
-        let (a, c) = (row[i], row[(i + 1) % b]);
-        [a[0] + t * (c[0] - a[0]), a[1] + t * (c[1] - a[1])]
+        interpolate_circular_bins(&self.offsets[class * b..(class + 1) * b], view)
     }
 
     /// The expected observed position of an object at `(x, y)` with heading `theta` and class
@@ -124,6 +108,7 @@ impl ObservationOffsets {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::TAU;
 
     fn table() -> ObservationOffsets {
         ObservationOffsets {

@@ -170,7 +170,7 @@ pub fn run_table4_with(
     config: &Table4Config,
     progress: &dyn objloc_core::progress::Progress,
 ) -> Vec<Row> {
-    run_trials_with(
+    run_trials(
         log,
         scans,
         &generate_trials(log, poses, config),
@@ -182,27 +182,10 @@ pub fn run_table4_with(
 
 /// Runs given trials (e.g. from [`crate::trials::load_trials`], filtered to one log); trials
 /// whose indices fall outside `scans` are skipped.
+///
+/// Tells `progress` as each (method, trial) alignment is done.
 #[must_use]
 pub fn run_trials(
-    log: &str,
-    scans: &[Scan],
-    trials: &[Trial],
-    methods: &[Method],
-    seed: u64,
-) -> Vec<Row> {
-    run_trials_with(
-        log,
-        scans,
-        trials,
-        methods,
-        seed,
-        &objloc_core::progress::Silent,
-    )
-}
-
-/// [`run_trials`], telling `progress` as each (method, trial) alignment is done.
-#[must_use]
-pub fn run_trials_with(
     log: &str,
     scans: &[Scan],
     trials: &[Trial],

@@ -35,7 +35,7 @@ impl Environment {
 
 /// An environment: the scene, which objects are landmarks, and the nodes.
 #[derive(Debug, Clone)]
-pub struct World {
+pub struct HybridWorld {
     /// Walls, floor, furniture.
     pub scene: Scene,
     /// Instances that carry features (the landmark objects).
@@ -77,7 +77,7 @@ fn place(scene: &mut Scene, class: &str, mesh: &Arc<TriMesh>, x: f64, y: f64, th
 
 /// The home-like environment (Sec. 5.1).
 #[must_use]
-pub fn home() -> World {
+pub fn home() -> HybridWorld {
     let (min, max) = ([0.0, 0.0], [10.0, 5.0]);
     let mut s = Scene {
         objects: Vec::new(),
@@ -152,7 +152,7 @@ pub fn home() -> World {
         place(&mut s, "chair", &model("chair_b"), 8.55, 3.3, 0.0),
         place(&mut s, "trash", &model("trash_square"), 7.4, 0.35, 0.0),
     ];
-    World {
+    HybridWorld {
         scene: s,
         landmarks: ids.to_vec(),
         node_poses: vec![
@@ -172,7 +172,7 @@ pub fn home() -> World {
 /// Fifteen cubicles hold a desk, a swivel chair and a bookshelf or a bin (45 objects); nodes
 /// sit in the 16 cubicles and at 6 places along the corridor.
 #[must_use]
-pub fn office() -> World {
+pub fn office() -> HybridWorld {
     let (min, max) = ([0.0, 0.0], [17.0, 7.0]);
     let mut s = Scene {
         objects: Vec::new(),
@@ -245,7 +245,7 @@ pub fn office() -> World {
     }
     nodes.extend(corridor);
     arcs.extend([(16, 17), (17, 18), (18, 19), (19, 20), (20, 21)]);
-    World {
+    HybridWorld {
         scene: s,
         landmarks,
         node_poses: nodes,
@@ -256,7 +256,7 @@ pub fn office() -> World {
 
 /// The environment `env`.
 #[must_use]
-pub fn world(env: Environment) -> World {
+pub fn world(env: Environment) -> HybridWorld {
     match env {
         Environment::Home => home(),
         Environment::Office => office(),

@@ -129,7 +129,8 @@ pub const MAX_GRID_SIDE: usize = 4096;
 
 impl UnorganizedCloud {
     /// Projects the points onto a virtual pinhole image whose pixels subtend `pixel_angle`
-    /// radians (`None`: estimated from the data, see below) with a 2-pixel empty margin, keeping
+    /// radians (`None`: estimated from the data, see below) with an empty margin (2 pixels plus an
+    /// eighth of the view's extent, so no mesh stride reaches the virtual border), keeping
     /// the nearest point per pixel (a z-buffer), so the grid mesher of
     /// [`crate::partial_view_mesh`] applies unchanged.
     ///
@@ -145,7 +146,13 @@ impl UnorganizedCloud {
             Some(p) => return Err(PvhkError::InvalidConfig(format!("pixel_angle = {p}"))),
             None => estimate_pixel(&tangents, lo, hi),
         };
-        let side = |span: f64| (span / pixel).floor() + 5.0;
+        // The margin keeps the view clear of the virtual border at any mesh stride: a mesher that
+        // keeps every s-th pixel may stop s − 1 pixels short of the border, and it chooses
+        // s ≈ √(pixels / max_vertices), which stays below a side / 8 for any budget of 64
+        // vertices or more. (A 2-pixel margin refused every large cloud as "touching the border".)
+        let span_px = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / pixel).floor();
+        let margin = 2.0 + (span_px / 8.0).ceil();
+        let side = |span: f64| (span / pixel).floor() + 1.0 + 2.0 * margin;
         let (w, h) = (side(hi[0] - lo[0]), side(hi[1] - lo[1]));
         if !(w <= MAX_GRID_SIDE as f64 && h <= MAX_GRID_SIDE as f64) {
             return Err(PvhkError::InvalidConfig(format!(
@@ -155,8 +162,8 @@ impl UnorganizedCloud {
         let (w, h) = (w as usize, h as usize);
         let mut points: Vec<Option<[f64; 3]>> = vec![None; w * h];
         for (p, t) in self.points.iter().zip(&tangents) {
-            let u = ((t[0] - lo[0]) / pixel).round() as usize + 2;
-            let v = ((t[1] - lo[1]) / pixel).round() as usize + 2;
+            let u = ((t[0] - lo[0]) / pixel).round() as usize + margin as usize;
+            let v = ((t[1] - lo[1]) / pixel).round() as usize + margin as usize;
             let slot = &mut points[v * w + u];
             if slot.is_none_or(|q| p[2] < q[2]) {
                 *slot = Some(*p);

@@ -2,8 +2,8 @@
 //! headings, the dynamic scene at each (people as 1.75 m cylinders, landmarks removed), the
 //! observation, and the localization with its errors.
 
-use crate::environments::World;
-use crate::experiment::ExperimentConfig;
+use crate::environments::HybridWorld;
+use crate::experiment::HybridExperimentConfig;
 use crate::features::FeatureObject;
 use crate::localize::{LocalizeConfig, localize};
 use crate::map_builder::BuildConfig;
@@ -89,7 +89,7 @@ fn is_free(scene: &Scene, boxes: &[[f64; 4]], p: [f64; 2], margin: f64) -> bool 
 }
 
 /// A uniformly random free place in the bounds (up to 1000 draws).
-fn free_place(w: &World, boxes: &[[f64; 4]], margin: f64, rng: &mut Rng) -> [f64; 2] {
+fn free_place(w: &HybridWorld, boxes: &[[f64; 4]], margin: f64, rng: &mut Rng) -> [f64; 2] {
     let [min, max] = w.bounds;
     let mut p = [(min[0] + max[0]) / 2.0, (min[1] + max[1]) / 2.0];
     for _ in 0..1000 {
@@ -106,10 +106,10 @@ fn free_place(w: &World, boxes: &[[f64; 4]], margin: f64, rng: &mut Rng) -> [f64
 
 /// The scene and features at test time: landmarks removed and people added when dynamic.
 fn test_scene(
-    w: &World,
+    w: &HybridWorld,
     objects: &[FeatureObject],
     robot: Se2,
-    cfg: &ExperimentConfig,
+    cfg: &HybridExperimentConfig,
     rng: &mut Rng,
 ) -> (Scene, Vec<FeatureObject>) {
     if !cfg.dynamic {
@@ -152,10 +152,10 @@ fn test_scene(
 /// Test position `t` of `cfg`: the true pose, what the robot perceives there, and the seed.
 #[must_use]
 pub fn trial_observation(
-    w: &World,
+    w: &HybridWorld,
     objects: &[FeatureObject],
     build: &BuildConfig,
-    cfg: &ExperimentConfig,
+    cfg: &HybridExperimentConfig,
     t: usize,
 ) -> (Se2, Observation, u64) {
     let boxes = footprints(&w.scene);
@@ -172,35 +172,16 @@ pub fn trial_observation(
 }
 
 /// Runs every test position of `cfg` (sequentially, so that the timings are not disturbed).
+///
+/// Tells `progress` as each test position is done.
 #[must_use]
 pub fn run_trials(
-    w: &World,
+    w: &HybridWorld,
     map: &HybridMap,
     objects: &[FeatureObject],
     loc: &LocalizeConfig,
     build: &BuildConfig,
-    cfg: &ExperimentConfig,
-) -> Vec<TrialRecord> {
-    run_trials_with(
-        w,
-        map,
-        objects,
-        loc,
-        build,
-        cfg,
-        &objloc_core::progress::Silent,
-    )
-}
-
-/// [`run_trials`], telling `progress` as each test position is done.
-#[must_use]
-pub fn run_trials_with(
-    w: &World,
-    map: &HybridMap,
-    objects: &[FeatureObject],
-    loc: &LocalizeConfig,
-    build: &BuildConfig,
-    cfg: &ExperimentConfig,
+    cfg: &HybridExperimentConfig,
     progress: &dyn objloc_core::progress::Progress,
 ) -> Vec<TrialRecord> {
     progress.start(cfg.positions, "test positions");

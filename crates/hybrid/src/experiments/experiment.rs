@@ -9,9 +9,9 @@
 //! chosen node's frame, over every test position that got a pose; positions where nothing
 //! was recognized count as failures of both rates.
 
-use crate::environments::{Environment, World, world};
+use crate::environments::{Environment, HybridWorld, world};
 use crate::experiment_trials::trial_observation;
-use crate::experiment_trials::{TrialRecord, run_trials_with};
+use crate::experiment_trials::{TrialRecord, run_trials};
 use crate::features::{FeatureConfig, FeatureObject, sample_feature_objects, wall_clutter};
 use crate::figures;
 use crate::localize::localize;
@@ -24,7 +24,7 @@ use std::path::{Path, PathBuf};
 
 /// Everything an experiment run depends on.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct ExperimentConfig {
+pub struct HybridExperimentConfig {
     /// Home or office.
     pub env: Environment,
     /// People and removed objects at test time.
@@ -45,11 +45,11 @@ pub struct ExperimentConfig {
     pub min_inlier_share: f64,
 }
 
-impl ExperimentConfig {
+impl HybridExperimentConfig {
     /// The defaults for `env`; `quick` uses 30 positions instead of the paper's count.
     #[must_use]
     pub fn new(env: Environment, dynamic: bool, quick: bool, seed: u64) -> Self {
-        ExperimentConfig {
+        HybridExperimentConfig {
             env,
             dynamic,
             positions: if quick { 30 } else { env.paper_positions() },
@@ -81,7 +81,7 @@ pub struct AlignmentError {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ExperimentResult {
     /// The configuration.
-    pub config: ExperimentConfig,
+    pub config: HybridExperimentConfig,
     /// Test positions.
     pub trials: usize,
     /// Positions that got a pose.
@@ -120,7 +120,7 @@ pub struct ExperimentResult {
 #[derive(Debug, Clone)]
 pub struct ExperimentArtifacts {
     /// The environment.
-    pub world: World,
+    pub world: HybridWorld,
     /// The map built.
     pub map: HybridMap,
     /// The landmark features (and clutter).
@@ -147,22 +147,12 @@ fn median(v: &[f64]) -> f64 {
     }
 }
 
-/// [`run_experiment_with`] with the defaults of [`ExperimentConfig::new`].
+/// Builds the map of `cfg.env` and localizes from `cfg.positions` random test positions
+/// ([`HybridExperimentConfig::new`] gives the paper's protocol). Tells `progress` as each test position
+/// is localized.
 #[must_use]
-pub fn run_experiment(env: Environment, dynamic: bool, quick: bool, seed: u64) -> ExperimentResult {
-    run_experiment_with(&ExperimentConfig::new(env, dynamic, quick, seed)).0
-}
-
-/// Builds the map of `cfg.env` and localizes from `cfg.positions` random test positions.
-#[must_use]
-pub fn run_experiment_with(cfg: &ExperimentConfig) -> (ExperimentResult, ExperimentArtifacts) {
-    run_experiment_with_progress(cfg, &objloc_core::progress::Silent)
-}
-
-/// [`run_experiment_with`], telling `progress` as each test position is localized.
-#[must_use]
-pub fn run_experiment_with_progress(
-    cfg: &ExperimentConfig,
+pub fn run_experiment(
+    cfg: &HybridExperimentConfig,
     progress: &dyn objloc_core::progress::Progress,
 ) -> (ExperimentResult, ExperimentArtifacts) {
     let w = world(cfg.env);
@@ -195,7 +185,7 @@ pub fn run_experiment_with_progress(
         min_inlier_share: cfg.min_inlier_share,
         ..LocalizeConfig::with_preset(cfg.ssm)
     };
-    let records = run_trials_with(&w, &map, &objects, &loc, &build, cfg, progress);
+    let records = run_trials(&w, &map, &objects, &loc, &build, cfg, progress);
     let result = summarize(cfg, records, alignment);
     (
         result,
@@ -209,7 +199,7 @@ pub fn run_experiment_with_progress(
 }
 
 fn summarize(
-    cfg: &ExperimentConfig,
+    cfg: &HybridExperimentConfig,
     records: Vec<TrialRecord>,
     alignment: Vec<AlignmentError>,
 ) -> ExperimentResult {

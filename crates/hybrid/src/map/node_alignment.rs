@@ -15,23 +15,23 @@ use serde::{Deserialize, Serialize};
 
 /// How odometry between two nodes errs.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct OdometryNoise {
+pub struct NodeOdometryNoise {
     /// Standard deviation of x and y (metres).
     pub xy_sigma_m: f64,
     /// Standard deviation of θ (degrees).
     pub theta_sigma_deg: f64,
 }
 
-impl Default for OdometryNoise {
+impl Default for NodeOdometryNoise {
     fn default() -> Self {
-        OdometryNoise {
+        NodeOdometryNoise {
             xy_sigma_m: 0.1,
             theta_sigma_deg: 3.0,
         }
     }
 }
 
-impl OdometryNoise {
+impl NodeOdometryNoise {
     /// The relative pose `truth` as odometry would report it.
     pub fn measure(&self, truth: Se2, rng: &mut Rng) -> Se2 {
         let w: [f64; 3] = std::array::from_fn(|_| rng.sample(StandardNormal));

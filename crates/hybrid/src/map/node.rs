@@ -3,7 +3,7 @@
 //!
 //! Eq. 2: O(N_k) = {E, F, V}: the objects e_i found in the node, the feature model F_ei of each
 //! (feature descriptors f_j) and its point cloud V_ei (the 3D positions ^N v_j of those
-//! features in the node frame {N}). Here one [`ObjectModel`] holds e_i with its pairs (f_j, v_j).
+//! features in the node frame {N}). Here one [`NodeObject`] holds e_i with its pairs (f_j, v_j).
 //! The node frame has its origin on the floor below the camera, x forward, z up.
 
 use objloc_core::Se2;
@@ -21,7 +21,7 @@ pub struct ModelFeature {
 
 /// An object e_i of the object location map with its feature model and point cloud (Eq. 2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct ObjectModel {
+pub struct NodeObject {
     /// The object's identity (the same physical object has the same id in every node).
     pub id: u32,
     /// Its class, for people to read.
@@ -30,7 +30,7 @@ pub struct ObjectModel {
     pub features: Vec<ModelFeature>,
 }
 
-impl ObjectModel {
+impl NodeObject {
     /// The object's location: the mean of its point cloud (Sec. 3.1.2).
     #[must_use]
     pub fn location(&self) -> [f64; 3] {
@@ -66,13 +66,13 @@ pub struct Node {
     #[serde(serialize_with = "write_depth", deserialize_with = "read_depth")]
     pub depth_map: DepthMap360,
     /// O(N_k) (Eq. 2).
-    pub objects: Vec<ObjectModel>,
+    pub objects: Vec<NodeObject>,
 }
 
 impl Node {
     /// The object with identity `id`.
     #[must_use]
-    pub fn object(&self, id: u32) -> Option<&ObjectModel> {
+    pub fn object(&self, id: u32) -> Option<&NodeObject> {
         self.objects.iter().find(|o| o.id == id)
     }
 

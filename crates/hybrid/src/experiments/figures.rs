@@ -5,7 +5,7 @@
 //! (truth and estimate at every test position) and the error distribution (Δx–Δy scatter in
 //! a ±100 mm square with 50 mm rings, and a histogram of |Δθ| in 0.25° bins up to 5°).
 
-use crate::environments::World;
+use crate::environments::HybridWorld;
 use crate::experiment::ExperimentResult;
 use crate::localize::HybridResult;
 use crate::raster::{Canvas, PALETTE, Rgb, View};
@@ -17,7 +17,7 @@ const WHITE: Rgb = [255, 255, 255];
 const GREY: Rgb = [170, 170, 170];
 const DARK: Rgb = [40, 40, 40];
 
-fn draw_walls(c: &mut Canvas, v: &View, w: &World) {
+fn draw_walls(c: &mut Canvas, v: &View, w: &HybridWorld) {
     for wall in &w.scene.walls {
         for s in wall.polyline.windows(2) {
             c.line(v.px(s[0]), v.px(s[1]), GREY);
@@ -41,7 +41,7 @@ fn draw_depth_map(c: &mut Canvas, v: &View, map: &HybridMap, k: usize, frame: Se
 ///
 /// # Errors
 /// [`FormatError`] when the file cannot be written.
-pub fn alignment_map(map: &HybridMap, world: &World, path: &Path) -> Result<(), FormatError> {
+pub fn alignment_map(map: &HybridMap, world: &HybridWorld, path: &Path) -> Result<(), FormatError> {
     let [min, max] = world.bounds;
     let mut c = Canvas::new(
         1000,
@@ -75,7 +75,7 @@ pub fn alignment_map(map: &HybridMap, world: &World, path: &Path) -> Result<(), 
 /// [`FormatError`] when the file cannot be written.
 pub fn sample_convergence(
     map: &HybridMap,
-    world: &World,
+    world: &HybridWorld,
     result: &HybridResult,
     truth: Se2,
     path: &Path,
@@ -119,7 +119,7 @@ pub fn sample_convergence(
 /// [`FormatError`] when the file cannot be written.
 pub fn error_distribution(
     result: &ExperimentResult,
-    world: &World,
+    world: &HybridWorld,
     path: &Path,
 ) -> Result<(), FormatError> {
     let [min, max] = world.bounds;

@@ -9,8 +9,8 @@
 
 use crate::features::{DESCRIPTOR_DIM, FeatureObject};
 use crate::localize::SsmPreset;
-use crate::node::{ModelFeature, Node, ObjectModel, mean_point};
-use crate::node_alignment::{OdometryNoise, align_nodes};
+use crate::node::{ModelFeature, Node, NodeObject, mean_point};
+use crate::node_alignment::{NodeOdometryNoise, align_nodes};
 use crate::observation::{SensorConfig, observe};
 use crate::stereo::horizontal_depth_map;
 use crate::topological_map::{HybridMap, MAP_FORMAT_VERSION, MapArc};
@@ -32,7 +32,7 @@ pub struct BuildConfig {
     /// Arcs as node index pairs; `None` for the automatic rule.
     pub arcs: Option<Vec<(usize, usize)>>,
     /// Odometry error between nodes.
-    pub odometry: OdometryNoise,
+    pub odometry: NodeOdometryNoise,
     /// SSM of the node alignment.
     pub ssm: SsmConfig,
 }
@@ -44,7 +44,7 @@ impl Default for BuildConfig {
             node_radius_m: 3.5,
             min_object_features: 8,
             arcs: None,
-            odometry: OdometryNoise::default(),
+            odometry: NodeOdometryNoise::default(),
             ssm: SsmPreset::Tuned.config(),
         }
     }
@@ -86,7 +86,7 @@ fn build_node(
             let c = mean_point(fs.iter().map(|f| f.point));
             c[0].hypot(c[1]) <= cfg.node_radius_m
         })
-        .map(|(id, features)| ObjectModel {
+        .map(|(id, features)| NodeObject {
             id: u32::from(id),
             class: class_of(id),
             features,
