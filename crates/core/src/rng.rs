@@ -31,6 +31,10 @@ pub mod label {
     pub const MATCHER: u64 = 9;
     /// Experiment-level draws (layouts, trial perturbations).
     pub const EXPERIMENT: u64 = 10;
+    /// The simulator's path variation (waypoint jitter).
+    pub const SIM_PATH: u64 = 11;
+    /// World generation (rooms, doors, furniture, tours).
+    pub const WORLD_GEN: u64 = 12;
 }
 
 /// One SplitMix64 step: a bijective 64-bit mixer with good avalanche.

@@ -103,6 +103,8 @@ pub fn build_world(spec: &WorldSpec, dir: &Path, seed: u64) -> Result<FusedWorld
             step_length: 0.25,
             max_turn_deg: 30.0,
             look_at: None,
+            jitter: 0.0,
+            reversible: false,
         })
         .collect();
     for (k, p) in spec.paths.iter().enumerate() {

@@ -79,6 +79,8 @@ pub(crate) fn arc(c: [f64; 2], r: f64, a0: f64, a1: f64) -> PathSpec {
         step_length: 0.2,
         max_turn_deg: 30.0,
         look_at: Some(c),
+        jitter: 0.0,
+        reversible: false,
     }
 }
 

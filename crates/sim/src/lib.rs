@@ -6,6 +6,7 @@
 //! - [`object_sensor`]: object observations in the field of view, with noise, misses, clutter.
 //! - [`scene3d`]: the 3D scene: meshes, walls, floor plans, people.
 //! - [`occupancy_export`]: the world as a ROS map_server occupancy grid.
+//! - [`path_check`]: is a path drivable: collisions with walls and footprints, circling.
 //! - [`simulate`]: the whole run, with noisy odometry from the odometry motion model.
 //!
 //! # Example
@@ -23,6 +24,7 @@
 
 pub mod object_sensor;
 pub mod occupancy_export;
+pub mod path_check;
 pub mod scene3d;
 pub mod simulate;
 pub mod trajectory;

@@ -28,7 +28,8 @@ pub fn simulate(world: &World, seed: u64) -> Result<Dataset, SimulateError> {
         .object_map()
         .ok_or_else(|| SimulateError::NoMap(world.name.clone()))?
         .clone();
-    let truth = follow_waypoints(&world.path);
+    // The seed may vary the path itself (`path.jitter`, `path.reversible`).
+    let truth = follow_waypoints(&world.path.for_seed(seed));
     let mut odom = Se2::IDENTITY;
     let mut odometry = Vec::with_capacity(truth.len());
     let mut frames = Vec::with_capacity(truth.len());

@@ -11,6 +11,25 @@ pub const MAX_STEPS: usize = 100_000;
 /// The ground-truth poses, one per step, starting at the first waypoint facing the second.
 #[must_use]
 pub fn follow_waypoints(path: &PathSpec) -> Vec<Se2> {
+    trace_waypoints(path).poses
+}
+
+/// The poses of [`follow_waypoints`] with, for each, the path segment (leg) it was driven on.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trace {
+    /// One pose per step.
+    pub poses: Vec<Se2>,
+    /// `legs[i] = k`: pose `i` was reached driving from waypoint `k` towards waypoint `k + 1`
+    /// (0 for the start pose).
+    pub legs: Vec<usize>,
+    /// Waypoints the robot gave up on after circling them (it could not turn tightly enough).
+    pub abandoned: Vec<usize>,
+}
+
+/// [`follow_waypoints`], traced: which leg each pose belongs to and which waypoints were
+/// abandoned.
+#[must_use]
+pub fn trace_waypoints(path: &PathSpec) -> Trace {
     let w = &path.waypoints;
     let max_turn = path.max_turn_deg.to_radians();
     let face =
@@ -22,16 +41,29 @@ pub fn follow_waypoints(path: &PathSpec) -> Vec<Se2> {
     );
     let mut pose = Se2::new(w[0][0], w[0][1], heading);
     let mut poses = vec![pose];
+    let mut legs = vec![0];
+    let mut abandoned = Vec::new();
     let mut next = 1;
-    // A robot that keeps circling a waypoint it cannot hit gives up on it after this many steps.
-    let patience = 4 * (std::f64::consts::TAU / max_turn).ceil() as usize + 8;
+    // A robot that keeps circling a waypoint it cannot hit gives up on it after this many steps
+    // beyond the ones the leg's length needs (a long straight leg is not circling).
+    let circle = 4 * (std::f64::consts::TAU / max_turn).ceil() as usize + 8;
+    let leg_steps = |from: &Se2, to: [f64; 2]| {
+        ((to[0] - from.x).hypot(to[1] - from.y) / path.step_length).ceil() as usize
+    };
+    let mut patience = circle + leg_steps(&pose, w[1]);
     let mut steps_on_target = 0;
     while next < w.len() && poses.len() < MAX_STEPS {
         let (dx, dy) = (w[next][0] - pose.x, w[next][1] - pose.y);
         let dist = dx.hypot(dy);
         if dist < 0.5 * path.step_length || steps_on_target > patience {
+            if dist >= 0.5 * path.step_length {
+                abandoned.push(next);
+            }
             next += 1;
             steps_on_target = 0;
+            if next < w.len() {
+                patience = circle + leg_steps(&pose, w[next]);
+            }
             continue;
         }
         let forward = path.step_length.min(dist);
@@ -53,9 +85,14 @@ pub fn follow_waypoints(path: &PathSpec) -> Vec<Se2> {
             }
         };
         poses.push(pose);
+        legs.push(next - 1);
         steps_on_target += 1;
     }
-    poses
+    Trace {
+        poses,
+        legs,
+        abandoned,
+    }
 }
 
 #[cfg(test)]
@@ -69,6 +106,8 @@ mod tests {
             step_length: 0.5,
             max_turn_deg: 20.0,
             look_at: None,
+            jitter: 0.0,
+            reversible: false,
         };
         let poses = follow_waypoints(&p);
         assert_eq!(poses.len(), 7);
@@ -85,6 +124,8 @@ mod tests {
             step_length: 0.2,
             max_turn_deg: 30.0,
             look_at: Some([0.0, 0.0]),
+            jitter: 0.0,
+            reversible: false,
         };
         for pose in follow_waypoints(&p) {
             let bearing = angle_diff((-pose.y).atan2(-pose.x), pose.theta);
@@ -96,12 +137,31 @@ mod tests {
     }
 
     #[test]
+    fn a_long_leg_at_a_high_turn_rate_is_driven_to_its_end() {
+        // 30 m at 0.2 m per step is 150 steps, far more than the circling patience at 90°
+        // (24 steps): the robot must not give the waypoint up half way.
+        let p = PathSpec {
+            waypoints: vec![[0.0, 0.0], [30.0, 0.0]],
+            step_length: 0.2,
+            max_turn_deg: 90.0,
+            look_at: None,
+            jitter: 0.0,
+            reversible: false,
+        };
+        let t = trace_waypoints(&p);
+        assert!(t.abandoned.is_empty());
+        assert!(t.poses.last().unwrap().distance(&Se2::new(30.0, 0.0, 0.0)) < 1e-9);
+    }
+
+    #[test]
     fn turns_are_bounded() {
         let p = PathSpec {
             waypoints: vec![[0.0, 0.0], [2.0, 0.0], [2.0, -2.0], [0.0, 0.0]],
             step_length: 0.2,
             max_turn_deg: 15.0,
             look_at: None,
+            jitter: 0.0,
+            reversible: false,
         };
         let poses = follow_waypoints(&p);
         for pair in poses.windows(2) {

@@ -9,6 +9,8 @@
 //! waypoints = [[1.0, 1.0], [6.0, 1.0], [6.0, 4.0]]
 //! step_length = 0.3                # metres per step
 //! max_turn_deg = 25.0              # heading change per step
+//! jitter = 0.1                     # optional: each seed moves every waypoint ≤ 0.1 m
+//! reversible = true                # optional: odd seeds drive the tour backwards
 //! [odometry]                       # α1..α4 of the odometry motion model (variances)
 //! alpha1 = 0.02
 //! [sensor]                         # object sensor: Kinect-like defaults
@@ -51,6 +53,45 @@ pub struct PathSpec {
     /// pointed at the objects, as in GLSOR-3D's experiments); otherwise it faces where it goes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub look_at: Option<[f64; 2]>,
+    /// How far (metres) the simulation seed moves each waypoint: every waypoint is shifted by
+    /// a seeded draw, uniform in a disc of this radius, so that each seed drives a different
+    /// path through the same world ([`PathSpec::for_seed`]). 0 (the default): the seed changes
+    /// only the noise.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub jitter: f64,
+    /// Whether odd seeds drive the tour backwards (last waypoint first). A tour that is
+    /// collision-free one way is so the other way, so a generated world sets it.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub reversible: bool,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+impl PathSpec {
+    /// The path seed `seed` drives: reversed for odd seeds when [`PathSpec::reversible`], each
+    /// waypoint moved by up to [`PathSpec::jitter`] metres (stream `[SIM_PATH, k]` of `seed`).
+    /// Without either setting it is the path itself, for every seed.
+    #[must_use]
+    pub fn for_seed(&self, seed: u64) -> PathSpec {
+        use rand::RngExt;
+        let mut p = self.clone();
+        if p.reversible && seed % 2 == 1 {
+            p.waypoints.reverse();
+        }
+        if p.jitter > 0.0 {
+            for (k, w) in p.waypoints.iter_mut().enumerate() {
+                let mut rng =
+                    objloc_core::rng::stream(seed, &[objloc_core::rng::label::SIM_PATH, k as u64]);
+                let r = p.jitter * rng.random::<f64>().sqrt();
+                let a = std::f64::consts::TAU * rng.random::<f64>();
+                w[0] += r * a.cos();
+                w[1] += r * a.sin();
+            }
+        }
+        p
+    }
 }
 
 fn default_step() -> f64 {
@@ -205,6 +246,13 @@ impl World {
                 path,
                 "path.step_length",
                 format!("is {}, expected > 0", p.step_length),
+            ));
+        }
+        if !(p.jitter >= 0.0 && p.jitter <= 5.0) {
+            return Err(FormatError::field(
+                path,
+                "path.jitter",
+                format!("is {}, expected [0, 5] metres", p.jitter),
             ));
         }
         if !(p.max_turn_deg > 0.0 && p.max_turn_deg <= 180.0) {

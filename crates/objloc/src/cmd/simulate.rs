@@ -17,7 +17,9 @@ pub struct Args {
     /// World file (TOML); the embedded default world when omitted.
     #[arg(long)]
     pub world: Option<PathBuf>,
-    /// Seed of every random draw (odometry and observation noise).
+    /// Seed of every random draw: odometry and observation noise, and the path itself when the
+    /// world sets `path.jitter` (waypoints moved) or `path.reversible` (odd seeds drive it
+    /// backwards), as generated worlds do.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Output dataset directory (created; existing files in it are replaced atomically).
@@ -52,6 +54,11 @@ pub struct Args {
     /// Views with fewer valid pixels are not reported.
     #[arg(long, default_value_t = 150)]
     pub min_pixels: usize,
+    /// The robot's radius (metres) the path is checked with: a path whose robot comes closer
+    /// than this to a wall or an object's footprint, or circles a waypoint inside its turning
+    /// circle, is refused (exit 3, naming the segment and the wall or object).
+    #[arg(long, default_value_t = objloc_sim::path_check::DEFAULT_ROBOT_RADIUS)]
+    pub robot_radius: f64,
 }
 
 /// Loads `--world`, or the embedded default world.
@@ -65,6 +72,21 @@ pub fn load_world(path: Option<&PathBuf>) -> anyhow::Result<World> {
 /// Runs the subcommand.
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let world = load_world(a.world.as_ref())?;
+    if !(a.robot_radius >= 0.0 && a.robot_radius.is_finite()) {
+        anyhow::bail!("--robot-radius must be a finite radius ≥ 0 (metres)");
+    }
+    // The path this seed drives (a world's `path.jitter` / `path.reversible` vary it).
+    if let Err(e) = objloc_sim::path_check::check_world(&world, a.seed, a.robot_radius) {
+        match &a.world {
+            Some(p) => {
+                return Err(objloc_core::FormatError::field(p, "path", e).into());
+            }
+            // The embedded default world's path grazes one chair; every published figure was
+            // measured on it, so it is kept and said.
+            None if !super::progress::quiet() => eprintln!("note: the default world: {e}"),
+            None => {}
+        }
+    }
     if !(a.scale > 0.0 && a.scale <= 2.0 && a.camera_height > 0.0 && a.camera_tilt.is_finite()) {
         anyhow::bail!("--scale must be in (0, 2], --camera-height positive, --camera-tilt finite");
     }
