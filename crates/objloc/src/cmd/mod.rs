@@ -36,6 +36,7 @@ pub mod report;
 pub mod scanmatch_bench;
 pub mod segment;
 pub mod simulate;
+pub mod world;
 
 use objloc_core::FormatError;
 
