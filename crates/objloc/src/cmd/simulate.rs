@@ -77,13 +77,17 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     }
     // The path this seed drives (a world's `path.jitter` / `path.reversible` vary it).
     if let Err(e) = objloc_sim::path_check::check_world(&world, a.seed, a.robot_radius) {
+        // The embedded default world's path (also as crates/sim/worlds/default.toml) grazes one
+        // chair; every published figure was measured on it, so it is kept and said.
+        let mut default = World::default_world();
+        default.base_dir.clone_from(&world.base_dir);
         match &a.world {
+            _ if world == default => {
+                super::progress::note(format_args!("note: the default world: {e}"));
+            }
             Some(p) => {
                 return Err(objloc_core::FormatError::field(p, "path", e).into());
             }
-            // The embedded default world's path grazes one chair; every published figure was
-            // measured on it, so it is kept and said.
-            None if !super::progress::quiet() => eprintln!("note: the default world: {e}"),
             None => {}
         }
     }
