@@ -7,6 +7,8 @@
 //! - Matchers, all behind [`ScanMatcher`]: [`icp_point_to_point`], [`icp_point_to_line`],
 //!   [`correlative`] (branch and bound over a [`likelihood_grid`], then ICP) and
 //!   [`stochastic_scan_matching`] (Eq. 17–28, similarity in [`similarity`]).
+//! - Maps: [`occupancy_mapping`] ray-casts a map_server occupancy grid from a log's corrected
+//!   poses (log-odds mapping with known poses).
 //! - Evaluation: [`benchmark`] runs the paper's Table 4 protocol on real scan pairs, and the
 //!   fixed trials of `shared/data/laser/table4-trials-k1.csv` ([`trials`]).
 //!
@@ -62,6 +64,7 @@ pub mod likelihood_grid;
 pub mod matcher;
 pub mod methods;
 pub mod nearest;
+pub mod occupancy_mapping;
 pub mod polar_lookup;
 pub mod render;
 pub mod scan;
