@@ -3,6 +3,7 @@
 //! - [`trajectory_error`]: per-step and final errors, RMSE, steps to converge (matched by time).
 //! - [`figures`]: PNG figures: error per step (Fig. 7), particle snapshots (Fig. 6, 9).
 //! - [`html_report`]: a self-contained HTML page of sections, tables and embedded figures.
+//! - [`carmen_global`]: global localization on real CARMEN logs, tuning and held-out windows.
 //! - [`kidnap`]: the kidnapped-robot experiment (recovery and the failure flag).
 //! - [`summary`]: mean / median over many runs, the form of GLSOR-3D's Tables I and II.
 //!
@@ -21,6 +22,7 @@
 //! assert_eq!(e.steps_to_converge, Some(1)); // within 0.3 m and 10° from step 1 on
 //! ```
 
+pub mod carmen_global;
 pub mod figures;
 pub mod html_report;
 pub mod kidnap;

@@ -54,6 +54,7 @@ enum Command {
     Report(cmd::report::Args),
     Bench(cmd::bench::Args),
     ExportMap(cmd::export_map::Args),
+    Map(cmd::map::Args),
 }
 
 fn main() -> ExitCode {
@@ -76,6 +77,7 @@ fn main() -> ExitCode {
         Command::Report(a) => cmd::report::run(&a),
         Command::Bench(a) => cmd::bench::run(&a),
         Command::ExportMap(a) => cmd::export_map::run(&a),
+        Command::Map(a) => cmd::map::run(&a),
     };
     match result {
         Ok(()) => {

@@ -48,6 +48,16 @@ pub struct BenchReport {
     pub render_ms_640x480: f64,
     /// One stochastic scan matching alignment of two 360-bin scans of the built-in room.
     pub ssm_ms: f64,
+    /// One `Localizer` scan step (odometry motion model, likelihood-field sensor model over 60
+    /// beams, resampling, estimate and hypotheses) with 2 000 particles, on the real Intel
+    /// lab log and its map ray-cast from the corrected poses (`objloc map from-carmen`); the
+    /// median over consecutive scans of the log after 20 scans of global localization. `None`
+    /// when `../shared/data/laser/intel-corrected.log.gz` is absent. nav2_amcl's own step at
+    /// this size is 8.4–10.7 ms on this machine, Beluga's 3.9–5.0 ms (DESIGN.md).
+    pub scan_step_ms_2k_60beams: Option<f64>,
+    /// How many times faster than real time a 10 Hz laser recording is localized at that
+    /// step time (100 ms / `scan_step_ms_2k_60beams`).
+    pub scan_realtime_factor_10hz: Option<f64>,
     /// The machine.
     pub machine: Machine,
 }
@@ -91,8 +101,12 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         library_scan_ms: library_scan_ms(reps(20, 200))?,
         render_ms_640x480: render_ms(reps(5, 30)),
         ssm_ms: ssm_ms(reps(5, 30)),
+        scan_step_ms_2k_60beams: None,
+        scan_realtime_factor_10hz: None,
         machine,
     };
+    report.scan_step_ms_2k_60beams = scan_step_ms(reps(60, 300))?;
+    report.scan_realtime_factor_10hz = report.scan_step_ms_2k_60beams.map(|ms| 100.0 / ms);
     let cores = report.machine.cores as f64;
     report.machine.cpu_share = process_cpu_s()
         .zip(cpu0)
@@ -208,4 +222,41 @@ fn ssm_ms(reps: usize) -> f64 {
     median_ms(reps, || {
         black_box(matcher.align(&reference, &current, start, &mut rng));
     })
+}
+
+/// The shared Intel lab log, when present.
+pub fn intel_log() -> Option<std::path::PathBuf> {
+    let p = std::path::PathBuf::from("../shared/data/laser/intel-corrected.log.gz");
+    p.exists().then_some(p)
+}
+
+/// [`BenchReport::scan_step_ms_2k_60beams`]: the median of `reps` Localizer scan steps.
+fn scan_step_ms(reps: usize) -> anyhow::Result<Option<f64>> {
+    use objloc_eval::carmen_global::{experiment_localizer_config, grid_map_bundle, planar_scan};
+    use objloc_localizer::Localizer;
+    use objloc_localizer::config::ScanModel;
+    let Some(path) = intel_log() else {
+        super::progress::note(
+            "scan_step_ms_2k_60beams: skipped, ../shared/data/laser/intel-corrected.log.gz is absent",
+        );
+        return Ok(None);
+    };
+    let (log, grid) = super::map::carmen_map(&path, 0.05, 30.0)?;
+    let cfg = experiment_localizer_config(2_000, ScanModel::LikelihoodField);
+    let map = grid_map_bundle(&grid);
+    let mut loc = Localizer::new(map, cfg, 1)?;
+    let warmup = 20;
+    let mut times = Vec::new();
+    for (k, s) in log.scans.iter().take(warmup + reps).enumerate() {
+        let stamp = k as f64 * 0.1;
+        let scan = planar_scan(s, log.max_range_m, 0.05);
+        let start = Instant::now();
+        loc.odometry(stamp, s.odometry.unwrap_or(s.flaser_odom))?;
+        black_box(loc.scan(stamp, &scan)?);
+        if k >= warmup {
+            times.push(start.elapsed().as_secs_f64() * 1e3);
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(times.get(times.len() / 2).copied())
 }

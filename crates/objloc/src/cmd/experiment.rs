@@ -38,6 +38,11 @@ pub enum Which {
     ///
     /// Example: `objloc experiment kidnap --quick --json`
     Kidnap(super::experiment_kidnap::KidnapArgs),
+    /// Global localization on the real CARMEN logs (intel, freiburg-079): windows of scans from
+    /// a uniform start over the log's own map, the `scan` preset, tuning and held-out windows.
+    ///
+    /// Example: `objloc experiment carmen-global --log ../shared/data/laser/intel-corrected.log.gz --quick --windows 2 --window-scans 10 --particles 200 --model likelihood-field`
+    CarmenGlobal(super::experiment_carmen::Args),
 }
 
 /// Options of `experiment hybrid`.
@@ -126,6 +131,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         Which::Hybrid(h) => hybrid(h),
         Which::Fused(f) => super::experiment_fused::run(f),
         Which::Kidnap(k) => super::experiment_kidnap::run(k),
+        Which::CarmenGlobal(c) => super::experiment_carmen::run(c),
     }
 }
 
