@@ -55,6 +55,7 @@ enum Command {
     Bench(cmd::bench::Args),
     ExportMap(cmd::export_map::Args),
     World(cmd::world::Args),
+    Map(cmd::map::Args),
 }
 
 fn main() -> ExitCode {
@@ -78,6 +79,7 @@ fn main() -> ExitCode {
         Command::Bench(a) => cmd::bench::run(&a),
         Command::ExportMap(a) => cmd::export_map::run(&a),
         Command::World(a) => cmd::world::run(&a),
+        Command::Map(a) => cmd::map::run(&a),
     };
     match result {
         Ok(()) => {

@@ -7,6 +7,8 @@
 //! - Matchers, all behind [`ScanMatcher`]: [`icp_point_to_point`], [`icp_point_to_line`],
 //!   [`correlative`] (branch and bound over a [`likelihood_grid`], then ICP) and
 //!   [`stochastic_scan_matching`] (Eq. 17–28, similarity in [`similarity`]).
+//! - Maps: [`occupancy_mapping`] ray-casts a map_server occupancy grid from a log's corrected
+//!   poses (log-odds mapping with known poses).
 //! - Evaluation: [`benchmark`] runs the paper's Table 4 protocol on real scan pairs, and the
 //!   fixed trials of `shared/data/laser/table4-trials-k1.csv` ([`trials`]).
 //!
@@ -87,6 +89,11 @@ pub mod ssm {
     pub mod stochastic_scan_matching;
 }
 
+/// Maps from logs: an occupancy grid ray-cast from known poses.
+pub mod mapping {
+    pub mod occupancy_mapping;
+}
+
 /// The Table 4 protocol on real logs: trials and their runner.
 pub mod evaluation {
     pub mod benchmark;
@@ -95,6 +102,7 @@ pub mod evaluation {
 
 pub use correspondence::{kabsch, likelihood_grid, nearest};
 pub use evaluation::{benchmark, trials};
+pub use mapping::occupancy_mapping;
 pub use matchers::{correlative, icp_point_to_line, icp_point_to_point, matcher, methods};
 pub use scans::{carmen, depth_map, render, scan};
 pub(crate) use ssm::ssm_sampling;
