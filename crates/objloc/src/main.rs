@@ -54,6 +54,7 @@ enum Command {
     Report(cmd::report::Args),
     Bench(cmd::bench::Args),
     ExportMap(cmd::export_map::Args),
+    Bag(cmd::recording::BagArgs),
 }
 
 fn main() -> ExitCode {
@@ -76,6 +77,7 @@ fn main() -> ExitCode {
         Command::Report(a) => cmd::report::run(&a),
         Command::Bench(a) => cmd::bench::run(&a),
         Command::ExportMap(a) => cmd::export_map::run(&a),
+        Command::Bag(a) => cmd::recording::run_bag(&a),
     };
     match result {
         Ok(()) => {

@@ -25,12 +25,30 @@ use std::path::{Path, PathBuf};
 /// With a preset, the dataset's recorded object sensor sets σ_T and the sensor's range and
 /// field of view; a `--config` file is taken as written.
 ///
+/// A robot recording localizes the same way: `--bag` (a ROS 2 MCAP bag or a ROS 1 bag) or
+/// `--carmen` (a CARMEN log), with `--grid`; the scan preset is the default there.
+///
 /// Example: `objloc localize --dataset crates/objloc/tests/data/tiny-dataset --out est.tum`
+///
+/// Example: `objloc localize --bag run.mcap --grid map.yaml --out est.tum --out-bag est.mcap`
+///
+/// Example: `objloc localize --carmen intel.log.gz --grid intel.yaml --out est.tum --gt-out gt.tum`
 #[derive(clap::Args)]
+#[command(group(clap::ArgGroup::new("input").required(true).args(["dataset", "bag", "carmen"])))]
 pub struct Args {
     /// Dataset directory (see `objloc simulate`).
     #[arg(long)]
-    pub dataset: PathBuf,
+    pub dataset: Option<PathBuf>,
+    /// A robot recording: a ROS 2 bag (MCAP) or a ROS 1 bag (v2.0), told apart by its magic
+    /// bytes (`objloc bag info` lists its topics).
+    #[arg(long)]
+    pub bag: Option<PathBuf>,
+    /// A CARMEN log (`.log` or `.log.gz`): FLASER scans, odometry from the last ODOM line
+    /// before each.
+    #[arg(long)]
+    pub carmen: Option<PathBuf>,
+    #[command(flatten)]
+    pub recording: super::recording::RecordingArgs,
     /// Object map (JSON); the dataset's own map.json when omitted.
     #[arg(long)]
     pub map: Option<PathBuf>,
@@ -41,9 +59,10 @@ pub struct Args {
     /// model-library JSON); with it the update is glsor3d (Eq. 6–7) unless --update says.
     #[arg(long)]
     pub models: Option<PathBuf>,
-    /// Named configuration: objloc, glsor3d-paper (Eq. 4–7 as printed), scan, fused.
-    #[arg(long, default_value = "objloc", value_parser = parse_preset, conflicts_with = "config")]
-    pub preset: Preset,
+    /// Named configuration: objloc, glsor3d-paper (Eq. 4–7 as printed), scan, fused (objloc
+    /// for a dataset, scan for a recording when omitted).
+    #[arg(long, value_parser = parse_preset, conflicts_with = "config")]
+    pub preset: Option<Preset>,
     /// Configuration file (TOML, `version = 1`), instead of a preset.
     #[arg(long)]
     pub config: Option<PathBuf>,
@@ -128,12 +147,19 @@ pub fn parse_probability(s: &str) -> Result<f64, String> {
 
 /// The configuration `a` asks for on dataset `ds`: the file or the preset (with the dataset's
 /// sensor), then every flag given.
-pub fn configuration(a: &Args, ds: &Dataset) -> anyhow::Result<LocalizerConfig> {
+pub fn configuration(a: &Args, ds: Option<&Dataset>) -> anyhow::Result<LocalizerConfig> {
     let mut cfg = match &a.config {
         Some(path) => LocalizerConfig::load(path)?,
         None => {
-            let mut cfg = LocalizerConfig::preset(a.preset);
-            apply_sensor(&mut cfg, ds);
+            let default = if ds.is_some() {
+                Preset::Objloc
+            } else {
+                Preset::Scan
+            };
+            let mut cfg = LocalizerConfig::preset(a.preset.unwrap_or(default));
+            if let Some(ds) = ds {
+                apply_sensor(&mut cfg, ds);
+            }
             cfg
         }
     };
@@ -213,11 +239,14 @@ pub fn replay(
 
 /// Runs the subcommand.
 pub fn run(a: &Args) -> anyhow::Result<()> {
-    let (mut ds, frames) = Dataset::load_with_frames(&a.dataset)?;
+    let Some(dataset) = &a.dataset else {
+        return super::recording::localize(a);
+    };
+    let (mut ds, frames) = Dataset::load_with_frames(dataset)?;
     if let Some(m) = &a.map {
         ds.map = ObjectMap::load(m)?;
     }
-    let cfg = configuration(a, &ds)?;
+    let cfg = configuration(a, Some(&ds))?;
     let mut bundle = MapBundle::objects(ds.map.clone());
     if let Some(g) = &a.grid {
         bundle.grid = Some(OccupancyGrid::load(g)?);
@@ -229,7 +258,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     let steps = snapshot_steps(a.snapshot_steps.as_deref(), ds.len());
     let on_disk = frames.as_ref().map(|frames| FramesOnDisk {
         frames,
-        dir: &a.dataset,
+        dir: dataset,
     });
     let estimates = replay(&ds, on_disk, &mut localizer, |t, p| {
         match &a.particles_ply {

@@ -31,6 +31,7 @@ pub mod hybrid;
 pub mod localize;
 pub mod model;
 pub mod progress;
+pub mod recording;
 pub mod render;
 pub mod report;
 pub mod scanmatch_bench;
@@ -53,7 +54,11 @@ pub fn one_line(e: &anyhow::Error) -> String {
 
 /// 3 for malformed input files, 1 otherwise.
 pub fn exit_code(e: &anyhow::Error) -> u8 {
-    if e.chain().any(|c| c.downcast_ref::<FormatError>().is_some()) {
+    if e.chain().any(|c| {
+        c.downcast_ref::<FormatError>().is_some()
+            || c.downcast_ref::<objloc_bag::BagError>()
+                .is_some_and(objloc_bag::BagError::is_malformed)
+    }) {
         3
     } else {
         1

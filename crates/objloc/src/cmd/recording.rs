@@ -1,0 +1,371 @@
+//! Robot recordings on the command line (objloc-bag): `objloc localize --bag FILE` and
+//! `objloc localize --carmen LOG` (one driver for both: the recording becomes stamped
+//! messages, fed to the one `Localizer`), and `objloc bag info FILE`.
+
+use super::localize::{Args, configuration, load_models};
+use objloc_bag::carmen::carmen_events;
+use objloc_bag::driver::{self, DriveOptions, Event, Topics};
+use objloc_bag::estimates::{EstimateOptions, EstimateWriter};
+use objloc_bag::recording::{self, ReadOptions};
+use objloc_core::object_map::{Bounds, ObjectMap};
+use objloc_core::occupancy_grid::OccupancyGrid;
+use objloc_core::tum::{StampedPose, write_tum};
+use objloc_localizer::{Localizer, MapBundle};
+use objloc_scanmatch::carmen::{CarmenOptions, read_carmen};
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Flags of `objloc localize` for `--bag` and `--carmen`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct RecordingArgs {
+    /// Bag: the `nav_msgs/Odometry` topic.
+    #[arg(long, default_value = "/odom")]
+    pub odom_topic: String,
+    /// Bag: the `sensor_msgs/LaserScan` topic (`none`: no scan).
+    #[arg(long, default_value = "/scan")]
+    pub scan_topic: String,
+    /// Bag: a `vision_msgs/Detection3DArray` topic, weighed against the object map.
+    #[arg(long)]
+    pub detections_topic: Option<String>,
+    /// Bag: the dynamic transforms.
+    #[arg(long, default_value = "/tf")]
+    pub tf_topic: String,
+    /// Bag: the static transforms (the laser's extrinsic, `base_link → laser`).
+    #[arg(long, default_value = "/tf_static")]
+    pub tf_static_topic: String,
+    /// The robot's frame (the odometry's `child_frame_id` when omitted).
+    #[arg(long)]
+    pub base_frame: Option<String>,
+    /// Take a laser frame with no transform to the robot's frame at the robot's origin
+    /// (otherwise that is an error).
+    #[arg(long)]
+    pub laser_at_base: bool,
+    /// A gap longer than this (seconds) between two messages of one topic is counted in the
+    /// summary.
+    #[arg(long, default_value_t = 5.0)]
+    pub max_gap: f64,
+    /// Write the estimates as an MCAP (pose, particles, hypotheses, map, map→odom) that
+    /// Foxglove opens.
+    #[arg(long)]
+    pub out_bag: Option<PathBuf>,
+    /// --out-bag: particles written per step, at most.
+    #[arg(long, default_value_t = 500)]
+    pub max_particles: usize,
+    /// --out-bag: write the particles every this many steps.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u64).range(1..))]
+    pub particles_every: u64,
+    /// CARMEN: write the log's corrected poses (the reference) as TUM, at the same stamps as
+    /// --out.
+    #[arg(long)]
+    pub gt_out: Option<PathBuf>,
+}
+
+/// `objloc localize --bag` / `--carmen`.
+pub fn localize(a: &Args) -> anyhow::Result<()> {
+    let r = &a.recording;
+    let Some(grid_path) = &a.grid else {
+        anyhow::bail!(
+            "--bag and --carmen need --grid map.yaml (a ROS map_server map): the scan is weighed against its walls"
+        );
+    };
+    let grid = OccupancyGrid::load(grid_path)?;
+    let topics = Topics {
+        odom: r.odom_topic.clone(),
+        scan: (r.scan_topic != "none").then(|| r.scan_topic.clone()),
+        detections: r.detections_topic.clone(),
+        tf: r.tf_topic.clone(),
+        tf_static: r.tf_static_topic.clone(),
+    };
+    let read_start = Instant::now();
+    let (events, ordering, ground_truth, adjusted) = if let Some(log) = &a.carmen {
+        if a.recording.detections_topic.is_some() {
+            anyhow::bail!("--detections-topic is for --bag; a CARMEN log has scans only");
+        }
+        let log = read_carmen(log, &CarmenOptions::default())?;
+        let rec = carmen_events(&log);
+        if rec.scans_without_odometry > 0 {
+            super::progress::note(format!(
+                "{} scans before the first ODOM line left out",
+                rec.scans_without_odometry
+            ));
+        }
+        let (events, ordering) = driver::order(rec.events, r.max_gap);
+        (
+            events,
+            ordering,
+            Some(rec.ground_truth),
+            rec.stamps_adjusted,
+        )
+    } else {
+        let path = a.bag.as_ref().expect("clap requires one input");
+        let rec = recording::read(path, &|t: &str| topics.wants(t), &ReadOptions::default())?;
+        let (events, ordering) = driver::bag_events(&rec, &topics, r.max_gap)?;
+        (events, ordering, None, 0)
+    };
+    if r.gt_out.is_some() && ground_truth.is_none() {
+        anyhow::bail!("--gt-out is for --carmen (a bag holds no reference poses)");
+    }
+    let read_s = read_start.elapsed().as_secs_f64();
+
+    let cfg = configuration(a, None)?;
+    let objects = match &a.map {
+        Some(m) => ObjectMap::load(m)?,
+        None => empty_map(&grid),
+    };
+    let mut bundle = MapBundle::objects(objects).with_grid(grid.clone());
+    if let Some(m) = &a.models {
+        bundle.models = Some(load_models(m)?);
+    }
+    let mut localizer = Localizer::new(bundle, cfg, a.seed)?;
+    let mut writer = match &r.out_bag {
+        Some(p) => Some(EstimateWriter::new(
+            p,
+            Some(grid),
+            EstimateOptions {
+                max_particles: r.max_particles,
+                particles_every: usize::try_from(r.particles_every).unwrap_or(usize::MAX),
+                ..EstimateOptions::default()
+            },
+        )?),
+        None => None,
+    };
+    let (first, last) = span(&events);
+    let bar = super::progress::bar(
+        ((last - first).max(0.0) * 10.0).round() as usize,
+        "localizing (bag time, 0.1 s)",
+    );
+    let mut estimates = Vec::new();
+    let options = DriveOptions {
+        base_frame: r.base_frame.clone(),
+        laser_at_base: r.laser_at_base,
+    };
+    let run_start = Instant::now();
+    let mut summary = driver::drive(&events, &mut localizer, &options, &topics, |loc, step| {
+        bar.set_position(((step.stamp.as_secs_f64() - first) * 10.0).max(0.0) as u64);
+        if let Some(w) = writer.as_mut() {
+            w.step(step, loc.particles()).map_err(|e| e.to_string())?;
+        }
+        estimates.push(step.estimate.clone());
+        Ok(())
+    })?;
+    bar.finish_and_clear();
+    let run_s = run_start.elapsed().as_secs_f64();
+    summary.stamps_adjusted = adjusted;
+    for (k, v) in ordering.skipped {
+        *summary.skipped.entry(k).or_default() += v;
+    }
+    summary.gaps = ordering.gaps;
+
+    let trajectory: Vec<StampedPose> = super::localize::trajectory(&estimates);
+    write_tum(&a.out, &trajectory)?;
+    if let (Some(p), Some(gt)) = (&r.gt_out, &ground_truth) {
+        write_tum(p, gt)?;
+    }
+    if let Some(w) = writer {
+        w.finish()?;
+    }
+    outln!(
+        "{} steps ({} scans, {} detection arrays) from {} odometry messages, {} transform messages; {:.1} s of recording",
+        estimates.len(),
+        summary.scans,
+        summary.detections,
+        summary.odometry,
+        summary.transforms,
+        summary.span.map_or(0.0, |(a, b)| b - a)
+    );
+    outln!(
+        "read {:.2} s, localized {:.2} s ({:.2} ms per step)",
+        read_s,
+        run_s,
+        1e3 * run_s / estimates.len().max(1) as f64
+    );
+    if summary.stamps_adjusted > 0 {
+        outln!(
+            "{} stamps moved 1 µs past the previous (the log repeats timestamps)",
+            summary.stamps_adjusted
+        );
+    }
+    for (why, n) in &summary.skipped {
+        outln!("skipped {n}: {why}");
+    }
+    for (topic, n) in &summary.gaps {
+        outln!(
+            "{n} gaps over {} s on {topic} (carried on by odometry)",
+            r.max_gap
+        );
+    }
+    if let Some(gt) = &ground_truth {
+        if let Some(line) = compare(&trajectory, gt) {
+            outln!("{line}");
+        }
+    }
+    if a.json {
+        super::print_json(&estimates)?;
+    }
+    Ok(())
+}
+
+/// Error against the reference poses (same stamps), from the first step whose error is
+/// under 0.2 m and 5° on.
+fn compare(est: &[StampedPose], gt: &[StampedPose]) -> Option<String> {
+    let by_stamp: std::collections::HashMap<u64, &StampedPose> =
+        gt.iter().map(|p| (p.stamp.to_bits(), p)).collect();
+    let pairs: Vec<(f64, f64)> = est
+        .iter()
+        .filter_map(|e| {
+            let g = by_stamp.get(&e.stamp.to_bits())?;
+            Some((
+                e.pose.distance(&g.pose),
+                e.pose.heading_error(&g.pose).abs(),
+            ))
+        })
+        .collect();
+    let converged = pairs
+        .iter()
+        .position(|&(d, h)| d < 0.2 && h < 5f64.to_radians())?;
+    let after = &pairs[converged..];
+    let ok = after
+        .iter()
+        .filter(|&&(d, h)| d < 0.2 && h < 5f64.to_radians())
+        .count();
+    let mut d: Vec<f64> = after.iter().map(|p| p.0).collect();
+    d.sort_by(f64::total_cmp);
+    Some(format!(
+        "vs. corrected poses: converged at step {converged} of {}; after it {ok}/{} steps under 0.2 m and 5°, median error {:.3} m, max {:.3} m",
+        pairs.len(),
+        after.len(),
+        d[d.len() / 2],
+        d[d.len() - 1]
+    ))
+}
+
+fn span(events: &[Event]) -> (f64, f64) {
+    let first = events.first().map_or(0.0, |e| e.stamp().as_secs_f64());
+    let last = events.last().map_or(first, |e| e.stamp().as_secs_f64());
+    (first, last)
+}
+
+/// An object map with no objects over the grid's extent (scan-only localization).
+fn empty_map(grid: &OccupancyGrid) -> ObjectMap {
+    let (w, h) = (
+        grid.width as f64 * grid.resolution,
+        grid.height as f64 * grid.resolution,
+    );
+    let corners = [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)].map(|(i, j)| {
+        let (s, c) = grid.origin[2].sin_cos();
+        [
+            grid.origin[0] + c * i - s * j,
+            grid.origin[1] + s * i + c * j,
+        ]
+    });
+    let min = [
+        corners.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min),
+        corners.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min),
+    ];
+    let max = [
+        corners
+            .iter()
+            .map(|p| p[0])
+            .fold(f64::NEG_INFINITY, f64::max),
+        corners
+            .iter()
+            .map(|p| p[1])
+            .fold(f64::NEG_INFINITY, f64::max),
+    ];
+    ObjectMap {
+        version: 1,
+        bounds: Bounds { min, max },
+        free_space: None,
+        objects: Vec::new(),
+    }
+}
+
+/// Robot recordings (ROS 2 MCAP bags, ROS 1 bags): what they hold and what objloc can use.
+///
+/// Example: `objloc bag info run.mcap`
+#[derive(clap::Args)]
+pub struct BagArgs {
+    #[command(subcommand)]
+    pub command: BagCommand,
+}
+
+/// What `objloc bag` does.
+#[derive(clap::Subcommand)]
+pub enum BagCommand {
+    /// List a recording's topics: type, encoding, count, rate, span, and what objloc does
+    /// with each. MCAP (ROS 2) and ROS 1 bags, told apart by their magic bytes.
+    ///
+    /// Example: `objloc bag info run.mcap`
+    Info {
+        /// The recording.
+        file: PathBuf,
+    },
+}
+
+/// Runs `objloc bag`.
+pub fn run_bag(a: &BagArgs) -> anyhow::Result<()> {
+    match &a.command {
+        BagCommand::Info { file } => info(file),
+    }
+}
+
+fn info(file: &std::path::Path) -> anyhow::Result<()> {
+    let rec = recording::read(file, &|_: &str| false, &ReadOptions::default())?;
+    let total: u64 = rec.topics.iter().map(|t| t.count).sum();
+    let first = rec
+        .topics
+        .iter()
+        .filter(|t| t.count > 0)
+        .map(|t| t.first_ns)
+        .min();
+    let last = rec.topics.iter().map(|t| t.last_ns).max();
+    outln!("{}: {}", file.display(), rec.format.name());
+    outln!(
+        "{} topics, {} messages, {:.3} s",
+        rec.topics.len(),
+        total,
+        match (first, last) {
+            (Some(a), Some(b)) => b.saturating_sub(a) as f64 * 1e-9,
+            _ => 0.0,
+        }
+    );
+    let w = rec
+        .topics
+        .iter()
+        .map(|t| t.name.len())
+        .max()
+        .unwrap_or(5)
+        .max(5);
+    let tw = rec
+        .topics
+        .iter()
+        .map(|t| t.type_name.len())
+        .max()
+        .unwrap_or(4)
+        .max(4);
+    outln!(
+        "{:<w$}  {:<tw$}  {:<8}  {:>8}  {:>8}  objloc",
+        "topic",
+        "type",
+        "encoding",
+        "count",
+        "rate Hz"
+    );
+    for t in &rec.topics {
+        let usable = match (t.message_type(), t.wire()) {
+            (Some(ty), Some(_)) => ty.use_in_objloc().to_string(),
+            (Some(_), None) => format!("not decoded (encoding `{}`)", t.encoding),
+            (None, _) => "not used".into(),
+        };
+        outln!(
+            "{:<w$}  {:<tw$}  {:<8}  {:>8}  {:>8.2}  {}",
+            t.name,
+            t.type_name,
+            t.encoding,
+            t.count,
+            t.rate_hz(),
+            usable
+        );
+    }
+    Ok(())
+}
