@@ -56,6 +56,7 @@ enum Command {
     ExportMap(cmd::export_map::Args),
     World(cmd::world::Args),
     Map(cmd::map::Args),
+    Bag(cmd::recording::BagArgs),
 }
 
 fn main() -> ExitCode {
@@ -80,6 +81,7 @@ fn main() -> ExitCode {
         Command::ExportMap(a) => cmd::export_map::run(&a),
         Command::World(a) => cmd::world::run(&a),
         Command::Map(a) => cmd::map::run(&a),
+        Command::Bag(a) => cmd::recording::run_bag(&a),
     };
     match result {
         Ok(()) => {
