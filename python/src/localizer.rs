@@ -1,0 +1,574 @@
+//! `objloc.Localizer`: the one online localizer, over `objloc_localizer::Localizer`.
+
+use crate::arrays::{array1, array2};
+use crate::data::{Camera, Dataset, Frame, ModelLibrary, ObjectMap, OccupancyGrid};
+use crate::errors::{ConfigError, ObjlocError, format_error, localizer_error, one_line};
+use crate::types::{Estimate, particle_array};
+use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use objloc_core::Se2;
+use objloc_core::dataset::{Dataset as RsDataset, ObjectObservation};
+use objloc_localizer::replay::{FramesOnDisk, ReplayError, replay_dataset};
+use objloc_localizer::{
+    DetectedClass, Detection, Localizer as RsLocalizer, LocalizerConfig, MapBundle, PlanarScan,
+    Preset,
+};
+use objloc_mesh::DepthImage;
+use pyo3::exceptions::{PyTypeError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyString};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// The configuration `config` names: None (the `objloc` preset), a preset name (`objloc`,
+/// `glsor3d-paper`, `scan`, `fused`) or a TOML file; whether it came from a file.
+fn base_config(config: Option<&Bound<'_, PyAny>>) -> PyResult<(LocalizerConfig, bool)> {
+    let Some(c) = config else {
+        return Ok((LocalizerConfig::default(), false));
+    };
+    if let Ok(s) = c.cast::<PyString>() {
+        let s = s.to_cow()?;
+        let s: &str = &s;
+        if let Ok(p) = s.parse::<Preset>() {
+            return Ok((LocalizerConfig::preset(p), false));
+        }
+        let path = PathBuf::from(s);
+        if !path.exists() && !s.ends_with(".toml") {
+            let e: Result<Preset, String> = s.parse();
+            return Err(ConfigError::new_err(format!(
+                "configuration: {}, or a TOML file",
+                e.err().unwrap_or_default()
+            )));
+        }
+        return Ok((LocalizerConfig::load(&path).map_err(format_error)?, true));
+    }
+    let path: PathBuf = c.extract().map_err(|_| {
+        PyTypeError::new_err("config must be None, a preset name or the path of a TOML file")
+    })?;
+    Ok((LocalizerConfig::load(&path).map_err(format_error)?, true))
+}
+
+fn merge(base: &mut toml::Table, over: toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(&k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            (_, v) => {
+                base.insert(k, v);
+            }
+        }
+    }
+}
+
+/// `cfg` with the nested `options` dict laid over it, validated as a TOML file would be
+/// (unknown keys refused, errors naming the key).
+fn with_options(
+    cfg: LocalizerConfig,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<LocalizerConfig> {
+    let Some(options) = options else {
+        return Ok(cfg);
+    };
+    let over: toml::Table = pythonize::depythonize(options.as_any())
+        .map_err(|e| ConfigError::new_err(format!("configuration: options: {e}")))?;
+    let mut table: toml::Table = cfg
+        .to_toml()
+        .parse()
+        .map_err(|e: toml::de::Error| ObjlocError::new_err(e.to_string()))?;
+    merge(&mut table, over);
+    let text = toml::to_string(&table).map_err(|e| ObjlocError::new_err(e.to_string()))?;
+    LocalizerConfig::from_toml(&text).map_err(localizer_error)
+}
+
+fn object_map(
+    py: Python<'_>,
+    map: &Bound<'_, PyAny>,
+) -> PyResult<Arc<objloc_core::object_map::ObjectMap>> {
+    if let Ok(m) = map.cast::<ObjectMap>() {
+        return Ok(m.get().inner.clone());
+    }
+    if let Ok(d) = map.cast::<Dataset>() {
+        return Ok(Arc::new(d.get().inner.map.clone()));
+    }
+    if map.cast::<PyDict>().is_ok() {
+        return Ok(ObjectMap::from_dict(map)?.inner);
+    }
+    let path: PathBuf = map.extract().map_err(|_| {
+        PyTypeError::new_err("map must be an objloc.ObjectMap, a dict or the path of a map.json")
+    })?;
+    let m = py
+        .detach(|| objloc_core::object_map::ObjectMap::load(&path))
+        .map_err(format_error)?;
+    Ok(Arc::new(m))
+}
+
+fn bundle(
+    py: Python<'_>,
+    map: Arc<objloc_core::object_map::ObjectMap>,
+    models: Option<&Bound<'_, PyAny>>,
+    grid: Option<&Bound<'_, PyAny>>,
+) -> PyResult<MapBundle> {
+    let mut b = MapBundle::objects((*map).clone());
+    if let Some(m) = models {
+        b.models = Some(match m.cast::<ModelLibrary>() {
+            Ok(l) => (*l.get().inner).clone(),
+            Err(_) => {
+                let path: PathBuf = m.extract()?;
+                (*ModelLibrary::load(py, path)?.inner).clone()
+            }
+        });
+    }
+    if let Some(g) = grid {
+        b.grid = Some(match g.cast::<OccupancyGrid>() {
+            Ok(g) => (*g.get().inner).clone(),
+            Err(_) => {
+                let path: PathBuf = g.extract()?;
+                py.detach(|| objloc_core::occupancy_grid::OccupancyGrid::load(&path))
+                    .map_err(format_error)?
+            }
+        });
+    }
+    Ok(b)
+}
+
+/// The online localizer: global localization of a robot in a known map by a particle filter
+/// (GLSOR-3D), from odometry and any of depth frames, planar scans and object detections.
+///
+/// Inputs come one at a time, in stamp order, odometry first:
+///
+/// >>> loc = objloc.Localizer(objloc.World.default().map, seed=1)
+/// >>> loc.odometry(0.0, 0.0, 0.0, 0.0)
+/// >>> est = loc.detections(0.0, [[1.2, 0.3]])      # an object 1.2 m ahead, 0.3 m left
+/// >>> est.pose, est.covariance.shape, est.health.failure
+///
+/// Each sensor input (`depth`, `scan`, `detections`, `observations`) is one filter step and
+/// returns an `objloc.Estimate`: pose, (3, 3) covariance, hypotheses, health; with
+/// `particles=True` also the particles as an (N, 4) array. An input it refuses (a stamp out of
+/// order, a NaN, a scan without a grid) raises `objloc.LocalizerError` and leaves the state
+/// as it was. The heavy work runs without the GIL: localizers in different threads run in
+/// parallel (one localizer is used by one thread at a time).
+///
+/// Args:
+///     map: an `objloc.ObjectMap`, the path of a `map.json`, its dict, or an `objloc.Dataset`
+///         (its map).
+///     config: None (the `objloc` preset), a preset name (`"objloc"`, `"glsor3d-paper"`,
+///         `"scan"`, `"fused"`) or the path of a TOML file (`objloc config show` prints one).
+///     options: a nested dict laid over the configuration, as its TOML keys:
+///         `{"filter": {"particles": 5000}, "objects": {"update": "position"}}`.
+///     models: an `objloc.ModelLibrary` or its path: the `class` / `glsor3d` updates.
+///     grid: an `objloc.OccupancyGrid` or the path of its YAML: the scan's walls, and the
+///         free space the particles start in.
+///     seed: the seed of every random draw (same seed, same output, bit for bit).
+#[pyclass(module = "objloc")]
+pub struct Localizer {
+    inner: RsLocalizer,
+}
+
+fn estimate(
+    py: Python<'_>,
+    loc: &RsLocalizer,
+    e: Result<objloc_localizer::LocalizerEstimate, objloc_localizer::LocalizerError>,
+    particles: bool,
+) -> PyResult<Estimate> {
+    let e = e.map_err(localizer_error)?;
+    Estimate::new(py, &e, particles.then(|| loc.particles()))
+}
+
+/// `positions` (K×2 or K×3) as rows.
+fn rows(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<[f64; 3]>> {
+    let a = array2(obj, what, &[2, 3])?;
+    let a = a.as_array();
+    Ok(a.rows()
+        .into_iter()
+        .map(|r| [r[0], r[1], if r.len() > 2 { r[2] } else { 0.0 }])
+        .collect())
+}
+
+fn descriptor_list(
+    descriptors: Option<&Bound<'_, PyAny>>,
+    n: usize,
+) -> PyResult<Vec<Option<Vec<f64>>>> {
+    let Some(d) = descriptors else {
+        return Ok(vec![None; n]);
+    };
+    let mut out = Vec::with_capacity(n);
+    for item in d.try_iter()? {
+        let item = item?;
+        out.push(if item.is_none() {
+            None
+        } else {
+            Some(array1(&item, "a descriptor")?.as_slice()?.to_vec())
+        });
+    }
+    if out.len() != n {
+        return Err(PyValueError::new_err(format!(
+            "descriptors: {} given for {n} positions",
+            out.len()
+        )));
+    }
+    Ok(out)
+}
+
+fn class_list(classes: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Vec<DetectedClass>> {
+    let Some(c) = classes else {
+        return Ok(vec![DetectedClass::Unknown; n]);
+    };
+    let mut out = Vec::with_capacity(n);
+    for item in c.try_iter()? {
+        let item = item?;
+        out.push(if item.is_none() {
+            DetectedClass::Unknown
+        } else if let Ok(s) = item.extract::<String>() {
+            DetectedClass::Name(s)
+        } else if let Ok(d) = item.cast::<PyDict>() {
+            let mut scores = Vec::new();
+            for (k, v) in d.iter() {
+                scores.push((k.extract::<String>()?, v.extract::<f64>()?));
+            }
+            DetectedClass::Scores(scores)
+        } else {
+            return Err(PyTypeError::new_err(
+                "each class must be None, a class name or a dict of class scores",
+            ));
+        });
+    }
+    if out.len() != n {
+        return Err(PyValueError::new_err(format!(
+            "classes: {} given for {n} positions",
+            out.len()
+        )));
+    }
+    Ok(out)
+}
+
+/// A depth image as metres: uint16 millimetres, or float32 / float64 metres.
+fn depth_image(image: &Bound<'_, PyAny>) -> PyResult<DepthImage> {
+    let shape_err = || PyValueError::new_err("image must be a 2-D (height, width) array");
+    let (h, w, data): (usize, usize, Vec<f32>) = if let Ok(a) = image.cast::<PyArray2<u16>>() {
+        let r = a.readonly();
+        let v = r.as_array();
+        let (h, w) = v.dim();
+        (h, w, v.iter().map(|&mm| f32::from(mm) * 1e-3).collect())
+    } else if let Ok(a) = image.cast::<PyArray2<f32>>() {
+        let r = a.readonly();
+        let (h, w) = (a.shape()[0], a.shape()[1]);
+        let data = match r.as_slice() {
+            Ok(s) => s.to_vec(),
+            Err(_) => r.as_array().iter().copied().collect(),
+        };
+        (h, w, data)
+    } else if let Ok(a) = image.cast::<PyArray2<f64>>() {
+        let r = a.readonly();
+        let v = r.as_array();
+        let (h, w) = v.dim();
+        (h, w, v.iter().map(|&m| m as f32).collect())
+    } else {
+        if image
+            .getattr("ndim")
+            .and_then(|n| n.extract::<usize>())
+            .is_ok_and(|n| n != 2)
+        {
+            return Err(shape_err());
+        }
+        return Err(PyTypeError::new_err(
+            "image must be a 2-D numpy array of uint16 (millimetres) or float32 (metres)",
+        ));
+    };
+    let (w, h) = (
+        u32::try_from(w).map_err(|_| shape_err())?,
+        u32::try_from(h).map_err(|_| shape_err())?,
+    );
+    Ok(DepthImage {
+        width: w,
+        height: h,
+        data,
+    })
+}
+
+#[pymethods]
+impl Localizer {
+    #[new]
+    #[pyo3(signature = (map, config=None, models=None, grid=None, seed=0, *, options=None))]
+    fn new(
+        py: Python<'_>,
+        map: &Bound<'_, PyAny>,
+        config: Option<&Bound<'_, PyAny>>,
+        models: Option<&Bound<'_, PyAny>>,
+        grid: Option<&Bound<'_, PyAny>>,
+        seed: u64,
+        options: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let (cfg, _) = base_config(config)?;
+        let cfg = with_options(cfg, options)?;
+        let b = bundle(py, object_map(py, map)?, models, grid)?;
+        let inner = py
+            .detach(|| RsLocalizer::new(b, cfg, seed))
+            .map_err(localizer_error)?;
+        Ok(Localizer { inner })
+    }
+
+    /// A localizer for replaying `dataset`, configured as `objloc localize --dataset` does:
+    /// its map, and unless `config` is a TOML file, the dataset's object sensor (σ of Eq. 4,
+    /// field of view and range for the health check).
+    #[staticmethod]
+    #[pyo3(signature = (dataset, config=None, models=None, grid=None, seed=0, *, options=None))]
+    fn for_dataset(
+        py: Python<'_>,
+        dataset: &Bound<'_, Dataset>,
+        config: Option<&Bound<'_, PyAny>>,
+        models: Option<&Bound<'_, PyAny>>,
+        grid: Option<&Bound<'_, PyAny>>,
+        seed: u64,
+        options: Option<&Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let ds: &RsDataset = &dataset.get().inner;
+        let (mut cfg, from_file) = base_config(config)?;
+        if !from_file {
+            cfg.filter.update.sigma_position = ds.meta.sensor.sigma_position;
+            cfg.filter.health.view.sensor = ds.meta.sensor;
+        }
+        let cfg = with_options(cfg, options)?;
+        let b = bundle(py, Arc::new(ds.map.clone()), models, grid)?;
+        let inner = py
+            .detach(|| RsLocalizer::new(b, cfg, seed))
+            .map_err(localizer_error)?;
+        Ok(Localizer { inner })
+    }
+
+    /// Odometry: the robot's pose `(x, y, theta)` in its odometry frame at `stamp` (seconds).
+    /// The filter predicts by the increment between the odometry of consecutive sensor steps.
+    fn odometry(&mut self, stamp: f64, x: f64, y: f64, theta: f64) -> PyResult<()> {
+        self.inner
+            .odometry(stamp, Se2::new(x, y, theta))
+            .map_err(localizer_error)
+    }
+
+    /// A depth frame: a (height, width) array of uint16 millimetres or float32 metres (0 = no
+    /// data), and the `objloc.Camera` that took it. It is segmented into objects' partial views,
+    /// each described by PVHK when the models need it, and weighed (one filter step).
+    #[pyo3(signature = (stamp, image, camera, *, particles=false))]
+    fn depth(
+        &mut self,
+        py: Python<'_>,
+        stamp: f64,
+        image: &Bound<'_, PyAny>,
+        camera: &Camera,
+        particles: bool,
+    ) -> PyResult<Estimate> {
+        let img = depth_image(image)?;
+        let cam = camera.frame;
+        let loc = &mut self.inner;
+        let e = py.detach(|| loc.depth(stamp, &img, &cam));
+        estimate(py, &self.inner, e, particles)
+    }
+
+    /// A planar range scan, as `sensor_msgs/LaserScan` carries it: beam `i` at bearing
+    /// `angle_min + i·angle_increment` (radians, counter-clockwise, laser frame); ranges outside
+    /// `[range_min, range_max]`, NaN or infinite mean no return (`range_max` defaults to the
+    /// largest finite range). `laser_pose` is the laser's `(x, y, yaw)` on the robot. Needs a
+    /// `grid`.
+    #[pyo3(signature = (stamp, ranges, angle_min, angle_increment, range_min=0.0, range_max=None, laser_pose=(0.0, 0.0, 0.0), *, particles=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn scan(
+        &mut self,
+        py: Python<'_>,
+        stamp: f64,
+        ranges: &Bound<'_, PyAny>,
+        angle_min: f64,
+        angle_increment: f64,
+        range_min: f64,
+        range_max: Option<f64>,
+        laser_pose: (f64, f64, f64),
+        particles: bool,
+    ) -> PyResult<Estimate> {
+        let ranges = array1(ranges, "ranges")?.as_slice()?.to_vec();
+        let range_max = range_max.unwrap_or_else(|| {
+            ranges
+                .iter()
+                .copied()
+                .filter(|r| r.is_finite())
+                .fold(range_min, f64::max)
+                + 1e-9
+        });
+        let scan = PlanarScan {
+            angle_min,
+            angle_increment,
+            ranges,
+            range_min,
+            range_max,
+            robot_from_laser: Se2::new(laser_pose.0, laser_pose.1, laser_pose.2),
+        };
+        let loc = &mut self.inner;
+        let e = py.detach(|| loc.scan(stamp, &scan));
+        estimate(py, &self.inner, e, particles)
+    }
+
+    /// Detections from any external detector: `positions` an (K, 2) or (K, 3) array of the
+    /// objects' positions in the robot frame (x forward, y left, z up; metres); `classes` per
+    /// detection None, a class name or a dict of class scores; `descriptors` per detection
+    /// None or a PVHK descriptor computed with the models' parameters.
+    #[pyo3(signature = (stamp, positions, classes=None, descriptors=None, *, particles=false))]
+    fn detections(
+        &mut self,
+        py: Python<'_>,
+        stamp: f64,
+        positions: &Bound<'_, PyAny>,
+        classes: Option<&Bound<'_, PyAny>>,
+        descriptors: Option<&Bound<'_, PyAny>>,
+        particles: bool,
+    ) -> PyResult<Estimate> {
+        let p = rows(positions, "positions")?;
+        let c = class_list(classes, p.len())?;
+        let d = descriptor_list(descriptors, p.len())?;
+        let dets: Vec<Detection> = p
+            .into_iter()
+            .zip(c)
+            .zip(d)
+            .map(|((position, class), descriptor)| Detection {
+                position,
+                class,
+                descriptor,
+            })
+            .collect();
+        let loc = &mut self.inner;
+        let e = py.detach(|| loc.detections(stamp, &dets));
+        estimate(py, &self.inner, e, particles)
+    }
+
+    /// Object observations perceived elsewhere, weighed as a depth frame's: an
+    /// `objloc.Frame` of a dataset, or `positions` (K, 2) in the robot frame with optional
+    /// PVHK `descriptors` and class labels. What `replay` feeds per step.
+    #[pyo3(signature = (stamp, objects, descriptors=None, classes=None, *, particles=false))]
+    fn observations(
+        &mut self,
+        py: Python<'_>,
+        stamp: f64,
+        objects: &Bound<'_, PyAny>,
+        descriptors: Option<&Bound<'_, PyAny>>,
+        classes: Option<Vec<Option<String>>>,
+        particles: bool,
+    ) -> PyResult<Estimate> {
+        let loc = &mut self.inner;
+        let e = if let Ok(f) = objects.cast::<Frame>() {
+            let frame = &f.get().inner.objects;
+            py.detach(|| loc.observations(stamp, frame))
+        } else {
+            let p = rows(objects, "positions")?;
+            let d = descriptor_list(descriptors, p.len())?;
+            let classes = classes.unwrap_or_else(|| vec![None; p.len()]);
+            if classes.len() != p.len() {
+                return Err(PyValueError::new_err("classes: one per position"));
+            }
+            let obs: Vec<ObjectObservation> = p
+                .into_iter()
+                .zip(d)
+                .zip(classes)
+                .map(|((p, descriptor), class)| ObjectObservation {
+                    position: [p[0], p[1]],
+                    class,
+                    descriptor,
+                    partial_view: None,
+                    truth: None,
+                })
+                .collect();
+            py.detach(|| loc.observations(stamp, &obs))
+        };
+        estimate(py, &self.inner, e, particles)
+    }
+
+    /// Replays a whole dataset, as `objloc localize` does: per step its odometry, then its
+    /// observations (or its depth PNG, for a frames dataset). The loop runs in Rust without
+    /// the GIL; returns one `Estimate` per step (with particles when asked for — each step's
+    /// copy costs N × 32 bytes).
+    #[pyo3(signature = (dataset, *, particles=false))]
+    fn replay(
+        &mut self,
+        py: Python<'_>,
+        dataset: &Bound<'_, Dataset>,
+        particles: bool,
+    ) -> PyResult<Vec<Estimate>> {
+        let d = dataset.get();
+        let ds = d.inner.clone();
+        let frames = match (&d.frames, &d.dir) {
+            (Some(f), Some(dir)) => Some((f.clone(), dir.clone())),
+            _ => None,
+        };
+        let loc = &mut self.inner;
+        let result = py.detach(|| {
+            let on_disk = frames.as_ref().map(|(f, dir)| FramesOnDisk {
+                frames: f,
+                dir: dir.as_path(),
+            });
+            let mut clouds = Vec::new();
+            replay_dataset(&ds, on_disk, loc, |_, l, _| {
+                if particles {
+                    clouds.push(l.particles().clone());
+                }
+                Ok(())
+            })
+            .map(|e| (e, clouds))
+        });
+        let (estimates, clouds) = result.map_err(|e| match e {
+            ReplayError::Format(e) => format_error(e),
+            ReplayError::Localizer(e) => localizer_error(e),
+            e => ObjlocError::new_err(one_line(&e)),
+        })?;
+        estimates
+            .iter()
+            .enumerate()
+            .map(|(t, e)| Estimate::new(py, e, clouds.get(t)))
+            .collect()
+    }
+
+    /// The particles now, as an (N, 4) array of rows `x, y, theta, weight`.
+    fn particles<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        particle_array(py, self.inner.particles())
+    }
+
+    /// The whole configuration as TOML (a file `config=` reads back).
+    #[getter]
+    fn config(&self) -> String {
+        self.inner.config().to_toml()
+    }
+
+    /// The evidence weighed: `"objects"`, `"scan"` or `"fused"`.
+    #[getter]
+    fn evidence(&self) -> String {
+        format!("{:?}", self.inner.evidence()).to_lowercase()
+    }
+
+    /// The object update: `"position"`, `"class"` or `"glsor3d"`.
+    #[getter]
+    fn object_update(&self) -> String {
+        format!("{:?}", self.inner.object_update()).to_lowercase()
+    }
+
+    /// The number of particles.
+    #[getter]
+    fn num_particles(&self) -> usize {
+        self.inner.particles().x.len()
+    }
+
+    fn __repr__(&self) -> String {
+        let m = &self.inner.map();
+        format!(
+            "Localizer({} particles, {} evidence, {} update, map of {} objects{}{})",
+            self.inner.particles().x.len(),
+            self.evidence(),
+            self.object_update(),
+            m.objects.objects.len(),
+            if m.grid.is_some() { ", grid" } else { "" },
+            if m.models.is_some() { ", models" } else { "" }
+        )
+    }
+}
+
+/// Prints a whole configuration: a preset's (default `objloc`) or a TOML file's, with
+/// `options` laid over it; what `objloc config show` prints.
+#[pyfunction]
+#[pyo3(signature = (config=None, *, options=None))]
+pub fn config_toml(
+    config: Option<&Bound<'_, PyAny>>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<String> {
+    let (cfg, _) = base_config(config)?;
+    Ok(with_options(cfg, options)?.to_toml())
+}
