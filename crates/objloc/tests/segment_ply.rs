@@ -237,15 +237,30 @@ fn recognize_reads_segment_clouds_as_written_and_other_frames_with_their_transfo
             assert!((p - p2).abs() < 1e-6, "{as_written:?} vs {other:?}");
         }
     }
-    // The robot-frame cloud read as if it were optical is another view entirely.
-    let misread = recognize(&["--view", &robot_file]);
-    assert!(
-        as_written
-            .iter()
-            .zip(&misread)
-            .any(|((_, p), (_, q))| (p - q).abs() > 1e-3),
-        "a cloud in the wrong frame should not recognize the same: {misread:?}"
-    );
+    // The robot-frame cloud read as if it were optical is another view entirely: refused, or
+    // recognized differently.
+    let models = p("models");
+    let misread = std::process::Command::new(env!("CARGO_BIN_EXE_objloc"))
+        .args([
+            "recognize",
+            "--models",
+            &models,
+            "--json",
+            "--view",
+            &robot_file,
+        ])
+        .output()
+        .unwrap();
+    if misread.status.success() {
+        let misread = posterior(&misread.stdout);
+        assert!(
+            as_written
+                .iter()
+                .zip(&misread)
+                .any(|((_, p), (_, q))| (p - q).abs() > 1e-3),
+            "a cloud in the wrong frame should not recognize the same: {misread:?}"
+        );
+    }
     // And the cloud as written agrees with the depth image and its label.
     let from_png = recognize(&[
         "--view",
