@@ -199,21 +199,12 @@ pub fn order(events: Vec<Event>, max_gap_s: f64) -> (Vec<Event>, Ordering) {
 }
 
 /// How the driver treats frames and time.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct DriveOptions {
     /// The robot's frame; `None`: the odometry's `child_frame_id`.
     pub base_frame: Option<String>,
     /// Take a laser whose frame has no transform at the robot's origin, instead of an error.
     pub laser_at_base: bool,
-}
-
-impl Default for DriveOptions {
-    fn default() -> Self {
-        DriveOptions {
-            base_frame: None,
-            laser_at_base: false,
-        }
-    }
 }
 
 /// What a run used and skipped.

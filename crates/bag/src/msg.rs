@@ -195,6 +195,9 @@ pub struct Detection3DArray {
 }
 
 /// A decoded message of a type objloc reads.
+// Odometry's two covariances make it the largest variant (408 bytes); a scan or an image holds
+// its data on the heap anyway, so boxing the small variants would buy nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum Message {
     /// `nav_msgs/Odometry`.

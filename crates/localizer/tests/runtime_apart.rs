@@ -36,6 +36,7 @@ fn the_runtime_reaches_no_simulator_evaluation_or_plotting_crate() {
         "objloc-eval",
         "objloc-glsor3d",
         "objloc-fused",
+        "objloc-worlds",
         "plotters",
     ];
     let mut seen = BTreeSet::new();

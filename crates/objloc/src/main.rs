@@ -32,7 +32,7 @@ struct Cli {
 enum Command {
     Demo(cmd::demo::Args),
     Simulate(cmd::simulate::Args),
-    Localize(cmd::localize::Args),
+    Localize(Box<cmd::localize::Args>),
     Config(cmd::config::Args),
     Eval(cmd::eval::Args),
     ScanmatchBench(cmd::scanmatch_bench::Args),

@@ -21,7 +21,7 @@ use crate::world::{PathSpec, World};
 use objloc_core::Se2;
 use objloc_core::object_map::point_in_polygon;
 use objloc_core::occupancy_grid::{Cell, OccupancyGrid};
-use objloc_render::ModelLibrary;
+use objloc_render::ClassMeshes;
 use std::fmt;
 
 /// The default robot radius (metres): a TurtleBot-sized base.
@@ -168,8 +168,8 @@ pub fn obstacles(world: &World) -> Result<Obstacles, SceneError> {
     }
     // The meshes the renderer would stand there (the built-ins without a models_dir).
     let mut models = match &spec.models_dir {
-        Some(dir) => ModelLibrary::with_dir(world.base_dir.join(dir)),
-        None => ModelLibrary::builtin(),
+        Some(dir) => ClassMeshes::with_dir(world.base_dir.join(dir)),
+        None => ClassMeshes::builtin(),
     };
     for o in &map.objects {
         let polygon = if let Some(mesh) = models.get(&o.class)? {

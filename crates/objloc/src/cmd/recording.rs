@@ -194,10 +194,11 @@ pub fn localize(a: &Args) -> anyhow::Result<()> {
             r.max_gap
         );
     }
-    if let Some(gt) = &ground_truth {
-        if let Some(line) = compare(&trajectory, gt) {
-            outln!("{line}");
-        }
+    if let Some(line) = ground_truth
+        .as_ref()
+        .and_then(|gt| compare(&trajectory, gt))
+    {
+        outln!("{line}");
     }
     if a.json {
         super::print_json(&estimates)?;
