@@ -283,7 +283,7 @@ fn empty_map(grid: &OccupancyGrid) -> ObjectMap {
 
 /// Robot recordings (ROS 2 MCAP bags, ROS 1 bags): what they hold and what objloc can use.
 ///
-/// Example: `objloc bag info run.mcap`
+/// Example: `objloc bag info crates/bag/tests/data/tiny.mcap`
 #[derive(clap::Args)]
 pub struct BagArgs {
     #[command(subcommand)]
@@ -296,7 +296,7 @@ pub enum BagCommand {
     /// List a recording's topics: type, encoding, count, rate, span, and what objloc does
     /// with each. MCAP (ROS 2) and ROS 1 bags, told apart by their magic bytes.
     ///
-    /// Example: `objloc bag info run.mcap`
+    /// Example: `objloc bag info crates/bag/tests/data/tiny.bag`
     Info {
         /// The recording.
         file: PathBuf,

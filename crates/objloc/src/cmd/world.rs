@@ -6,6 +6,8 @@ use objloc_worlds::house::{self, HouseConfig};
 use std::path::{Path, PathBuf};
 
 /// Make world files: generated houses, or real Gazebo building worlds imported.
+///
+/// Example: `objloc world generate --seed 1 --rooms 3 --meshes ../shared/data/meshes --out house-1.toml`
 #[derive(clap::Args)]
 pub struct Args {
     #[command(subcommand)]
