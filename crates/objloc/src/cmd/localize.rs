@@ -30,9 +30,9 @@ use std::path::{Path, PathBuf};
 ///
 /// Example: `objloc localize --dataset crates/objloc/tests/data/tiny-dataset --out est.tum`
 ///
-/// Example: `objloc export-map --out map.yaml && objloc localize --bag crates/bag/tests/data/tiny.mcap --grid map.yaml --out est.tum --out-bag est.mcap`
+/// Example: `objloc export-map --out map.yaml && objloc localize --bag crates/bag/tests/data/tiny.mcap --grid map.yaml --out bag-est.tum --out-bag bag-est.mcap`
 ///
-/// Example: `objloc export-map --out map.yaml && objloc localize --carmen crates/bag/tests/data/tiny.log --grid map.yaml --out est.tum --gt-out gt.tum`
+/// Example: `objloc export-map --out map.yaml && objloc localize --carmen crates/bag/tests/data/tiny.log --grid map.yaml --out carmen-est.tum --gt-out carmen-gt.tum`
 #[derive(clap::Args)]
 #[command(group(clap::ArgGroup::new("input").required(true).args(["dataset", "bag", "carmen"])))]
 pub struct Args {
