@@ -81,6 +81,42 @@ pub struct ObjectMap {
 }
 
 impl ObjectMap {
+    /// A map with no objects whose bounds are the extent of `grid` (its four corners through the
+    /// grid's origin pose, `p = o + R(θ₀)·(i·r, j·r)`): what scan-only localization in a laser map
+    /// starts from.
+    #[must_use]
+    pub fn over_grid(grid: &crate::occupancy_grid::OccupancyGrid) -> Self {
+        let (w, h) = (
+            grid.width as f64 * grid.resolution,
+            grid.height as f64 * grid.resolution,
+        );
+        let (s, c) = grid.origin[2].sin_cos();
+        let corners = [[0.0, 0.0], [w, 0.0], [0.0, h], [w, h]].map(|[i, j]| {
+            [
+                grid.origin[0] + c * i - s * j,
+                grid.origin[1] + s * i + c * j,
+            ]
+        });
+        let fold = |k: usize, f: fn(f64, f64) -> f64, start: f64| {
+            corners.iter().map(|p| p[k]).fold(start, f)
+        };
+        ObjectMap {
+            version: MAP_VERSION,
+            bounds: Bounds {
+                min: [
+                    fold(0, f64::min, f64::INFINITY),
+                    fold(1, f64::min, f64::INFINITY),
+                ],
+                max: [
+                    fold(0, f64::max, f64::NEG_INFINITY),
+                    fold(1, f64::max, f64::NEG_INFINITY),
+                ],
+            },
+            free_space: None,
+            objects: Vec::new(),
+        }
+    }
+
     /// Reads and validates a map file.
     pub fn load(path: &Path) -> Result<Self, FormatError> {
         let text = read_text_limited(path, TEXT_LIMIT)?;
@@ -223,6 +259,28 @@ pub fn point_in_polygon(poly: &[[f64; 2]], x: f64, y: f64) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_map_over_a_grid_spans_its_turned_corners() {
+        use crate::occupancy_grid::{Cell, OccupancyGrid};
+        let grid = |yaw: f64| OccupancyGrid {
+            width: 40,
+            height: 20,
+            resolution: 0.05,
+            origin: [1.0, -2.0, yaw],
+            cells: vec![Cell::Free; 800],
+        };
+        let m = ObjectMap::over_grid(&grid(0.0));
+        assert_eq!(m.bounds.min, [1.0, -2.0]);
+        assert_eq!(m.bounds.max, [3.0, -1.0]);
+        assert!(m.objects.is_empty() && m.version == MAP_VERSION);
+        // A quarter turn: the 2 m side now runs along y, the 1 m side towards −x.
+        let m = ObjectMap::over_grid(&grid(std::f64::consts::FRAC_PI_2));
+        let close =
+            |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() < 1e-12 && (a[1] - b[1]).abs() < 1e-12;
+        assert!(close(m.bounds.min, [0.0, -2.0]), "{:?}", m.bounds);
+        assert!(close(m.bounds.max, [1.0, 0.0]), "{:?}", m.bounds);
+    }
 
     const GOOD: &str = r#"{ "version": 1, "bounds": {"min": [0,0], "max": [4,3]},
         "objects": [ {"id": 1, "class": "sofa", "x": 1, "y": 1, "theta": 0.5, "radius": 0.4},

@@ -11,7 +11,7 @@
 
 use crate::summary::stats;
 use objloc_core::Se2;
-use objloc_core::object_map::{Bounds, MAP_VERSION, ObjectMap};
+use objloc_core::object_map::ObjectMap;
 use objloc_core::occupancy_grid::OccupancyGrid;
 use objloc_localizer::config::ScanModel;
 use objloc_localizer::{Localizer, LocalizerConfig, LocalizerError, MapBundle, PlanarScan, Preset};
@@ -187,38 +187,7 @@ pub fn planar_scan(scan: &CarmenScan, no_return: f64, range_min: f64) -> PlanarS
 /// the grid's free cells).
 #[must_use]
 pub fn grid_map_bundle(grid: &OccupancyGrid) -> MapBundle {
-    let (w, h) = (
-        grid.width as f64 * grid.resolution,
-        grid.height as f64 * grid.resolution,
-    );
-    let corners = [[0.0, 0.0], [w, 0.0], [0.0, h], [w, h]].map(|[i, j]| {
-        let (s, c) = grid.origin[2].sin_cos();
-        [
-            grid.origin[0] + c * i - s * j,
-            grid.origin[1] + s * i + c * j,
-        ]
-    });
-    let min = [
-        corners.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min),
-        corners.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min),
-    ];
-    let max = [
-        corners
-            .iter()
-            .map(|p| p[0])
-            .fold(f64::NEG_INFINITY, f64::max),
-        corners
-            .iter()
-            .map(|p| p[1])
-            .fold(f64::NEG_INFINITY, f64::max),
-    ];
-    let objects = ObjectMap {
-        version: MAP_VERSION,
-        bounds: Bounds { min, max },
-        free_space: None,
-        objects: Vec::new(),
-    };
-    MapBundle::objects(objects).with_grid(grid.clone())
+    MapBundle::objects(ObjectMap::over_grid(grid)).with_grid(grid.clone())
 }
 
 /// Runs one window; the estimate's errors against the corrected poses, scan by scan.

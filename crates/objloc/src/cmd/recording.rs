@@ -7,7 +7,7 @@ use objloc_bag::carmen::carmen_events;
 use objloc_bag::driver::{self, DriveOptions, Event, Topics};
 use objloc_bag::estimates::{EstimateOptions, EstimateWriter};
 use objloc_bag::recording::{self, ReadOptions};
-use objloc_core::object_map::{Bounds, ObjectMap};
+use objloc_core::object_map::ObjectMap;
 use objloc_core::occupancy_grid::OccupancyGrid;
 use objloc_core::tum::{StampedPose, write_tum};
 use objloc_localizer::{Localizer, MapBundle};
@@ -110,7 +110,7 @@ pub fn localize(a: &Args) -> anyhow::Result<()> {
     let cfg = configuration(a, None)?;
     let objects = match &a.map {
         Some(m) => ObjectMap::load(m)?,
-        None => empty_map(&grid),
+        None => ObjectMap::over_grid(&grid),
     };
     let mut bundle = MapBundle::objects(objects).with_grid(grid.clone());
     if let Some(m) = &a.models {
@@ -244,41 +244,6 @@ fn span(events: &[Event]) -> (f64, f64) {
     let first = events.first().map_or(0.0, |e| e.stamp().as_secs_f64());
     let last = events.last().map_or(first, |e| e.stamp().as_secs_f64());
     (first, last)
-}
-
-/// An object map with no objects over the grid's extent (scan-only localization).
-fn empty_map(grid: &OccupancyGrid) -> ObjectMap {
-    let (w, h) = (
-        grid.width as f64 * grid.resolution,
-        grid.height as f64 * grid.resolution,
-    );
-    let corners = [(0.0, 0.0), (w, 0.0), (0.0, h), (w, h)].map(|(i, j)| {
-        let (s, c) = grid.origin[2].sin_cos();
-        [
-            grid.origin[0] + c * i - s * j,
-            grid.origin[1] + s * i + c * j,
-        ]
-    });
-    let min = [
-        corners.iter().map(|p| p[0]).fold(f64::INFINITY, f64::min),
-        corners.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min),
-    ];
-    let max = [
-        corners
-            .iter()
-            .map(|p| p[0])
-            .fold(f64::NEG_INFINITY, f64::max),
-        corners
-            .iter()
-            .map(|p| p[1])
-            .fold(f64::NEG_INFINITY, f64::max),
-    ];
-    ObjectMap {
-        version: 1,
-        bounds: Bounds { min, max },
-        free_space: None,
-        objects: Vec::new(),
-    }
 }
 
 /// Robot recordings (ROS 2 MCAP bags, ROS 1 bags): what they hold and what objloc can use.
