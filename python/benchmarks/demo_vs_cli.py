@@ -1,13 +1,16 @@
 """The demo through Python against the CLI: `objloc demo --json` (simulate the default world,
 localize globally in it) timed as a process, and the same work through the binding —
 `objloc.simulate` + a Python loop of `Localizer.odometry` / `.observations` per step, and
-`Localizer.replay` (the loop in Rust) — timed in-process, best and median of N runs.
+`Localizer.replay` (the loop in Rust) — timed in-process, best and median of N rounds, the
+three runs taking turns within each round.
 
-    python python/benchmarks/demo_vs_cli.py --objloc target/release/objloc [--runs 7] [--seed 1]
+    python python/benchmarks/demo_vs_cli.py --objloc target/release/objloc [--runs 15] [--seed 1]
 
 Build both optimized: `cargo build --release -p objloc` and
-`MATURIN_PEP517_ARGS="--profile release" pip install ./python`. The final errors of the
-three runs are printed too: they must agree (same seed, same answer).
+`MATURIN_PEP517_ARGS="--profile release" pip install ./python` (or both with the dev profile:
+`target/debug/objloc` and `.ci/python-tests`' wheel; what matters is one profile for both). The
+final errors of the three runs are printed too and must agree (same seed, same answer); the
+script exits non-zero when they do not.
 """
 
 import argparse
@@ -48,19 +51,23 @@ def cli(exe, seed, particles=None):
     return json.loads(out)["final_position_error_m"]
 
 
-def timed(f, runs):
-    times, value = [], None
+def timed_round_robin(rows, runs):
+    """Each row once per round, `runs` rounds: a load that comes and goes on the machine falls
+    on every row alike, not on whichever ran while it lasted."""
+    times = {name: [] for name, _ in rows}
+    values = {}
     for _ in range(runs):
-        t0 = time.perf_counter()
-        value = f()
-        times.append(time.perf_counter() - t0)
-    return min(times), statistics.median(times), value
+        for name, f in rows:
+            t0 = time.perf_counter()
+            values[name] = f()
+            times[name].append(time.perf_counter() - t0)
+    return [(name, min(times[name]), statistics.median(times[name]), values[name]) for name, _ in rows]
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--objloc", default="target/release/objloc", help="the CLI binary")
-    ap.add_argument("--runs", type=int, default=7)
+    ap.add_argument("--runs", type=int, default=15)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--particles", type=int, default=None)
     a = ap.parse_args()
@@ -69,14 +76,19 @@ def main():
         ("python: loop per step", lambda: python_loop(a.seed, a.particles)),
         ("python: Localizer.replay", lambda: python_replay(a.seed, a.particles)),
     ]
-    results = []
-    for name, f in rows:
+    for _, f in rows:
         f()  # warm up (page cache, lazy imports)
-        results.append((name, *timed(f, a.runs)))
-    base = results[0][2]
-    print(f"{'run':<28} {'best s':>8} {'median s':>9} {'vs CLI':>7} {'final error m':>14}")
+    results = timed_round_robin(rows, a.runs)
+    best_cli, median_cli = results[0][1], results[0][2]
+    print(f"{'run':<28} {'best s':>8} {'median s':>9} {'best vs CLI':>12} {'median vs CLI':>14} {'final error m':>14}")
     for name, best, med, err in results:
-        print(f"{name:<28} {best:8.3f} {med:9.3f} {100 * (med / base - 1):+6.1f}% {err:14.4f}")
+        print(
+            f"{name:<28} {best:8.3f} {med:9.3f} {100 * (best / best_cli - 1):+11.1f}% "
+            f"{100 * (med / median_cli - 1):+13.1f}% {err:14.4f}"
+        )
+    errors = {round(err, 12) for *_, err in results}
+    if len(errors) != 1:
+        raise SystemExit(f"the runs disagree on the final error: {sorted(errors)}")
 
 
 if __name__ == "__main__":

@@ -21,11 +21,15 @@ recognition against a model library), ``objloc.scanmatch.align`` (ICP, correlati
 ``objloc.simulate``.
 
 Loaders: ``objloc.load_map``, ``load_grid``, ``load_world``, ``load_dataset``,
-``load_models``, ``load_carmen`` (each also a ``load`` static method of its class).
+``load_models``, ``load_carmen``, ``load_bag`` (ROS 2 MCAP and ROS 1 bags; each also a
+``load`` static method of its class). Recordings: ``Localizer.replay_bag`` and
+``Localizer.replay_carmen`` stream a bag or a CARMEN log through the localizer, as
+``objloc localize --bag`` / ``--carmen`` do.
 
 Errors: every error objloc raises is an ``objloc.ObjlocError``: ``FormatError`` (a file),
 ``LocalizerError`` (and its ``ConfigError``), ``PvhkError``, ``RecognitionError``,
-``SimulationError``; the message is the CLI's one line.
+``RecordingError`` (a topic or transform a recording lacks), ``SimulationError``; the
+message is the CLI's one line.
 """
 
 from __future__ import annotations
@@ -35,6 +39,7 @@ from typing import Optional, Union
 
 from . import _objloc
 from ._objloc import (
+    Bag,
     Camera,
     CarmenLog,
     CarmenScan,
@@ -56,6 +61,7 @@ from ._objloc import (
     PvhkError,
     Recognition,
     RecognitionError,
+    RecordingError,
     SimulationError,
     World,
     config_toml,
@@ -99,7 +105,14 @@ def load_carmen(path: PathLike, max_range: Optional[float] = None) -> CarmenLog:
     return CarmenLog.load(path, max_range)
 
 
+def load_bag(path: PathLike) -> Bag:
+    """Reads the topics of a robot recording: a ROS 2 bag (MCAP) or a ROS 1 bag (v2.0);
+    ``Localizer.replay_bag`` localizes from it."""
+    return Bag.load(path)
+
+
 __all__ = [
+    "Bag",
     "Camera",
     "CarmenLog",
     "CarmenScan",
@@ -121,9 +134,11 @@ __all__ = [
     "PvhkError",
     "Recognition",
     "RecognitionError",
+    "RecordingError",
     "SimulationError",
     "World",
     "config_toml",
+    "load_bag",
     "load_carmen",
     "load_dataset",
     "load_grid",

@@ -555,7 +555,7 @@ impl CarmenLog {
     /// `objloc.FormatError`.
     #[staticmethod]
     #[pyo3(signature = (path, max_range=None))]
-    fn load(py: Python<'_>, path: PathBuf, max_range: Option<f64>) -> PyResult<Self> {
+    pub fn load(py: Python<'_>, path: PathBuf, max_range: Option<f64>) -> PyResult<Self> {
         let options = CarmenOptions {
             max_range_m: max_range,
             ..CarmenOptions::default()

@@ -42,6 +42,12 @@ create_exception!(
 );
 create_exception!(
     objloc,
+    RecordingError,
+    ObjlocError,
+    "A recording lacks what a run needs: a topic (or one of another type), or the transform from a sensor's frame to the robot's; the message names topic and stamp."
+);
+create_exception!(
+    objloc,
     SimulationError,
     ObjlocError,
     "A world could not be simulated."
@@ -113,6 +119,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("ConfigError", py.get_type::<ConfigError>())?;
     m.add("PvhkError", py.get_type::<PvhkError>())?;
     m.add("RecognitionError", py.get_type::<RecognitionError>())?;
+    m.add("RecordingError", py.get_type::<RecordingError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
     Ok(())
 }

@@ -7,6 +7,7 @@ mod arrays;
 mod data;
 mod errors;
 mod localizer;
+mod recordings;
 mod types;
 
 use pyo3::prelude::*;
@@ -28,6 +29,7 @@ fn _objloc(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<data::CarmenLog>()?;
     m.add_class::<data::CarmenScan>()?;
     m.add_class::<data::Camera>()?;
+    m.add_class::<recordings::Bag>()?;
     m.add_class::<localizer::Localizer>()?;
     m.add_class::<algorithms::Recognition>()?;
     m.add_class::<algorithms::Match>()?;

@@ -1,10 +1,12 @@
 //! `objloc.Localizer`: the one online localizer, over `objloc_localizer::Localizer`.
 
 use crate::arrays::{array1, array2};
-use crate::data::{Camera, Dataset, Frame, ModelLibrary, ObjectMap, OccupancyGrid};
+use crate::data::{Camera, CarmenLog, Dataset, Frame, ModelLibrary, ObjectMap, OccupancyGrid};
 use crate::errors::{ConfigError, ObjlocError, format_error, localizer_error, one_line};
+use crate::recordings::{self, TopicArgs};
 use crate::types::{Estimate, particle_array};
 use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use objloc_bag::DriveOptions;
 use objloc_core::Se2;
 use objloc_core::dataset::{Dataset as RsDataset, ObjectObservation};
 use objloc_localizer::replay::{FramesOnDisk, ReplayError, replay_dataset};
@@ -116,17 +118,24 @@ fn bundle(
             }
         });
     }
-    if let Some(g) = grid {
-        b.grid = Some(match g.cast::<OccupancyGrid>() {
-            Ok(g) => (*g.get().inner).clone(),
-            Err(_) => {
-                let path: PathBuf = g.extract()?;
-                py.detach(|| objloc_core::occupancy_grid::OccupancyGrid::load(&path))
-                    .map_err(format_error)?
-            }
-        });
-    }
+    b.grid = grid_of(py, grid)?;
     Ok(b)
+}
+
+/// `grid`: an `objloc.OccupancyGrid` or the path of its YAML.
+fn grid_of(
+    py: Python<'_>,
+    grid: Option<&Bound<'_, PyAny>>,
+) -> PyResult<Option<objloc_core::occupancy_grid::OccupancyGrid>> {
+    let Some(g) = grid else { return Ok(None) };
+    Ok(Some(match g.cast::<OccupancyGrid>() {
+        Ok(g) => (*g.get().inner).clone(),
+        Err(_) => {
+            let path: PathBuf = g.extract()?;
+            py.detach(|| objloc_core::occupancy_grid::OccupancyGrid::load(&path))
+                .map_err(format_error)?
+        }
+    }))
 }
 
 /// The online localizer: global localization of a robot in a known map by a particle filter
@@ -289,7 +298,7 @@ impl Localizer {
     #[pyo3(signature = (map, config=None, models=None, grid=None, seed=0, *, options=None))]
     fn new(
         py: Python<'_>,
-        map: &Bound<'_, PyAny>,
+        map: Option<&Bound<'_, PyAny>>,
         config: Option<&Bound<'_, PyAny>>,
         models: Option<&Bound<'_, PyAny>>,
         grid: Option<&Bound<'_, PyAny>>,
@@ -298,7 +307,18 @@ impl Localizer {
     ) -> PyResult<Self> {
         let (cfg, _) = base_config(config)?;
         let cfg = with_options(cfg, options)?;
-        let b = bundle(py, object_map(py, map)?, models, grid)?;
+        let map = match map {
+            Some(map) => object_map(py, map)?,
+            None => match grid_of(py, grid)? {
+                Some(g) => Arc::new(objloc_core::object_map::ObjectMap::over_grid(&g)),
+                None => {
+                    return Err(PyTypeError::new_err(
+                        "map may be None only with a grid (the map is then the grid's extent, with no objects)",
+                    ));
+                }
+            },
+        };
+        let b = bundle(py, map, models, grid)?;
         let inner = py
             .detach(|| RsLocalizer::new(b, cfg, seed))
             .map_err(localizer_error)?;
@@ -516,6 +536,78 @@ impl Localizer {
             .enumerate()
             .map(|(t, e)| Estimate::new(py, e, clouds.get(t)))
             .collect()
+    }
+
+    /// Localizes from a robot recording, as `objloc localize --bag` does: a ROS 2 bag (MCAP) or
+    /// a ROS 1 bag, its messages in stamp order through the one driver — odometry
+    /// (`nav_msgs/Odometry`), scans (`sensor_msgs/LaserScan`, placed on the robot by `/tf_static`
+    /// or `/tf`), detections (`vision_msgs/Detection3DArray`, when `detections_topic` is given).
+    /// `scan_topic=None` reads no scan. Returns `(estimates, summary)`: one `Estimate` per sensor
+    /// step, and a dict of what was used and skipped (`odometry`, `scans`, `detections`,
+    /// `transforms`, `skipped`, `gaps`, `span`). Raises `objloc.FormatError` for a damaged
+    /// file, `objloc.RecordingError` for a missing topic or transform.
+    #[pyo3(signature = (path, *, odom_topic="/odom".to_string(), scan_topic=Some("/scan".to_string()), detections_topic=None, tf_topic="/tf".to_string(), tf_static_topic="/tf_static".to_string(), base_frame=None, laser_at_base=false, max_gap=5.0, particles=false))]
+    #[allow(clippy::too_many_arguments)]
+    fn replay_bag(
+        &mut self,
+        py: Python<'_>,
+        path: PathBuf,
+        odom_topic: String,
+        scan_topic: Option<String>,
+        detections_topic: Option<String>,
+        tf_topic: String,
+        tf_static_topic: String,
+        base_frame: Option<String>,
+        laser_at_base: bool,
+        max_gap: f64,
+        particles: bool,
+    ) -> PyResult<(Vec<Estimate>, Py<PyDict>)> {
+        let topics = TopicArgs {
+            odom: odom_topic,
+            scan: scan_topic,
+            detections: detections_topic,
+            tf: tf_topic,
+            tf_static: tf_static_topic,
+        };
+        let options = DriveOptions {
+            base_frame,
+            laser_at_base,
+        };
+        recordings::replay_bag(
+            py,
+            &mut self.inner,
+            path,
+            topics,
+            options,
+            max_gap,
+            particles,
+        )
+    }
+
+    /// Localizes from a CARMEN log (an `objloc.CarmenLog` or its path), as `objloc localize
+    /// --carmen` does: per FLASER line the last ODOM line before it, then the scan. Returns
+    /// `(estimates, summary)` as `replay_bag`; the summary's `ground_truth` holds the log's
+    /// corrected poses as rows `stamp, x, y, theta`, at the estimates' stamps.
+    #[pyo3(signature = (log, *, max_gap=5.0, particles=false))]
+    fn replay_carmen(
+        &mut self,
+        py: Python<'_>,
+        log: &Bound<'_, PyAny>,
+        max_gap: f64,
+        particles: bool,
+    ) -> PyResult<(Vec<Estimate>, Py<PyDict>)> {
+        let loaded;
+        let log = match log.cast::<CarmenLog>() {
+            Ok(l) => l.get(),
+            Err(_) => {
+                let path: PathBuf = log.extract().map_err(|_| {
+                    PyTypeError::new_err("log must be an objloc.CarmenLog or the path of a log")
+                })?;
+                loaded = CarmenLog::load(py, path, None)?;
+                &loaded
+            }
+        };
+        recordings::replay_carmen(py, &mut self.inner, log, max_gap, particles)
     }
 
     /// The particles now, as an (N, 4) array of rows `x, y, theta, weight`.

@@ -79,8 +79,13 @@ def test_carmen(shared_data):
     assert log.laser_poses.shape == (len(log), 3)
     a, b = log[100], log[101]
     truth = a.laser_pose.between(b.laser_pose)
-    m = objloc.scanmatch.align(a, b, method="icp-p2p", initial=truth.compose(objloc.Pose(0.05, 0.0, 0.02)))
-    assert isinstance(m.pose, objloc.Pose) and 0.0 <= m.confidence <= 1.0
+    # the corrected poses are a SLAM solution, not ground truth: centimetres and a degree
+    start = truth.compose(objloc.Pose(0.05, 0.0, 0.02))
+    for method, metres, degrees in (("icp-p2p", 0.05, 2.0), ("icp-p2l", 0.05, 1.0)):
+        m = objloc.scanmatch.align(a, b, method=method, initial=start)
+        assert m.converged and 0.0 <= m.confidence <= 1.0, m
+        assert m.pose.distance(truth) < metres, (method, m, truth)
+        assert math.degrees(m.pose.heading_error(truth)) < degrees, (method, m, truth)
 
 
 def test_carmen_format_error(tmp_path):

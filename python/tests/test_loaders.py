@@ -54,7 +54,11 @@ def test_dataset_save_load(tmp_path):
     back = objloc.load_dataset(tmp_path / "ds")
     assert len(back) == len(ds)
     assert back.odometry.shape == ds.odometry.shape
-    assert np.allclose(back.odometry[:, 1:3], ds.odometry[:, 1:3], atol=1e-3)
+    # TUM text holds stamps and positions to the micrometre, the yaw's quaternion to 1e-9
+    assert np.allclose(back.odometry[:, :3], ds.odometry[:, :3], rtol=0, atol=5.1e-7)
+    dtheta = np.angle(np.exp(1j * (back.odometry[:, 3] - ds.odometry[:, 3])))
+    assert np.max(np.abs(dtheta)) < 1e-8
+    assert [f.classes for f in back.frames] == [f.classes for f in ds.frames]
 
 
 def test_models_missing_is_a_format_error(tmp_path):

@@ -92,8 +92,10 @@ def test_configuration(dataset):
     assert "version = 1" in objloc.config_toml("glsor3d-paper")
     with pytest.raises(objloc.ConfigError, match="unknown preset"):
         objloc.Localizer(dataset.map, config="no-such-preset")
-    with pytest.raises(objloc.ConfigError, match="configuration"):
+    with pytest.raises(objloc.ConfigError, match=r"`filter\.particles`: invalid value: integer `-3`"):
         objloc.Localizer(dataset.map, options={"filter": {"particles": -3}})
+    with pytest.raises(objloc.LocalizerError, match="evidence `scan` needs an occupancy grid"):
+        objloc.Localizer(dataset.map, config="scan")
     with pytest.raises(objloc.ConfigError):
         objloc.Localizer(dataset.map, options={"filter": {"no_such_key": 1}})
     loc = objloc.Localizer(dataset.map, options={"filter": {"particles": 300}})

@@ -365,7 +365,7 @@ impl LocalizerConfig {
     /// Parses a TOML configuration and checks it ([`Self::validate`]).
     pub fn from_toml(text: &str) -> Result<Self, LocalizerError> {
         let cfg: LocalizerConfig =
-            toml::from_str(text).map_err(|e| LocalizerError::Config(one_line_toml(&e)))?;
+            toml::from_str(text).map_err(|e| LocalizerError::Config(one_line_toml(text, &e)))?;
         cfg.validate()?;
         Ok(cfg)
     }
@@ -461,17 +461,59 @@ impl LocalizerConfig {
 pub const MAX_PARTICLES: usize = 10_000_000;
 
 /// A TOML error on one line: the key path and what is wrong.
-fn one_line_toml(e: &toml::de::Error) -> String {
+/// A TOML error as one line that names the key, as `` `filter.particles`: invalid value … ``:
+/// the key is the one written on the line the error points at, inside the nearest `[table]`
+/// header above it (every file `to_toml` writes, and any hand-written one in that layout).
+fn one_line_toml(text: &str, e: &toml::de::Error) -> String {
     let msg = e.message().trim().replace('\n', " ");
-    match e.span() {
-        Some(span) => format!("{msg} (at byte {})", span.start),
-        None => msg,
+    let Some(span) = e.span() else { return msg };
+    let start = span.start.min(text.len());
+    let line_start = text[..start].rfind('\n').map_or(0, |i| i + 1);
+    let line_no = text[..line_start].matches('\n').count() + 1;
+    let line = text[line_start..].lines().next().unwrap_or("");
+    let key = line
+        .split_once('=')
+        .map(|(k, _)| k.trim().trim_matches('"'))
+        .filter(|k| !k.is_empty() && !k.starts_with('['));
+    let table = text[..line_start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('[') && l.ends_with(']'))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim());
+    match (table, key) {
+        (Some(t), Some(k)) => format!("`{t}.{k}`: {msg} (line {line_no})"),
+        (None, Some(k)) => format!("`{k}`: {msg} (line {line_no})"),
+        _ => format!("{msg} (line {line_no})"),
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_toml_type_error_names_its_key_and_line() {
+        let text = LocalizerConfig::default()
+            .to_toml()
+            .replace("particles = 2000", "particles = -3");
+        assert!(
+            text.contains("particles = -3"),
+            "the default has 2000 particles"
+        );
+        let e = LocalizerConfig::from_toml(&text).unwrap_err().to_string();
+        let line = text
+            .lines()
+            .position(|l| l.starts_with("particles = -3"))
+            .unwrap()
+            + 1;
+        assert!(e.contains("`filter.particles`"), "{e}");
+        assert!(e.contains(&format!("(line {line})")), "{e}");
+        let e = LocalizerConfig::from_toml("version = \"one\"\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`version`") && e.contains("(line 1)"), "{e}");
+    }
 
     #[test]
     fn every_preset_round_trips_through_toml() {
