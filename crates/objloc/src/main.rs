@@ -47,7 +47,9 @@ enum Command {
     ///
     /// Example: `objloc recognize --models models/ --view depth.png --labels labels.png --label 2 --json`
     Recognize(cmd::model::RecognizeArgs),
-    /// Evaluate recognition on held-out rendered views: class accuracy, view-angle errors.
+    /// Evaluate recognition on held-out rendered views, or on views you recorded listed in a
+    /// CSV (`--views-csv`): class accuracy, view-angle errors, calibration (expected calibration
+    /// error and a reliability diagram).
     ///
     /// Example: `objloc recognize-eval --models models/ --views 20 --json --out results/recognition`
     RecognizeEval(cmd::model::EvalArgs),

@@ -48,6 +48,7 @@
 
 pub mod described_views;
 pub mod error;
+pub mod labelled_views;
 pub mod lambda_readings;
 pub mod library;
 pub mod model_from_depth_folder;
@@ -64,6 +65,7 @@ pub mod view_listing;
 pub mod view_sampling;
 
 pub use error::RecognitionError;
+pub use labelled_views::{LabelledView, evaluate_labelled_views, read_views_csv};
 pub use lambda_readings::{LambdaComparison, LambdaReading, compare_lambda_readings};
 pub use library::{
     BuiltLibrary, LIBRARY_FILE, SavedLibrary, build_library, library_of, load_library, save_library,
@@ -76,9 +78,10 @@ pub use model_from_mesh::{
 pub use object_source::{ObjectSource, PROTOTYPE_MESHES, SHARED_MESH_SYMMETRY, sources_for};
 pub use range_bands::{BandSelection, BandedLibrary, RangeBand};
 pub use recognition_eval::{
-    ConfusionMatrix, EvalConfig, EvalReport, TestSet, evaluate, sample_test_views, score,
+    ConfusionMatrix, EvalConfig, EvalReport, ScoredView, TestSet, evaluate, sample_test_views,
+    score,
 };
-pub use recognition_stats::ClassStats;
+pub use recognition_stats::{ClassStats, ReliabilityBin};
 pub use recognize::{
     ClassProbability, ClassViews, RecognitionResult, ViewLikelihood, recognize,
     recognize_descriptor,

@@ -9,7 +9,9 @@
 
 use crate::described_views::{ViewRequest, class_key, describe_views, stream_label};
 use crate::range_bands::BandedLibrary;
-use crate::recognition_stats::{ClassStats, ViewScore, summarise};
+use crate::recognition_stats::{
+    CALIBRATION_BINS, ClassStats, ReliabilityBin, ViewScore, reliability_bins, summarise,
+};
 use crate::view_sampling::{SensorConfig, ViewPose};
 use crate::{ObjectSource, RecognitionError};
 use objloc_core::rng::{label, stream};
@@ -96,19 +98,22 @@ impl TestSet {
 /// The evaluation's answer (JSON for `objloc recognize-eval --json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct EvalReport {
-    /// The protocol.
-    pub config: EvalConfig,
+    /// The protocol of rendered test views (`None` for labelled views read from files).
+    pub config: Option<EvalConfig>,
     /// Over every test view.
     pub overall: ClassStats,
     /// Per test class.
     pub per_class: Vec<ClassStats>,
     /// Rows: true (test) classes; columns: predicted (library) classes.
     pub confusion: ConfusionMatrix,
+    /// Reliability diagram of the class posterior over every view (its expected calibration
+    /// error is `overall.expected_calibration_error`).
+    pub reliability: Vec<ReliabilityBin>,
     /// λ of Eq. 7 per library class (band after band), and how it was obtained.
     pub lambdas: Vec<(String, f64, objloc_pvhk::LambdaRule)>,
     /// Examples of rejected test views.
     pub rejection_examples: Vec<String>,
-    /// Wall-clock milliseconds per test view to render and describe.
+    /// Wall-clock milliseconds per test view to render (or read) and describe.
     pub ms_per_view: f64,
 }
 
@@ -197,8 +202,53 @@ pub fn score(
     tests: &TestSet,
     cfg: &EvalConfig,
 ) -> Result<EvalReport, RecognitionError> {
-    let lib_index: Vec<usize> = tests
-        .classes
+    let lib_index = library_indices(library, &tests.classes)?;
+    let mut scored = Vec::with_capacity(tests.views.len());
+    for t in &tests.views {
+        let table = library.likelihoods(&t.descriptor, Some(t.view_depth_m))?;
+        let s = ViewScore::of(
+            &table,
+            lib_index[t.class_index],
+            Some(t.pose.view_angle),
+            cfg.refine_view_angle,
+        );
+        scored.push(ScoredView {
+            class_index: t.class_index,
+            score: s,
+            range_m: Some(t.pose.range_m),
+        });
+    }
+    let mut report = report_of(
+        library,
+        &tests.classes,
+        &lib_index,
+        &scored,
+        &tests.rejected,
+    );
+    report.config = Some(cfg.clone());
+    report.rejection_examples = tests.rejection_examples.clone();
+    report.ms_per_view = tests.ms_per_view;
+    Ok(report)
+}
+
+/// One scored test view: its class (an index into the test classes), its score, and the
+/// camera's range when known.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScoredView {
+    /// Index into the test classes.
+    pub class_index: usize,
+    /// How it fared.
+    pub score: ViewScore,
+    /// Camera range (metres), when known.
+    pub range_m: Option<f64>,
+}
+
+/// The library index of each test class; an error names a class the library lacks.
+pub fn library_indices(
+    library: &BandedLibrary,
+    classes: &[String],
+) -> Result<Vec<usize>, RecognitionError> {
+    classes
         .iter()
         .map(|c| {
             library
@@ -207,53 +257,67 @@ pub fn score(
                 .position(|m| &m.class == c)
                 .ok_or_else(|| RecognitionError::UnknownClass(c.clone()))
         })
-        .collect::<Result<_, _>>()?;
+        .collect()
+}
+
+/// The report of scored views of `classes` (`lib_index` from [`library_indices`]): per class
+/// and overall, the confusion matrix, the reliability diagram. `config`, the rejection
+/// examples and the time per view are left for the caller.
+#[must_use]
+pub fn report_of(
+    library: &BandedLibrary,
+    classes: &[String],
+    lib_index: &[usize],
+    scored: &[ScoredView],
+    rejected: &[usize],
+) -> EvalReport {
     let k = library.models().len();
-    let mut counts = vec![vec![0usize; k]; tests.classes.len()];
-    let mut scores: Vec<Vec<ViewScore>> = vec![Vec::new(); tests.classes.len()];
-    for t in &tests.views {
-        let table = library.likelihoods(&t.descriptor, Some(t.view_depth_m))?;
-        let s = ViewScore::of(
-            &table,
-            lib_index[t.class_index],
-            t.pose.view_angle,
-            cfg.refine_view_angle,
-        );
-        counts[t.class_index][s.predicted] += 1;
-        scores[t.class_index].push(s);
+    let mut counts = vec![vec![0usize; k]; classes.len()];
+    let mut scores: Vec<Vec<ViewScore>> = vec![Vec::new(); classes.len()];
+    for v in scored {
+        counts[v.class_index][v.score.predicted] += 1;
+        scores[v.class_index].push(v.score);
     }
-    let per_class: Vec<ClassStats> = tests
-        .classes
+    let mean_range = |c: Option<usize>| {
+        let r: Vec<f64> = scored
+            .iter()
+            .filter(|v| c.is_none_or(|c| v.class_index == c))
+            .filter_map(|v| v.range_m)
+            .collect();
+        (!r.is_empty()).then(|| r.iter().sum::<f64>() / r.len() as f64)
+    };
+    let per_class: Vec<ClassStats> = classes
         .iter()
         .enumerate()
         .map(|(c, name)| {
             let order = library.models()[lib_index[c]].symmetry_order;
-            let mut stats = summarise(name, Some(order), &scores[c], tests.rejected[c]);
-            stats.mean_range_m = mean_range(tests.views.iter().filter(|t| t.class_index == c));
+            let mut stats = summarise(name, Some(order), &scores[c], rejected[c]);
+            stats.mean_range_m = mean_range(Some(c));
             stats
         })
         .collect();
     let all: Vec<ViewScore> = scores.concat();
-    let mut overall = summarise("overall", None, &all, tests.rejected.iter().sum());
-    overall.mean_range_m = mean_range(tests.views.iter());
-    Ok(EvalReport {
-        config: cfg.clone(),
+    let mut overall = summarise("overall", None, &all, rejected.iter().sum());
+    overall.mean_range_m = mean_range(None);
+    EvalReport {
+        config: None,
         overall,
         per_class,
         confusion: ConfusionMatrix {
-            true_classes: tests.classes.clone(),
+            true_classes: classes.to_vec(),
             predicted_classes: library.models().iter().map(|m| m.class.clone()).collect(),
             counts,
         },
+        reliability: reliability_bins(&all, CALIBRATION_BINS),
         lambdas: library
             .bands()
             .iter()
             .flat_map(|b| b.library.models())
             .map(|m| (m.class.clone(), m.lambda, m.lambda_rule))
             .collect(),
-        rejection_examples: tests.rejection_examples.clone(),
-        ms_per_view: tests.ms_per_view,
-    })
+        rejection_examples: Vec::new(),
+        ms_per_view: 0.0,
+    }
 }
 
 /// The random test poses of one object: angle uniform on the circle, range and height uniform
@@ -287,11 +351,6 @@ pub fn test_requests(object: &ObjectSource, cfg: &EvalConfig) -> Vec<ViewRequest
             }
         })
         .collect()
-}
-
-fn mean_range<'a>(views: impl Iterator<Item = &'a TestView>) -> Option<f64> {
-    let (n, sum) = views.fold((0usize, 0.0), |(n, s), t| (n + 1, s + t.pose.range_m));
-    (n > 0).then(|| sum / n as f64)
 }
 
 fn validate(cfg: &EvalConfig) -> Result<(), RecognitionError> {

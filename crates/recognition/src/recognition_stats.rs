@@ -26,12 +26,17 @@ pub struct ViewScore {
     pub log_ratio_true_wrong: Option<f64>,
     /// `ln p(c_true | d)` under uniform priors (a calibration score: 0 is perfect).
     pub log_posterior_true: f64,
+    /// `p(c_predicted | d)`: the classifier's confidence in its answer, which calibration
+    /// ([`reliability_bins`]) compares with how often such answers are right.
+    pub confidence: f64,
 }
 
 impl ViewScore {
-    /// Scores `table` (one test descriptor against the library) for the truth `(true_k, angle)`.
+    /// Scores `table` (one test descriptor against the library) for the truth `(true_k, angle)`;
+    /// without a true view angle (a labelled view whose angle was not measured) the view errors
+    /// and the likelihood ratio are `None`.
     #[must_use]
-    pub fn of(table: &LikelihoodTable, true_k: usize, angle: f64, refine: bool) -> Self {
+    pub fn of(table: &LikelihoodTable, true_k: usize, angle: Option<f64>, refine: bool) -> Self {
         let post = table.class_posterior(None);
         let predicted = (0..post.len())
             .max_by(|&a, &b| post[a].total_cmp(&post[b]))
@@ -49,19 +54,21 @@ impl ViewScore {
             .filter(|&k| k != true_k)
             .map(|k| table.best_log_likelihood(k))
             .fold(f64::NEG_INFINITY, f64::max);
+        let both = |f: &dyn Fn(f64, f64) -> f64| estimate.zip(angle).map(|(e, a)| f(e, a));
         Self {
             predicted,
             correct: predicted == true_k,
-            view_error_deg: estimate.map(|e| view_error_deg(e, angle)),
-            view_error_mod_symmetry_deg: estimate
-                .map(|e| view_error_mod_deg(e, angle, symmetry_period(order))),
-            view_error_mod_180_deg: estimate.map(|e| view_error_mod_deg(e, angle, PI)),
-            view_error_mirror_deg: estimate
-                .map(|e| view_error_mod_deg(e, -angle, symmetry_period(order))),
-            log_ratio_true_wrong: wrong
-                .is_finite()
-                .then(|| table.log_likelihood(true_k, angle) - wrong),
+            view_error_deg: both(&view_error_deg),
+            view_error_mod_symmetry_deg: both(&|e, a| {
+                view_error_mod_deg(e, a, symmetry_period(order))
+            }),
+            view_error_mod_180_deg: both(&|e, a| view_error_mod_deg(e, a, PI)),
+            view_error_mirror_deg: both(&|e, a| view_error_mod_deg(e, -a, symmetry_period(order))),
+            log_ratio_true_wrong: angle
+                .filter(|_| wrong.is_finite())
+                .map(|a| table.log_likelihood(true_k, a) - wrong),
             log_posterior_true: post[true_k].max(f64::MIN_POSITIVE).ln(),
+            confidence: post.get(predicted).copied().unwrap_or(0.0),
         }
     }
 }
@@ -101,6 +108,68 @@ pub struct ClassStats {
     pub median_likelihood_ratio: Option<f64>,
     /// Mean `ln p(c_true | d)`.
     pub mean_log_posterior_true: Option<f64>,
+    /// Expected calibration error of the class posterior over [`CALIBRATION_BINS`] equal bins
+    /// of confidence: `ECE = Σ_b (n_b / n) · |accuracy_b − confidence_b|` (Guo et al., "On
+    /// Calibration of Modern Neural Networks", ICML 2017, Eq. 3). 0: an answer given with
+    /// probability p is right a share p of the time.
+    pub expected_calibration_error: Option<f64>,
+}
+
+/// Bins of the reliability diagram and of the expected calibration error.
+pub const CALIBRATION_BINS: usize = 10;
+
+/// One bin of a reliability diagram: the views whose confidence lies in `[lower, upper)` (the
+/// last bin includes 1).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReliabilityBin {
+    /// Lower edge of the confidence bin.
+    pub lower: f64,
+    /// Upper edge.
+    pub upper: f64,
+    /// Views in it.
+    pub views: usize,
+    /// Their mean confidence `p(c_predicted | d)` (`None` when empty).
+    pub mean_confidence: Option<f64>,
+    /// The share of them classified right (`None` when empty).
+    pub accuracy: Option<f64>,
+}
+
+/// The reliability diagram of `scores` over `bins` equal bins of confidence.
+#[must_use]
+pub fn reliability_bins(scores: &[ViewScore], bins: usize) -> Vec<ReliabilityBin> {
+    let bins = bins.max(1);
+    let mut sum_conf = vec![0.0; bins];
+    let mut right = vec![0usize; bins];
+    let mut count = vec![0usize; bins];
+    for s in scores {
+        let c = s.confidence.clamp(0.0, 1.0);
+        let b = ((c * bins as f64) as usize).min(bins - 1);
+        sum_conf[b] += c;
+        right[b] += usize::from(s.correct);
+        count[b] += 1;
+    }
+    (0..bins)
+        .map(|b| ReliabilityBin {
+            lower: b as f64 / bins as f64,
+            upper: (b + 1) as f64 / bins as f64,
+            views: count[b],
+            mean_confidence: (count[b] > 0).then(|| sum_conf[b] / count[b] as f64),
+            accuracy: (count[b] > 0).then(|| right[b] as f64 / count[b] as f64),
+        })
+        .collect()
+}
+
+/// The expected calibration error of a reliability diagram (see
+/// [`ClassStats::expected_calibration_error`]); `None` with no views.
+#[must_use]
+pub fn expected_calibration_error(bins: &[ReliabilityBin]) -> Option<f64> {
+    let n: usize = bins.iter().map(|b| b.views).sum();
+    (n > 0).then(|| {
+        bins.iter()
+            .filter_map(|b| Some(b.views as f64 * (b.accuracy? - b.mean_confidence?).abs()))
+            .sum::<f64>()
+            / n as f64
+    })
 }
 
 /// A view error above this (degrees, modulo symmetry) is gross.
@@ -149,6 +218,10 @@ pub fn summarise(
         median_likelihood_ratio: log_ratio.map(f64::exp),
         mean_log_posterior_true: (n > 0)
             .then(|| scores.iter().map(|s| s.log_posterior_true).sum::<f64>() / n as f64),
+        expected_calibration_error: expected_calibration_error(&reliability_bins(
+            scores,
+            CALIBRATION_BINS,
+        )),
     }
 }
 
@@ -194,7 +267,46 @@ mod tests {
             view_error_mirror_deg: Some(mirror),
             log_ratio_true_wrong: Some(err.to_radians()),
             log_posterior_true: -0.5,
+            confidence: 0.7,
         }
+    }
+
+    fn at(confidence: f64, correct: bool) -> ViewScore {
+        ViewScore {
+            confidence,
+            ..score(correct, 1.0, 90.0)
+        }
+    }
+
+    #[test]
+    fn calibration_error_is_the_weighted_gap_between_accuracy_and_confidence() {
+        // Bin [0.9, 1): 10 views at 0.95, 9 right -> gap 0.05; bin [0.5, 0.6): 10 at 0.55,
+        // 3 right -> gap 0.25; ECE = (10·0.05 + 10·0.25) / 20 = 0.15.
+        let mut s: Vec<ViewScore> = (0..10).map(|i| at(0.95, i < 9)).collect();
+        s.extend((0..10).map(|i| at(0.55, i < 3)));
+        let bins = reliability_bins(&s, 10);
+        assert_eq!(bins.len(), 10);
+        assert_eq!(bins[9].views, 10);
+        assert_eq!(bins[5].views, 10);
+        assert!((bins[9].accuracy.unwrap() - 0.9).abs() < 1e-12);
+        assert_eq!(bins[0].accuracy, None);
+        let ece = expected_calibration_error(&bins).unwrap();
+        assert!((ece - 0.15).abs() < 1e-12, "{ece}");
+        assert!(
+            (summarise("x", None, &s, 0)
+                .expected_calibration_error
+                .unwrap()
+                - 0.15)
+                .abs()
+                < 1e-12
+        );
+        // Confidence 1 lands in the last bin; a perfectly calibrated set scores 0.
+        let perfect: Vec<ViewScore> = (0..4).map(|_| at(1.0, true)).collect();
+        assert_eq!(
+            expected_calibration_error(&reliability_bins(&perfect, 10)),
+            Some(0.0)
+        );
+        assert_eq!(expected_calibration_error(&reliability_bins(&[], 10)), None);
     }
 
     #[test]

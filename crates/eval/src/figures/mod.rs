@@ -5,17 +5,20 @@
 //! - [`particle_snapshot`]: the map's objects, the particles, the truth and the estimate
 //!   (Fig. 6 and Fig. 9);
 //! - [`trajectory_map`]: the map with the ground-truth and estimated trajectories;
-//! - [`confusion_matrix`]: recognition counts of (true class, predicted class).
+//! - [`confusion_matrix`]: recognition counts of (true class, predicted class);
+//! - [`reliability_diagram`]: how often recognition is right at each confidence.
 
 mod confusion_matrix;
 mod error_per_step;
 mod map_canvas;
 mod particle_snapshot;
+mod reliability_diagram;
 mod trajectory_map;
 
 pub use confusion_matrix::confusion_matrix;
 pub use error_per_step::error_per_step;
 pub use particle_snapshot::particle_snapshot;
+pub use reliability_diagram::reliability_diagram;
 pub use trajectory_map::trajectory_map;
 
 use plotters::prelude::*;

@@ -104,14 +104,22 @@ pub struct EvalArgs {
     /// Held-out test views per class (random angles between the stored ones, other ranges).
     #[arg(long, default_value_t = 200)]
     pub views: usize,
+    /// Evaluate on views you recorded instead of rendered ones: a CSV with a header naming
+    /// the columns `file` and `class` and optionally `view_angle_deg` (others are ignored);
+    /// files relative to the CSV, PLY or PCD point clouds in the camera's optical frame (x
+    /// right, y down, z forward, metres) or 16-bit depth PNGs of the view alone. Needs
+    /// --models.
+    #[arg(long, requires = "models", conflicts_with_all = ["mesh_dir"])]
+    pub views_csv: Option<PathBuf>,
     /// Seed of the test views (keep it different from the models' seed).
     #[arg(long, default_value_t = 7)]
     pub seed: u64,
     /// Print the report as JSON.
     #[arg(long)]
     pub json: bool,
-    /// Directory for `recognition.json` and the confusion matrix (`confusion_matrix.png`),
-    /// which `objloc report --experiment DIR` shows.
+    /// Directory for `recognition.json`, the confusion matrix (`confusion_matrix.png`) and the
+    /// reliability diagram (`reliability_diagram.png`), which `objloc report --experiment DIR`
+    /// shows.
     #[arg(long)]
     pub out: Option<PathBuf>,
 }
@@ -293,6 +301,19 @@ fn recognition_summary(r: &objloc_recognition::RecognitionResult) -> String {
 
 /// Runs `recognize-eval`.
 pub fn run_eval(a: &EvalArgs) -> anyhow::Result<()> {
+    if let (Some(csv), Some(dir)) = (&a.views_csv, &a.models) {
+        let library = load_library(dir)?;
+        let views = objloc_recognition::read_views_csv(csv)?;
+        let refine = objloc_recognition::EvalConfig::default().refine_view_angle;
+        let report = objloc_recognition::evaluate_labelled_views(
+            &library,
+            &views,
+            refine,
+            csv,
+            &super::progress::Bar::new(),
+        )?;
+        return write_eval(a, &report);
+    }
     let (library, srcs) = match &a.models {
         Some(dir) => {
             let lib = load_library(dir)?;
@@ -328,6 +349,12 @@ pub fn run_eval(a: &EvalArgs) -> anyhow::Result<()> {
         ..EvalConfig::default()
     };
     let report = evaluate(&library, &srcs, &cfg, &super::progress::Bar::new())?;
+    write_eval(a, &report)
+}
+
+/// The report of `recognize-eval` on standard output, and under `--out` as JSON with its
+/// confusion matrix and reliability diagram.
+fn write_eval(a: &EvalArgs, report: &objloc_recognition::EvalReport) -> anyhow::Result<()> {
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir)?;
         let c = &report.confusion;
@@ -341,6 +368,15 @@ pub fn run_eval(a: &EvalArgs) -> anyhow::Result<()> {
             &c.predicted_classes,
             &c.counts,
         )?;
+        let r = &report.reliability;
+        objloc_eval::figures::reliability_diagram(
+            &dir.join("reliability_diagram.png"),
+            "recognition: reliability of the class posterior",
+            &r.iter().map(|b| b.accuracy).collect::<Vec<_>>(),
+            &r.iter().map(|b| b.mean_confidence).collect::<Vec<_>>(),
+            &r.iter().map(|b| b.views).collect::<Vec<_>>(),
+            report.overall.expected_calibration_error,
+        )?;
         objloc_core::error::write_atomic(
             &dir.join("recognition.json"),
             serde_json::to_string_pretty(&report)?.as_bytes(),
@@ -348,7 +384,7 @@ pub fn run_eval(a: &EvalArgs) -> anyhow::Result<()> {
         super::progress::note(format_args!("wrote {}", dir.display()));
     }
     if a.json {
-        return super::print_json(&report);
+        return super::print_json(report);
     }
     outln!("{}", serde_json::to_string_pretty(&report.overall)?);
     for c in &report.per_class {
