@@ -21,6 +21,9 @@ pub const TARGETS: &[&str] = &[
     "world",
     "dataset",
     "object_model",
+    "mcap",
+    "ros1_bag",
+    "cdr",
 ];
 
 /// The file names an input of `target` is split into (at NUL bytes, the last part taking the
@@ -47,6 +50,10 @@ pub fn parts_of(target: &str) -> &'static [&'static str] {
             "groundtruth.tum",
         ],
         "object_model" => &["library.json"],
+        "mcap" => &["recording.mcap"],
+        "ros1_bag" => &["recording.bag"],
+        // Not a file: the first byte picks the message type, the rest is the message.
+        "cdr" => &["message.cdr"],
         other => panic!("no fuzz target `{other}`"),
     }
 }
@@ -98,8 +105,55 @@ pub fn parse(target: &str, bytes: &[u8], dir: &Path) -> Result<(), String> {
         "object_model" => objloc_recognition::library::load_library(&first)
             .map(drop)
             .map_err(|e| text(&e)),
+        // The container read with every topic kept, then the default topics (/odom, /scan,
+        // /tf, /tf_static) decoded and put in stamp order, as `objloc localize --bag` does.
+        "mcap" | "ros1_bag" => {
+            let rec = objloc_bag::read(&first, &|_| true, &objloc_bag::ReadOptions::default())
+                .map_err(|e| text(&e))?;
+            objloc_bag::driver::bag_events(&rec, &objloc_bag::Topics::default(), 5.0)
+                .map(drop)
+                .map_err(|e| text(&e))
+        }
+        "cdr" => cdr_message(bytes),
         other => panic!("no fuzz target `{other}`"),
     }
+}
+
+/// The message types of the `cdr` target, picked by an input's first byte.
+const MESSAGE_TYPES: [objloc_bag::msg::MessageType; 6] = {
+    use objloc_bag::msg::MessageType as T;
+    [
+        T::Odometry,
+        T::Tf,
+        T::LaserScan,
+        T::Image,
+        T::CameraInfo,
+        T::Detections,
+    ]
+};
+
+/// The `cdr` target: `bytes[0] % 6` picks the type, `bytes[1..]` is decoded as CDR (and, the
+/// same bytes, as a ROS 1 message, the other wire format of [`objloc_bag::wire`]). Decoded
+/// messages are encoded again and must decode to the same message.
+fn cdr_message(bytes: &[u8]) -> Result<(), String> {
+    use objloc_bag::msg::Message;
+    use objloc_bag::wire::Encoding;
+    let Some((&pick, body)) = bytes.split_first() else {
+        return Err("empty input: no message type byte".into());
+    };
+    let ty = MESSAGE_TYPES[usize::from(pick) % MESSAGE_TYPES.len()];
+    // The ROS 1 decoding only has to come back without a panic.
+    let _ = Message::decode(ty, body, Encoding::Ros1);
+    let m = Message::decode(ty, body, Encoding::Cdr).map_err(|e| e.to_string())?;
+    let again = Message::decode(ty, &m.encode(Encoding::Cdr), Encoding::Cdr)
+        .map_err(|e| format!("a decoded message does not decode again: {e}"))?;
+    // NaN fields compare unequal; compare the re-encoded bytes instead.
+    assert_eq!(
+        again.encode(Encoding::Cdr),
+        m.encode(Encoding::Cdr),
+        "a decoded message changed through encode and decode"
+    );
+    Ok(())
 }
 
 /// A directory of this process's own for the input files (fuzzers run several processes).

@@ -1,0 +1,9 @@
+//! Fuzz target `cdr`: arbitrary bytes through objloc's reader (see ../parsers.rs).
+#![no_main]
+
+#[path = "../parsers.rs"]
+mod parsers;
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| {
+    let _ = parsers::parse("cdr", data, &parsers::scratch_dir());
+});
