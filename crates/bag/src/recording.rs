@@ -438,6 +438,12 @@ fn read_ros1(
         keep,
     };
     let io = |e: std::io::Error| BagError::io(&path, e);
+    if pos >= size {
+        return Err(BagError::corrupt(
+            &path,
+            "truncated bag: the file ends after its first line, before the bag header record",
+        ));
+    }
     while pos < size {
         let at = pos;
         let header_len = read_len(&mut r, &mut pos, size, at, "header", &path)?;
@@ -472,7 +478,26 @@ fn read_ros1(
                     ros1_record(rec, &mut state, &path, at, &fields, &data)?;
                 }
             }
-            OP_BAG_HEADER | 0x04 | 0x06 => {
+            OP_BAG_HEADER => {
+                // A finished bag's header points at its index, after the last chunk: a file
+                // that ends before it was cut (a bag still being recorded writes 0 there).
+                if let Some(v) = fields.get("index_pos")
+                    && let Ok(b) = <[u8; 8]>::try_from(v)
+                {
+                    let index_pos = u64::from_le_bytes(b);
+                    if index_pos > size {
+                        return Err(BagError::corrupt(
+                            &path,
+                            format!(
+                                "truncated bag: its header puts the index at byte {index_pos}, the file has {size} bytes"
+                            ),
+                        ));
+                    }
+                }
+                r.seek_relative(data_len as i64).map_err(io)?;
+                pos += data_len as u64;
+            }
+            0x04 | 0x06 => {
                 r.seek_relative(data_len as i64).map_err(io)?;
                 pos += data_len as u64;
             }

@@ -349,3 +349,186 @@ fn stamps_that_go_backwards_are_skipped_and_gaps_counted() {
     assert_eq!(ordering.skipped["/scan: stamp went backwards"], 1);
     assert_eq!(ordering.gaps["/odom"], 1);
 }
+
+/// The fixtures' messages, as read from the whole file.
+fn fixture_messages(name: &str) -> Vec<objloc_bag::recording::RawMessage> {
+    read_all(&data(name)).unwrap().messages
+}
+
+#[test]
+fn every_cut_of_the_fixtures_is_refused_or_loses_nothing() {
+    // An MCAP ends with a footer and its magic: every cut is an error. A ROS 1 bag's header
+    // points at its index after the last chunk: a cut before it is an error, and a cut inside
+    // the index at a record boundary keeps every message.
+    let dir = tempfile::tempdir().unwrap();
+    let cut = dir.path().join("cut");
+    for name in ["tiny.mcap", "tiny.bag"] {
+        let bytes = std::fs::read(data(name)).unwrap();
+        let whole = fixture_messages(name);
+        let mut kept_all = 0;
+        // Every third cut (all of them take a minute in a debug build), and the last bytes.
+        let cuts = (0..bytes.len())
+            .step_by(3)
+            .chain(bytes.len() - 8..bytes.len());
+        for keep in cuts {
+            std::fs::write(&cut, &bytes[..keep]).unwrap();
+            match read_all(&cut) {
+                Err(e) => {
+                    assert!(e.is_malformed(), "{name} cut at {keep}: {e}");
+                    let s = e.to_string();
+                    assert!(!s.contains('\n'), "{s}");
+                    if keep >= 13 && matches!(e, BagError::Corrupt { .. }) {
+                        assert!(s.contains("truncated"), "{name} cut at {keep}: {s}");
+                    }
+                }
+                Ok(rec) => {
+                    assert!(name.ends_with(".bag"), "{name} cut at {keep} read as whole");
+                    assert_eq!(rec.messages, whole, "{name} cut at {keep}");
+                    kept_all += 1;
+                }
+            }
+        }
+        if name.ends_with(".bag") {
+            assert!(kept_all > 0, "no cut at an index record boundary");
+        }
+    }
+}
+
+/// The fixture's messages re-written to `path` by the `mcap` crate (uncompressed chunks, with
+/// CRCs), with `topic`'s message encoding replaced by `encoding`.
+fn rewrite_fixture(path: &Path, topic: &str, encoding: &str) {
+    let rec = read_all(&data("tiny.mcap")).unwrap();
+    let mut w = mcap::WriteOptions::new()
+        .profile("ros2")
+        .compression(None)
+        .create(std::io::BufWriter::new(
+            std::fs::File::create(path).unwrap(),
+        ))
+        .unwrap();
+    let mut ids = Vec::new();
+    for t in &rec.topics {
+        let schema = w.add_schema(&t.type_name, "ros2msg", b"").unwrap();
+        let enc = if t.name == topic { encoding } else { "cdr" };
+        ids.push(
+            w.add_channel(schema, &t.name, enc, &std::collections::BTreeMap::new())
+                .unwrap(),
+        );
+    }
+    for (k, m) in rec.messages.iter().enumerate() {
+        let header = mcap::records::MessageHeader {
+            channel_id: ids[m.topic],
+            sequence: k as u32,
+            log_time: m.log_ns,
+            publish_time: m.log_ns,
+        };
+        w.write_to_known_channel(&header, &m.data).unwrap();
+    }
+    w.finish().unwrap();
+}
+
+#[test]
+fn a_flipped_byte_in_a_chunk_of_the_fixtures_messages_is_a_crc_error() {
+    // tiny.mcap itself was written by rosbags without CRCs (0: "not computed", as the MCAP
+    // spec allows), so a byte flipped in it cannot be told from data. Its messages re-written
+    // with CRCs: a flipped byte anywhere in the chunk is a CRC error.
+    let dir = tempfile::tempdir().unwrap();
+    let good = dir.path().join("crc.mcap");
+    rewrite_fixture(&good, "", "");
+    assert_eq!(
+        read_all(&good).unwrap().messages,
+        fixture_messages("tiny.mcap")
+    );
+    let bytes = std::fs::read(&good).unwrap();
+    // The chunk holds the Schema, Channel and Message records: the fixture's scan ranges are
+    // in it (1.0f32 .. as float32 little-endian).
+    let p = dir.path().join("bad.mcap");
+    let scan = fixture_messages("tiny.mcap").pop().unwrap().data;
+    let at = bytes
+        .windows(scan.len())
+        .position(|w| w == scan.as_slice())
+        .expect("the last message's bytes are in the chunk");
+    for k in [0, scan.len() / 2, scan.len() - 1] {
+        let mut b = bytes.clone();
+        b[at + k] ^= 0x10;
+        std::fs::write(&p, &b).unwrap();
+        expect_corrupt(&p, "CRC");
+    }
+}
+
+#[test]
+fn a_topic_missing_from_the_fixtures_is_named_with_what_there_is() {
+    for name in ["tiny.mcap", "tiny.bag"] {
+        let rec = read_all(&data(name)).unwrap();
+        for topics in [
+            Topics {
+                odom: "/wheel_odom".into(),
+                ..Topics::default()
+            },
+            Topics {
+                detections: Some("/detections".into()),
+                ..Topics::default()
+            },
+        ] {
+            let e = bag_events(&rec, &topics, 5.0).unwrap_err();
+            let s = e.to_string();
+            assert!(matches!(e, BagError::MissingTopic { .. }), "{s}");
+            let wanted = if topics.odom == "/wheel_odom" {
+                "no topic /wheel_odom (Odometry)"
+            } else {
+                "no topic /detections (Detections)"
+            };
+            assert!(s.contains(wanted), "{name}: {s}");
+            assert!(s.contains("/scan (sensor_msgs"), "{name}: {s}");
+        }
+    }
+}
+
+#[test]
+fn an_unknown_message_encoding_names_the_topic() {
+    // The fixture's messages re-written with /scan in `json`, which objloc does not decode.
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("json.mcap");
+    rewrite_fixture(&p, "/scan", "json");
+    let back = read_all(&p).unwrap();
+    assert_eq!(back.topic("/scan").unwrap().encoding, "json");
+    let e = bag_events(&back, &Topics::default(), 5.0).unwrap_err();
+    let s = e.to_string();
+    assert!(matches!(e, BagError::Unsupported { .. }), "{s}");
+    assert!(
+        s.contains("topic /scan has message encoding `json` (objloc decodes cdr and ros1)"),
+        "{s}"
+    );
+    // Without the scan, the rest of the recording is used.
+    let topics = Topics {
+        scan: None,
+        ..Topics::default()
+    };
+    let (events, _) = bag_events(&back, &topics, 5.0).unwrap();
+    assert_eq!(
+        events.len(),
+        7,
+        "6 odometry messages and the static transform"
+    );
+}
+
+#[test]
+fn the_fixtures_stamps_going_back_or_jumping_are_counted_not_used() {
+    // The fixture's messages with one scan moved 0.3 s back and the last odometry 9 s on.
+    let rec = read_all(&data("tiny.mcap")).unwrap();
+    let (mut events, ordering) = bag_events(&rec, &Topics::default(), 5.0).unwrap();
+    assert!(ordering.skipped.is_empty() && ordering.gaps.is_empty());
+    let n = events.len();
+    let scans: Vec<usize> = (0..n).filter(|&i| events[i].topic == "/scan").collect();
+    let odoms: Vec<usize> = (0..n).filter(|&i| events[i].topic == "/odom").collect();
+    if let Message::LaserScan(s) = &mut events[scans[4]].message {
+        s.header.stamp = Time::from_nanos(s.header.stamp.as_nanos() - 300_000_000);
+    }
+    if let Message::Odometry(o) = &mut events[*odoms.last().unwrap()].message {
+        o.header.stamp = Time::from_nanos(o.header.stamp.as_nanos() + 9_000_000_000);
+    }
+    let (kept, ordering) = order(events, 5.0);
+    assert_eq!(kept.len(), n - 1);
+    assert_eq!(ordering.skipped["/scan: stamp went backwards"], 1);
+    assert_eq!(ordering.gaps["/odom"], 1);
+    assert!(!kept.windows(2).any(|w| w[1].stamp() < w[0].stamp()));
+}
