@@ -265,17 +265,55 @@ pub enum BagCommand {
     Info {
         /// The recording.
         file: PathBuf,
+        /// Print the same as JSON: `{file, format, messages, span_s, topics: [{name, type,
+        /// encoding, count, rate_hz, first_s, last_s, objloc}]}` (`objloc` is `null` for a
+        /// topic objloc does not use).
+        #[arg(long)]
+        json: bool,
     },
+}
+
+/// One topic of `objloc bag info --json`.
+#[derive(serde::Serialize)]
+struct TopicInfo<'a> {
+    name: &'a str,
+    #[serde(rename = "type")]
+    type_name: &'a str,
+    encoding: &'a str,
+    count: u64,
+    rate_hz: f64,
+    first_s: f64,
+    last_s: f64,
+    objloc: Option<String>,
+}
+
+/// `objloc bag info --json`.
+#[derive(serde::Serialize)]
+struct RecordingInfo<'a> {
+    file: String,
+    format: &'static str,
+    messages: u64,
+    span_s: f64,
+    topics: Vec<TopicInfo<'a>>,
 }
 
 /// Runs `objloc bag`.
 pub fn run_bag(a: &BagArgs) -> anyhow::Result<()> {
     match &a.command {
-        BagCommand::Info { file } => info(file),
+        BagCommand::Info { file, json } => info(file, *json),
     }
 }
 
-fn info(file: &std::path::Path) -> anyhow::Result<()> {
+/// What objloc does with a topic, `None` when nothing.
+fn use_of(t: &recording::Topic) -> Option<String> {
+    match (t.message_type(), t.wire()) {
+        (Some(ty), Some(_)) => Some(ty.use_in_objloc().to_string()),
+        (Some(_), None) => Some(format!("not decoded (encoding `{}`)", t.encoding)),
+        (None, _) => None,
+    }
+}
+
+fn info(file: &std::path::Path, json: bool) -> anyhow::Result<()> {
     let rec = recording::read(file, &|_: &str| false, &ReadOptions::default())?;
     let total: u64 = rec.topics.iter().map(|t| t.count).sum();
     let first = rec
@@ -285,15 +323,38 @@ fn info(file: &std::path::Path) -> anyhow::Result<()> {
         .map(|t| t.first_ns)
         .min();
     let last = rec.topics.iter().map(|t| t.last_ns).max();
+    let span_s = match (first, last) {
+        (Some(a), Some(b)) => b.saturating_sub(a) as f64 * 1e-9,
+        _ => 0.0,
+    };
+    if json {
+        return super::print_json(&RecordingInfo {
+            file: file.display().to_string(),
+            format: rec.format.name(),
+            messages: total,
+            span_s,
+            topics: rec
+                .topics
+                .iter()
+                .map(|t| TopicInfo {
+                    name: &t.name,
+                    type_name: &t.type_name,
+                    encoding: &t.encoding,
+                    count: t.count,
+                    rate_hz: t.rate_hz(),
+                    first_s: t.first_ns as f64 * 1e-9,
+                    last_s: t.last_ns as f64 * 1e-9,
+                    objloc: use_of(t),
+                })
+                .collect(),
+        });
+    }
     outln!("{}: {}", file.display(), rec.format.name());
     outln!(
         "{} topics, {} messages, {:.3} s",
         rec.topics.len(),
         total,
-        match (first, last) {
-            (Some(a), Some(b)) => b.saturating_sub(a) as f64 * 1e-9,
-            _ => 0.0,
-        }
+        span_s
     );
     let w = rec
         .topics
@@ -318,11 +379,7 @@ fn info(file: &std::path::Path) -> anyhow::Result<()> {
         "rate Hz"
     );
     for t in &rec.topics {
-        let usable = match (t.message_type(), t.wire()) {
-            (Some(ty), Some(_)) => ty.use_in_objloc().to_string(),
-            (Some(_), None) => format!("not decoded (encoding `{}`)", t.encoding),
-            (None, _) => "not used".into(),
-        };
+        let usable = use_of(t).unwrap_or_else(|| "not used".into());
         outln!(
             "{:<w$}  {:<tw$}  {:<8}  {:>8}  {:>8.2}  {}",
             t.name,
