@@ -8,13 +8,25 @@
 //! poses. Windows start at evenly spaced scans of the log; the even-numbered windows are the
 //! tuning set (every parameter the experiment sets was chosen on them), the odd-numbered ones
 //! are held out and reported apart.
+//!
+//! A window reaches the localizer as the messages a robot would record
+//! ([`objloc_bag::carmen::carmen_events`]: odometry, a `float32` laser scan, the identity
+//! laser extrinsic) through the one recording driver ([`objloc_bag::drive`]), either directly
+//! ([`Source::Log`]) or written to a ROS 2 MCAP with the bag writer, read back and decoded
+//! ([`Source::Bag`]); the two give the same estimates bit for bit.
 
 use crate::summary::stats;
+use objloc_bag::BagError;
+use objloc_bag::carmen::carmen_events;
+use objloc_bag::driver::{DriveOptions, Topics, bag_events, drive, order};
+use objloc_bag::msg::Message;
+use objloc_bag::recording::{ReadOptions, read};
+use objloc_bag::writer::write_mcap_events;
 use objloc_core::Se2;
 use objloc_core::object_map::ObjectMap;
 use objloc_core::occupancy_grid::OccupancyGrid;
 use objloc_localizer::config::ScanModel;
-use objloc_localizer::{Localizer, LocalizerConfig, LocalizerError, MapBundle, PlanarScan, Preset};
+use objloc_localizer::{Localizer, LocalizerConfig, MapBundle, PlanarScan, Preset};
 use objloc_scanmatch::carmen::{CarmenLog, CarmenScan, beam_angle};
 use serde::Serialize;
 
@@ -40,6 +52,19 @@ pub struct CarmenGlobalConfig {
     pub localizer: LocalizerConfig,
     /// Shortest valid range (metres).
     pub range_min: f64,
+    /// How each window reaches the localizer.
+    pub source: Source,
+}
+
+/// How a window's messages reach the localizer.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Source {
+    /// The log's messages, in memory, through the recording driver.
+    Log,
+    /// The same messages written to a ROS 2 MCAP (zstd chunks, CDR) with the bag writer, read
+    /// back with the bag reader and decoded, then through the same driver.
+    Bag,
 }
 
 /// The `scan` preset as this experiment runs it: `particles`, `model`, and the settings chosen
@@ -68,6 +93,7 @@ impl CarmenGlobalConfig {
             seed,
             localizer: experiment_localizer_config(particles, model),
             range_min: 0.05,
+            source: Source::Log,
         }
     }
 }
@@ -124,6 +150,8 @@ pub struct CarmenGlobalResult {
     pub beams: usize,
     /// Scans in the log.
     pub log_scans: usize,
+    /// How the windows reached the localizer.
+    pub source: Source,
     /// The map: cells, resolution.
     pub map: MapSummary,
     /// The tuning windows (even-numbered).
@@ -190,6 +218,38 @@ pub fn grid_map_bundle(grid: &OccupancyGrid) -> MapBundle {
     MapBundle::objects(ObjectMap::over_grid(grid)).with_grid(grid.clone())
 }
 
+/// The messages of one window (scans `first..first + len` of `log`) and the corrected pose at
+/// each scan's stamp. Ranges under `range_min` and the log's "no return" range are out of the
+/// scan's valid interval (its `range_max` is the largest `float32` below "no return").
+#[must_use]
+pub fn window_events(
+    log: &CarmenLog,
+    first: usize,
+    len: usize,
+    range_min: f64,
+) -> (Vec<objloc_bag::Event>, Vec<objloc_core::tum::StampedPose>) {
+    let end = (first + len).min(log.scans.len());
+    let window = CarmenLog {
+        scans: log.scans[first.min(end)..end].to_vec(),
+        odometry_records: log.odometry_records,
+        max_range_m: log.max_range_m,
+    };
+    let mut rec = carmen_events(&window);
+    let no_return = log.max_range_m as f32;
+    let below = if no_return > 0.0 && no_return.is_finite() {
+        f32::from_bits(no_return.to_bits() - 1)
+    } else {
+        no_return
+    };
+    for e in &mut rec.events {
+        if let Message::LaserScan(s) = &mut e.message {
+            s.range_min = range_min as f32;
+            s.range_max = below;
+        }
+    }
+    (rec.events, rec.ground_truth)
+}
+
 /// Runs one window; the estimate's errors against the corrected poses, scan by scan.
 pub fn run_window(
     log: &CarmenLog,
@@ -197,26 +257,55 @@ pub fn run_window(
     cfg: &CarmenGlobalConfig,
     window: usize,
     first: usize,
-) -> Result<WindowResult, LocalizerError> {
+) -> Result<WindowResult, BagError> {
+    let (events, truth) = window_events(log, first, cfg.window_scans, cfg.range_min);
+    let topics = Topics::default();
+    let events = match cfg.source {
+        Source::Log => order(events, f64::INFINITY).0,
+        Source::Bag => {
+            let dir = std::env::temp_dir().join(format!(
+                "objloc-carmen-global-{}-{window}",
+                std::process::id()
+            ));
+            std::fs::create_dir_all(&dir).map_err(|e| BagError::Io {
+                path: dir.clone(),
+                source: e,
+            })?;
+            let path = dir.join("window.mcap");
+            write_mcap_events(&path, &events).map_err(|e| BagError::Stopped(e.to_string()))?;
+            let rec = read(&path, &|t| topics.wants(t), &ReadOptions::default());
+            let _ = std::fs::remove_dir_all(&dir);
+            bag_events(&rec?, &topics, f64::INFINITY)?.0
+        }
+    };
     let map = grid_map_bundle(grid);
-    let mut loc = Localizer::new(map, cfg.localizer.clone(), cfg.seed + window as u64)?;
+    let mut loc =
+        Localizer::new(map, cfg.localizer.clone(), cfg.seed + window as u64).map_err(|source| {
+            BagError::Localizer {
+                topic: "(map)".into(),
+                source,
+            }
+        })?;
     let (mut pos, mut head) = (Vec::new(), Vec::new());
-    let mut last_stamp = f64::NEG_INFINITY;
-    for s in &log.scans[first..(first + cfg.window_scans).min(log.scans.len())] {
-        // Stamps kept unique and increasing where the log prints too few digits.
-        let stamp = if s.timestamp.is_finite() && s.timestamp > last_stamp {
-            s.timestamp
-        } else {
-            last_stamp + 1e-6
-        };
-        last_stamp = stamp;
-        let odom = s.odometry.unwrap_or(s.flaser_odom);
-        loc.odometry(stamp, odom)?;
-        let e = loc.scan(stamp, &planar_scan(s, log.max_range_m, cfg.range_min))?;
-        let d = s.laser_pose.between(&e.pose);
-        pos.push(d.x.hypot(d.y));
-        head.push(objloc_core::angle::wrap_pi(d.theta).abs().to_degrees());
-    }
+    let mut truth = truth.iter().peekable();
+    drive(
+        &events,
+        &mut loc,
+        &DriveOptions::default(),
+        &topics,
+        |_, step| {
+            let t = step.stamp.as_secs_f64();
+            // The corrected pose at the step's stamp (every scan has one).
+            while truth.next_if(|g| g.stamp < t).is_some() {}
+            let g = truth
+                .next_if(|g| g.stamp == t)
+                .ok_or_else(|| format!("no corrected pose at stamp {t}"))?;
+            let d = g.pose.between(&step.estimate.pose);
+            pos.push(d.x.hypot(d.y));
+            head.push(objloc_core::angle::wrap_pi(d.theta).abs().to_degrees());
+            Ok(())
+        },
+    )?;
     Ok(summarize_window(window, first, pos, head, cfg))
 }
 
@@ -288,7 +377,7 @@ pub fn run_carmen_global(
     grid: &OccupancyGrid,
     cfg: &CarmenGlobalConfig,
     mut progress: impl FnMut(usize, usize),
-) -> Result<CarmenGlobalResult, LocalizerError> {
+) -> Result<CarmenGlobalResult, BagError> {
     let starts = window_starts(log.scans.len(), cfg.windows, cfg.window_scans);
     let t0 = std::time::Instant::now();
     let mut per_window = Vec::new();
@@ -320,6 +409,7 @@ pub fn run_carmen_global(
             ScanModel::Beam => lc.scan.beam.beams,
         },
         log_scans: log.scans.len(),
+        source: cfg.source,
         map: MapSummary {
             width: grid.width,
             height: grid.height,
@@ -337,6 +427,54 @@ pub fn run_carmen_global(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_window_through_a_bag_localizes_as_through_the_log() {
+        use objloc_scanmatch::carmen::{CarmenOptions, read_carmen};
+        use objloc_scanmatch::occupancy_mapping::{MappingConfig, map_from_log};
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../bag/tests/data/tiny.log");
+        let log = read_carmen(&path, &CarmenOptions::default()).unwrap();
+        let grid = map_from_log(&log, &MappingConfig::default(), |_| true).unwrap();
+        let mut cfg = CarmenGlobalConfig::new(100, ScanModel::LikelihoodField, 3);
+        cfg.window_scans = 5;
+        cfg.success_from = 2;
+        for model in [ScanModel::LikelihoodField, ScanModel::Beam] {
+            cfg.localizer.scan.model = model;
+            cfg.source = Source::Log;
+            let from_log = run_window(&log, &grid, &cfg, 1, 1).unwrap();
+            cfg.source = Source::Bag;
+            let from_bag = run_window(&log, &grid, &cfg, 1, 1).unwrap();
+            assert_eq!(from_log.position_errors_m.len(), 5);
+            assert_eq!(from_log, from_bag, "{model:?}");
+            // Another seed gives other estimates: the comparison can fail.
+            cfg.seed = 4;
+            let other = run_window(&log, &grid, &cfg, 1, 1).unwrap();
+            assert_ne!(other.position_errors_m, from_bag.position_errors_m);
+            cfg.seed = 3;
+        }
+    }
+
+    #[test]
+    fn no_return_ranges_are_out_of_the_scan() {
+        use objloc_scanmatch::carmen::{CarmenOptions, read_carmen};
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../bag/tests/data/tiny.log");
+        let log = read_carmen(&path, &CarmenOptions::default()).unwrap();
+        let (events, truth) = window_events(&log, 0, 60, 0.05);
+        let scans: Vec<_> = events
+            .iter()
+            .filter_map(|e| match &e.message {
+                Message::LaserScan(s) => Some(s),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(scans.len(), truth.len());
+        for s in scans {
+            assert!(s.range_max < log.max_range_m as f32);
+            assert_eq!(s.range_min, 0.05);
+        }
+    }
 
     #[test]
     fn windows_are_evenly_spaced_and_end_at_the_log_end() {

@@ -2,7 +2,7 @@
 //! item 6), windows of scans from a uniform start, tuning and held-out windows apart.
 
 use objloc_eval::carmen_global::{
-    CarmenGlobalConfig, CarmenGlobalResult, WindowSummary, run_carmen_global,
+    CarmenGlobalConfig, CarmenGlobalResult, Source, WindowSummary, run_carmen_global,
 };
 use objloc_localizer::config::ScanModel;
 use std::path::PathBuf;
@@ -41,6 +41,10 @@ pub struct Args {
     /// Override the beams weighed per scan.
     #[arg(long)]
     pub beams: Option<usize>,
+    /// Write each window to a ROS 2 MCAP with the bag writer and localize it through the bag
+    /// reader and driver (the same estimates as without, bit for bit).
+    #[arg(long)]
+    pub through_bag: bool,
     /// Print the results (every window included) as JSON.
     #[arg(long)]
     pub json: bool,
@@ -83,6 +87,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             let mut cfg = CarmenGlobalConfig::new(a.particles, model, a.seed);
             cfg.windows = if a.quick { 4 } else { a.windows };
             cfg.window_scans = a.window_scans;
+            if a.through_bag {
+                cfg.source = Source::Bag;
+            }
             let scan = &mut cfg.localizer.scan;
             if let Some(v) = a.sigma_hit {
                 (scan.likelihood_field.sigma_hit, scan.beam.sigma_hit) = (v, v);
@@ -103,9 +110,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         return super::print_json(&results);
     }
     outln!(
-        "| log | model | windows | success | median scans to converge | median error after (m / °) |"
+        "| log | model | source | windows | success | median scans to converge | median error after (m / °) |"
     );
-    outln!("|---|---|---|---|---|---|");
+    outln!("|---|---|---|---|---|---|---|");
     for r in &results {
         for (set, s) in [("tuning", &r.tuning), ("held out", &r.held_out)] {
             outln!("{}", row(r, set, s));
@@ -117,9 +124,13 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
 fn row(r: &CarmenGlobalResult, set: &str, s: &WindowSummary) -> String {
     let f = |v: Option<f64>, p: usize| v.map_or("-".to_string(), |v| format!("{v:.p$}"));
     format!(
-        "| {} | {} | {} {} | {:.0} % | {} | {} / {} |",
+        "| {} | {} | {} | {} {} | {:.0} % | {} | {} / {} |",
         r.log,
         r.model,
+        match r.source {
+            Source::Log => "log",
+            Source::Bag => "MCAP",
+        },
         s.windows,
         set,
         100.0 * s.success_rate,
