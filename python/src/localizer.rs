@@ -498,7 +498,7 @@ impl Localizer {
                 dir: dir.as_path(),
             });
             let mut clouds = Vec::new();
-            replay_dataset(&ds, on_disk, loc, |_, l, _| {
+            replay_dataset(&ds, on_disk, None, loc, |_, l, _| {
                 if particles {
                     clouds.push(l.particles().clone());
                 }

@@ -6,7 +6,14 @@
 //! DIR/odometry.tum       one odometry pose per step (TUM), the robot's own dead reckoning
 //! DIR/groundtruth.tum    one true pose per step (TUM), optional
 //! DIR/observations.json  one frame per step: the objects seen, positions in the robot frame
+//! DIR/grid.yaml          the building's occupancy grid or floor plan (map_server YAML + PGM), optional
+//! DIR/scans.json         one planar range scan per step (`{"version": 1, "scans": [...]}`), optional
 //! ```
+//!
+//! The grid ([`Dataset::load_grid`]) is what the localizer draws its uniform start in (free
+//! cells only) and weighs scans against; `objloc simulate` writes the world's. The scans
+//! ([`Dataset::load_scans`], [`PlanarScan`] each, `null` for a beam without return) are taken at
+//! the frames' stamps. Datasets without either load as before.
 //!
 //! Step `t` pairs odometry pose `t`, ground-truth pose `t` and frame `t`; the localizer moves
 //! its particles by the odometry increment from step `t − 1` to `t`, then weighs frame `t`.
@@ -43,6 +50,8 @@
 
 use crate::error::{FormatError, TEXT_LIMIT, from_json_str, read_text_limited, write_atomic};
 use crate::object_map::ObjectMap;
+use crate::occupancy_grid::OccupancyGrid;
+use crate::planar_scan::PlanarScan;
 use crate::tum::{StampedPose, read_tum, write_tum};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -196,6 +205,18 @@ pub mod files {
     pub const GROUND_TRUTH: &str = "groundtruth.tum";
     /// Observations.
     pub const OBSERVATIONS: &str = "observations.json";
+    /// Occupancy grid or floor plan (map_server YAML; its image beside it, `grid.pgm`).
+    pub const GRID: &str = "grid.yaml";
+    /// Planar scans, one per step.
+    pub const SCANS: &str = "scans.json";
+}
+
+/// `scans.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ScansFile {
+    version: u32,
+    scans: Vec<PlanarScan>,
 }
 
 impl Dataset {
@@ -363,6 +384,70 @@ impl Dataset {
         Ok((ds, depth_frames))
     }
 
+    /// The dataset's occupancy grid or floor plan (`grid.yaml` + `grid.pgm`), `None` when it
+    /// has none (datasets written before grids were).
+    pub fn load_grid(dir: &Path) -> Result<Option<OccupancyGrid>, FormatError> {
+        let path = dir.join(files::GRID);
+        if path.exists() {
+            OccupancyGrid::load(&path).map(Some)
+        } else {
+            Ok(None)
+        }
+    }
+
+    /// Writes `grid` as the dataset's occupancy grid (`grid.yaml` + `grid.pgm`, atomically).
+    pub fn save_grid(dir: &Path, grid: &OccupancyGrid) -> Result<(), FormatError> {
+        std::fs::create_dir_all(dir).map_err(|e| FormatError::io(dir, e))?;
+        grid.save(&dir.join(files::GRID))
+    }
+
+    /// The dataset's planar scans (`scans.json`), one per step, `None` when it has none; the
+    /// count must match `steps` and every field be valid.
+    pub fn load_scans(dir: &Path, steps: usize) -> Result<Option<Vec<PlanarScan>>, FormatError> {
+        let path = dir.join(files::SCANS);
+        if !path.exists() {
+            return Ok(None);
+        }
+        let file: ScansFile = from_json_str(&read_text_limited(&path, TEXT_LIMIT * 4)?, &path)?;
+        if file.version != DATASET_VERSION {
+            return Err(FormatError::field(
+                &path,
+                "version",
+                format!("is {}, expected {DATASET_VERSION}", file.version),
+            ));
+        }
+        if file.scans.len() != steps {
+            return Err(FormatError::file(
+                &path,
+                format!(
+                    "has {} scans but observations.json has {steps} frames, expected one scan per frame",
+                    file.scans.len()
+                ),
+            ));
+        }
+        for (t, scan) in file.scans.iter().enumerate() {
+            if let Some((field, what)) = scan.invalid_field() {
+                return Err(FormatError::field(
+                    &path,
+                    format!("scans[{t}].{field}"),
+                    what,
+                ));
+            }
+        }
+        Ok(Some(file.scans))
+    }
+
+    /// Writes the dataset's planar scans (`scans.json`, one per step, atomically).
+    pub fn save_scans(dir: &Path, scans: &[PlanarScan]) -> Result<(), FormatError> {
+        std::fs::create_dir_all(dir).map_err(|e| FormatError::io(dir, e))?;
+        let file = ScansFile {
+            version: DATASET_VERSION,
+            scans: scans.to_vec(),
+        };
+        let text = serde_json::to_string(&file).expect("scans serialize");
+        write_atomic(&dir.join(files::SCANS), text.as_bytes())
+    }
+
     fn check_consistency(&self, dir: &Path) -> Result<(), FormatError> {
         let obs_path: PathBuf = dir.join(files::OBSERVATIONS);
         if self.odometry.len() != self.frames.len() {
@@ -478,6 +563,54 @@ mod tests {
         assert_eq!(back.frames, ds.frames);
         assert_eq!(back.map, ds.map);
         assert_eq!(back.odometry.len(), 3);
+    }
+
+    #[test]
+    fn grid_and_scans_round_trip_and_old_datasets_have_neither() {
+        use crate::occupancy_grid::Cell;
+        let dir = tempfile::tempdir().unwrap();
+        let ds = sample();
+        ds.save(dir.path()).unwrap();
+        assert_eq!(Dataset::load_grid(dir.path()).unwrap(), None);
+        assert_eq!(Dataset::load_scans(dir.path(), ds.len()).unwrap(), None);
+        let grid = OccupancyGrid {
+            width: 3,
+            height: 2,
+            resolution: 0.5,
+            origin: [-0.5, -0.5, 0.0],
+            cells: vec![
+                Cell::Free,
+                Cell::Occupied,
+                Cell::Unknown,
+                Cell::Free,
+                Cell::Free,
+                Cell::Occupied,
+            ],
+        };
+        Dataset::save_grid(dir.path(), &grid).unwrap();
+        assert_eq!(Dataset::load_grid(dir.path()).unwrap(), Some(grid));
+        let scans: Vec<PlanarScan> = (0..ds.len())
+            .map(|t| PlanarScan::full_circle(&[Some(1.0 + t as f64 / 3.0), None], 4.0))
+            .collect();
+        Dataset::save_scans(dir.path(), &scans).unwrap();
+        let back = Dataset::load_scans(dir.path(), ds.len()).unwrap().unwrap();
+        assert_eq!(back[2].ranges[0].to_bits(), scans[2].ranges[0].to_bits());
+        assert!(back[0].ranges[1].is_infinite());
+        // One scan per frame, or a one-line error naming the file.
+        let e = Dataset::load_scans(dir.path(), ds.len() + 1)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("scans.json") && e.contains("one scan per frame"),
+            "{e}"
+        );
+        let mut bad = scans.clone();
+        bad[1].range_max = -1.0;
+        Dataset::save_scans(dir.path(), &bad).unwrap();
+        let e = Dataset::load_scans(dir.path(), ds.len())
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("scans[1]"), "{e}");
     }
 
     #[test]

@@ -5,6 +5,7 @@
 //! - [`occupancy_grid`]: ROS map_server YAML + PGM floor plans.
 //! - [`dataset`]: a recorded or simulated run (odometry, observations, ground truth).
 //! - [`tum`]: TUM trajectory files, read by `evo`.
+//! - [`planar_scan`]: a planar range scan (`sensor_msgs/LaserScan`), as datasets store it.
 //! - [`odometry`]: the odometry motion model (Probabilistic Robotics, Table 5.6).
 //! - [`rng`]: the seeded random streams all randomness comes from.
 //! - [`progress`]: how long library calls report progress to the CLI.
@@ -41,6 +42,7 @@ pub mod error;
 pub mod object_map;
 pub mod occupancy_grid;
 pub mod odometry;
+pub mod planar_scan;
 pub mod progress;
 pub mod rng;
 pub mod se2;

@@ -46,6 +46,17 @@ pub fn to_tum_string(poses: &[StampedPose]) -> String {
     out
 }
 
+/// `pose` as a TUM file stores it and [`read_tum`] reads it back (positions to 1 µm, the
+/// quaternion to 10⁻⁹): what a driver feeds when the run must be reproduced, bit for bit, from
+/// the TUM file it writes of the unrounded poses.
+#[must_use]
+pub fn as_read_back(pose: StampedPose) -> StampedPose {
+    parse_tum(&to_tum_string(&[pose]), Path::new("<pose>"))
+        .ok()
+        .and_then(|p| p.first().copied())
+        .unwrap_or(pose)
+}
+
 /// Writes a TUM trajectory file atomically.
 pub fn write_tum(path: &Path, poses: &[StampedPose]) -> Result<(), FormatError> {
     write_atomic(path, to_tum_string(poses).as_bytes())

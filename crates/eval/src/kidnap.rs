@@ -3,12 +3,19 @@
 //! measure whether and how fast the filter re-converges (augmented MCL with observation
 //! seeding, `objloc_pf::augmented_mcl`), and whether its failure flag (`objloc_pf::health`)
 //! rose while it was lost and stayed down while it was localized.
+//!
+//! Each trial is a thin loop over one `Localizer`. With an output directory, each trial's
+//! inputs are written as a dataset (`datasets/trial-NN`: the odometry the filter was fed, the
+//! frames it saw, the truth) with the trial's configuration (`configs/kidnap.toml`), and the
+//! trial records the `objloc localize` command that replays it to the same final pose, bit
+//! for bit (the filter is fed each odometry pose as the TUM file stores it).
 
 use crate::summary::stats;
 use crate::trajectory_error::{StepError, SuccessBounds};
 use objloc_core::Se2;
-use objloc_core::dataset::Dataset;
+use objloc_core::dataset::{Dataset, Frame};
 use objloc_core::rng::{label, stream};
+use objloc_core::tum::{StampedPose, as_read_back};
 use objloc_localizer::{
     Evidence, Localizer, LocalizerConfig, LocalizerError, LocalizerEstimate, MapBundle,
     ObjectUpdate,
@@ -17,6 +24,7 @@ use objloc_pf::FilterConfig;
 use objloc_sim::World;
 use rand::RngExt;
 use serde::Serialize;
+use std::path::Path;
 
 /// Settings of the experiment.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -92,6 +100,14 @@ pub struct KidnapTrial {
     pub lost_steps: usize,
     /// Of those, steps with the failure flag down.
     pub missed_alarms: usize,
+    /// Steps the filter took in the trial.
+    pub steps: usize,
+    /// The estimate at the last step.
+    pub final_pose: Se2,
+    /// The `objloc localize` command that replays the trial to the same final pose, bit for
+    /// bit, run in the output directory (with one).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub command: Option<String>,
 }
 
 /// The experiment's figures.
@@ -130,16 +146,21 @@ pub enum KidnapError {
     /// The localizer refused the map (no free space for its uniform start) or an input.
     #[error(transparent)]
     Localizer(#[from] LocalizerError),
+    /// A trial's dataset or configuration could not be written.
+    #[error(transparent)]
+    Write(#[from] objloc_core::FormatError),
 }
 
 /// Runs `cfg.trials` kidnaps in `world` with the filter settings `filter` (its `particles` is
-/// replaced by `cfg.particles`).
+/// replaced by `cfg.particles`); with `out`, writes what reproduces each trial there (module
+/// docs).
 ///
 /// Tells `progress` as each trial is done.
 pub fn run_kidnap(
     world: &World,
     filter: FilterConfig,
     cfg: &KidnapConfig,
+    out: Option<&Path>,
     progress: &dyn objloc_core::progress::Progress,
 ) -> Result<KidnapResult, KidnapError> {
     let mut looped = world.clone();
@@ -149,16 +170,32 @@ pub fn run_kidnap(
         odometry: world.odometry,
         ..filter
     };
+    if let Some(dir) = out {
+        let path = dir.join(CONFIG_FILE);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(|e| objloc_core::FormatError::io(parent, e))?;
+        }
+        objloc_core::error::write_atomic(&path, localizer_config(fc).to_toml().as_bytes())?;
+    }
     progress.start(cfg.trials, "kidnap trials");
     let runs = (0..cfg.trials)
         .map(|t| {
             let mut rng = stream(cfg.seed, &[label::EXPERIMENT, t as u64]);
             let ds = objloc_sim::simulate(&looped, rng.random())?;
-            let trial = run_trial(&ds, fc, cfg, &mut rng);
+            let (mut trial, fed) = run_trial(&ds, fc, cfg, &mut rng)?;
+            if let Some(dir) = out {
+                let name = format!("trial-{t:02}");
+                fed.dataset.save(&dir.join("datasets").join(&name))?;
+                trial.command = Some(format!(
+                    "objloc localize --dataset datasets/{name} --config {CONFIG_FILE} --seed {} \
+                     --out {name}.tum",
+                    fed.seed
+                ));
+            }
             progress.advance(1);
-            trial
+            Ok(trial)
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, KidnapError>>()?;
     Ok(summarize(cfg, runs))
 }
 
@@ -169,6 +206,15 @@ fn error_of(estimate: &LocalizerEstimate, truth: &Se2) -> StepError {
         position_m: estimate.pose.distance(truth),
         heading_deg: estimate.pose.heading_error(truth).to_degrees(),
     }
+}
+
+/// The configuration every trial runs, relative to the output directory.
+pub const CONFIG_FILE: &str = "configs/kidnap.toml";
+
+/// What a trial fed its Localizer: the dataset `objloc localize` replays, and the seed.
+struct Fed {
+    dataset: Dataset,
+    seed: u64,
 }
 
 /// The Localizer of a trial: the filter `fc`, the position-only update on object evidence.
@@ -182,26 +228,58 @@ fn localizer_config(fc: FilterConfig) -> LocalizerConfig {
     lc
 }
 
-/// One trial on a simulated run `ds`: converge, kidnap, recover.
+/// One trial on a simulated run `ds`: converge, kidnap, recover; and what it fed the filter.
 fn run_trial(
     ds: &Dataset,
     fc: FilterConfig,
     cfg: &KidnapConfig,
     rng: &mut objloc_core::rng::Rng,
-) -> Result<KidnapTrial, KidnapError> {
+) -> Result<(KidnapTrial, Fed), KidnapError> {
     let truth: Vec<Se2> = ds
         .ground_truth
         .as_ref()
         .map(|g| g.iter().map(|p| p.pose).collect())
         .unwrap_or_default();
     let map = MapBundle::objects(ds.map.clone());
-    let mut loc = Localizer::new(map, localizer_config(fc), rng.random())?;
+    let seed = rng.random();
+    let mut loc = Localizer::new(map, localizer_config(fc), seed)?;
+    let mut fed = Fed {
+        dataset: Dataset {
+            frames: Vec::new(),
+            odometry: Vec::new(),
+            ground_truth: Some(Vec::new()),
+            ..ds.clone()
+        },
+        seed,
+    };
     // One step per frame on a clock of its own: the kidnap breaks the dataset's stamps.
     let mut clock = 0.0;
+    let mut last = None;
     let mut step = |loc: &mut Localizer, odometry: Se2, frame: usize| {
         clock += 1.0;
-        loc.odometry(clock, odometry)?;
-        loc.observations(clock, &ds.frames[frame].objects)
+        let stamped = StampedPose {
+            stamp: clock,
+            pose: odometry,
+        };
+        let d = &mut fed.dataset;
+        d.odometry.push(stamped);
+        d.frames.push(Frame {
+            stamp: clock,
+            objects: ds.frames[frame].objects.clone(),
+        });
+        if let Some(g) = &mut d.ground_truth {
+            g.push(StampedPose {
+                stamp: clock,
+                pose: truth[frame],
+            });
+        }
+        // The pose as the trial's odometry.tum gives it back: `objloc localize` replays it.
+        loc.odometry(clock, as_read_back(stamped).pose)?;
+        let r = loc.observations(clock, &ds.frames[frame].objects);
+        if let Ok(e) = &r {
+            last = Some(e.pose);
+        }
+        r
     };
     let mut trial = KidnapTrial {
         converged_at: None,
@@ -214,6 +292,9 @@ fn run_trial(
         false_alarms: 0,
         lost_steps: 0,
         missed_alarms: 0,
+        steps: 0,
+        final_pose: Se2::default(),
+        command: None,
     };
     let settle = cfg.settle_steps.max(1);
     let mut streak = 0;
@@ -235,7 +316,7 @@ fn run_trial(
         t += 1;
     }
     let Some(k) = kidnap_at.filter(|&k| k == t) else {
-        return Ok(trial);
+        return Ok(finish(trial, last, fed));
     };
     // Phase 2: the robot is carried `d` steps ahead along its path.
     let last = truth.len().saturating_sub(cfg.recovery_window + settle);
@@ -243,7 +324,7 @@ fn run_trial(
         .filter(|&i| truth[k].distance(&truth[i]) >= cfg.min_jump_m)
         .collect();
     if jumps.is_empty() {
-        return Ok(trial);
+        return Ok(finish(trial, last, fed));
     }
     let src0 = jumps[rng.random_range(0..jumps.len())];
     trial.kidnap_step = Some(k);
@@ -272,7 +353,14 @@ fn run_trial(
         }
         count_alarm(&mut trial, localized, r.health.failure, true);
     }
-    Ok(trial)
+    Ok(finish(trial, last, fed))
+}
+
+/// The trial with its last estimate and step count, and what it fed.
+fn finish(mut trial: KidnapTrial, last: Option<Se2>, fed: Fed) -> (KidnapTrial, Fed) {
+    trial.steps = fed.dataset.len();
+    trial.final_pose = last.unwrap_or_default();
+    (trial, fed)
 }
 
 /// Counts a false alarm (localized, flag up) or, after the kidnap, a missed one (lost, flag down).

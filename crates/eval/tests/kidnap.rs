@@ -20,6 +20,7 @@ fn kidnapped_runs_recover_and_raise_the_flag() {
         &world,
         FilterConfig::default(),
         &small(3),
+        None,
         &objloc_core::progress::Silent,
     )
     .unwrap();
@@ -39,6 +40,7 @@ fn kidnapped_runs_recover_and_raise_the_flag() {
             &world,
             FilterConfig::default(),
             &small(3),
+            None,
             &objloc_core::progress::Silent
         )
         .unwrap()
@@ -52,6 +54,7 @@ fn without_recovery_the_filter_stays_lost_more_often() {
         &world,
         FilterConfig::default(),
         &small(5),
+        None,
         &objloc_core::progress::Silent,
     )
     .unwrap();
@@ -59,7 +62,7 @@ fn without_recovery_the_filter_stays_lost_more_often() {
         recovery: None,
         ..FilterConfig::default()
     };
-    let without = run_kidnap(&world, off, &small(5), &objloc_core::progress::Silent).unwrap();
+    let without = run_kidnap(&world, off, &small(5), None, &objloc_core::progress::Silent).unwrap();
     assert!(without.kidnapped > 0, "{without:?}");
     assert!(
         without.success_rate < with.success_rate,

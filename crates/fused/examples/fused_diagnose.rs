@@ -8,6 +8,7 @@ use objloc_fused::fused_dataset::simulate_run;
 use objloc_fused::fused_world::{build_world, willow_rooms};
 use objloc_fused::scan_refinement::ScanMap;
 use objloc_fused::{Mode, localize_run};
+use objloc_localizer::inputs::robot_frame_beams;
 use std::path::Path;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -31,6 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let library = build_models(&cfg, &world)?;
     let map = ScanMap::new(&world.grid, Default::default(), Default::default())?;
     let run = simulate_run(&world, k, &cfg.sim, seed)?;
+    let beams: Vec<_> = run.scans.iter().map(robot_frame_beams).collect();
     let models = objloc_recognition::BandedLibrary::single(library);
     let truth = run.dataset.ground_truth.clone().unwrap_or_default();
     let mut lc = cfg.localizer.clone();
@@ -46,7 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         g.y + 0.025 * f64::from(j),
                         g.theta + (f64::from(a) * 0.5).to_radians(),
                     );
-                    let sc = map.score(&run.scans[t], p);
+                    let sc = map.score(&beams[t], p);
                     if sc > best.0 {
                         best = (
                             sc,
@@ -60,7 +62,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         println!(
             "t {t}: truth score {:.1}, best {:.1} at offset ({:.3}, {:.3}, {:.1}°)",
-            map.score(&run.scans[t], g),
+            map.score(&beams[t], g),
             best.0,
             best.1,
             best.2,
@@ -71,7 +73,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         return Ok(());
     }
     for mode in Mode::ALL {
-        let steps = localize_run(&run, &models, &world.grid, mode, &lc, seed)?;
+        let steps = localize_run(
+            &run.dataset,
+            &run.scans,
+            &models,
+            &world.grid,
+            mode,
+            &lc,
+            seed,
+        )?;
         println!("== {mode:?}");
         for (t, s) in steps.iter().enumerate() {
             let g = truth[t].pose;
@@ -95,8 +105,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 u8::from(s.scan_used),
                 g.distance(&s.estimate),
                 g.heading_error(&s.estimate).to_degrees(),
-                map.score(&run.scans[t], g),
-                map.score(&run.scans[t], s.estimate),
+                map.score(&beams[t], g),
+                map.score(&beams[t], s.estimate),
                 hyps.join(" ")
             );
         }

@@ -5,11 +5,19 @@
 //! seeds per path (one dataset per path and seed, shared by the three modes), J particles from
 //! a uniform start. Errors at the last step; success = within 0.3 m and 10° (as the GLSOR-3D
 //! experiment); steps to converge = the first step from which the error stays within those.
+//!
+//! Under the work directory (`--out`) the experiment writes what reproduces every run with
+//! `objloc localize`: the object models (`models/`), each (path, seed) as a dataset with its
+//! scans and the rooms' grid (`datasets/path{k}-seed{s}/`), and each run's configuration
+//! (`configs/…toml`); each run localizes its dataset as written and read back, and `runs.json`
+//! records the command that gives the same final pose, bit for bit.
 
 use crate::FusedError;
 use crate::fused_dataset::{RunSimConfig, simulate_run};
 use crate::fused_world::{FusedWorld, build_world, path_prefix, willow_rooms};
-use crate::localizer::{Mode, localize_run};
+use crate::localizer::{Mode, localize_run, mode_config};
+use objloc_core::Se2;
+use objloc_core::dataset::Dataset;
 use objloc_core::tum::StampedPose;
 use objloc_eval::summary::stats;
 use objloc_eval::{SuccessBounds, trajectory_errors};
@@ -90,6 +98,11 @@ pub struct Run {
     pub steps: usize,
     /// Hypotheses reported at the last step.
     pub final_hypotheses: usize,
+    /// The estimate at the last step.
+    pub final_pose: Se2,
+    /// The `objloc localize` command that reproduces this run bit for bit, run in the work
+    /// directory (paths relative to it).
+    pub command: String,
 }
 
 /// One row of the table.
@@ -204,7 +217,13 @@ pub fn run_experiment(
             *p = path_prefix(p, p.step_length * (n + 1) as f64);
         }
     }
-    let models = objloc_recognition::BandedLibrary::single(build_models(cfg, &world)?);
+    let models_dir = cfg.work_dir.join("models");
+    objloc_recognition::save_library(
+        &objloc_recognition::BandedLibrary::single(build_models(cfg, &world)?),
+        &models_dir,
+    )?;
+    // What `objloc localize --models models` reads.
+    let models = objloc_recognition::load_library(&models_dir)?;
     progress.start(
         cfg.paths.len() * cfg.seeds.len() * Mode::ALL.len(),
         "runs (path × seed × mode)",
@@ -216,14 +235,35 @@ pub fn run_experiment(
             if let Some(n) = cfg.max_steps {
                 run.truncate(n);
             }
-            let truth: &[StampedPose] = run.dataset.ground_truth.as_deref().unwrap_or_default();
+            let name = format!("path{k}-seed{seed}");
+            let dir = cfg.work_dir.join("datasets").join(&name);
+            run.dataset.save(&dir)?;
+            Dataset::save_scans(&dir, &run.scans)?;
+            Dataset::save_grid(&dir, &world.grid)?;
+            // Each run localizes the dataset as written and read back: what the command reads.
+            let ds = Dataset::load(&dir)?;
+            let scans = Dataset::load_scans(&dir, ds.len())?.unwrap_or_default();
+            let grid = Dataset::load_grid(&dir)?.unwrap_or_else(|| world.grid.clone());
+            let truth: &[StampedPose] = ds.ground_truth.as_deref().unwrap_or_default();
             for mode in Mode::ALL {
                 let mut lc = cfg.localizer.clone();
                 lc.filter.odometry = world.sim_world(k).odometry;
-                let steps = localize_run(&run, &models, &world.grid, mode, &lc, seed)?;
+                let run_name = format!("{name}-{}", mode.name());
+                let configs = cfg.work_dir.join("configs");
+                std::fs::create_dir_all(&configs)
+                    .map_err(|e| objloc_core::FormatError::io(&configs, e))?;
+                objloc_core::error::write_atomic(
+                    &configs.join(format!("{run_name}.toml")),
+                    mode_config(&lc, mode).to_toml().as_bytes(),
+                )?;
+                let command = format!(
+                    "objloc localize --dataset datasets/{name} --models models \
+                     --config configs/{run_name}.toml --seed {seed} --out {run_name}.tum"
+                );
+                let steps = localize_run(&ds, &scans, &models, &grid, mode, &lc, seed)?;
                 let est: Vec<StampedPose> = steps
                     .iter()
-                    .zip(&run.dataset.frames)
+                    .zip(&ds.frames)
                     .map(|(s, f)| StampedPose {
                         stamp: f.stamp,
                         pose: s.estimate,
@@ -239,6 +279,8 @@ pub fn run_experiment(
                     steps_to_converge: e.steps_to_converge,
                     steps: steps.len(),
                     final_hypotheses: steps.last().map_or(0, |s| s.hypotheses.clusters.len()),
+                    final_pose: est.last().map(|s| s.pose).unwrap_or_default(),
+                    command,
                 });
                 progress.advance(1);
             }

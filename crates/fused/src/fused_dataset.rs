@@ -6,8 +6,8 @@
 use crate::FusedError;
 use crate::fused_world::FusedWorld;
 use objloc_core::dataset::Dataset;
+use objloc_core::planar_scan::PlanarScan;
 use objloc_glsor3d::{DepthSimConfig, simulate_depth};
-use objloc_pf::scan_beams::BeamScan;
 use objloc_render::{ScanConfig, render_scan};
 use objloc_sim::scene3d::build_scene;
 use rayon::prelude::*;
@@ -48,8 +48,8 @@ impl Default for RunSimConfig {
 pub struct FusedRun {
     /// Odometry, object observations with descriptors, ground truth.
     pub dataset: Dataset,
-    /// The scan of every step, robot frame.
-    pub scans: Vec<BeamScan>,
+    /// The scan of every step, taken at the robot's origin (a full circle of bins).
+    pub scans: Vec<PlanarScan>,
 }
 
 impl FusedRun {
@@ -86,7 +86,10 @@ pub fn simulate_run(
         .map(|(t, pose)| {
             // Its own stream per step: the scan noise must not repeat from step to step.
             let s = objloc_core::rng::splitmix64(seed ^ (t as u64).wrapping_mul(0x9E37));
-            BeamScan::full_circle(render_scan(&scene, *pose, &cfg.scan, s).ranges)
+            PlanarScan::full_circle(
+                &render_scan(&scene, *pose, &cfg.scan, s).ranges,
+                cfg.scan.max_range,
+            )
         })
         .collect();
     Ok(FusedRun { dataset, scans })

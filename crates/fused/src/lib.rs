@@ -5,6 +5,8 @@
 //! - [`floor_plan`]: a few rooms cut from a ROS map_server floor plan, its free space and walls.
 //! - [`fused_world`]: those rooms furnished with real meshes, and the robot's paths.
 //! - [`fused_dataset`]: depth-camera object observations plus the horizontal scan per step.
+//!   The experiment writes each as a dataset (`scans.json`, the rooms' `grid.yaml`) and
+//!   localizes it as read back, so `objloc localize --dataset` reproduces every run.
 //! - [`scan_refinement`]: the scan models of a floor plan and the scan-matching refinement of
 //!   hypotheses (the fine stage of coarse-to-fine).
 //! - [`localizer`]: the modes `objects`, `scan` and `fused` over one filter
@@ -61,7 +63,7 @@ pub mod localizer;
 pub use objloc_localizer::scan_refinement;
 
 pub use experiment::{ExperimentOutput, FusedExperimentConfig, Row, run_experiment};
-pub use localizer::{LocalizedStep, Mode, localize_run};
+pub use localizer::{LocalizedStep, Mode, localize_run, mode_config};
 pub use objloc_localizer::config::{ScanGate, ScanModel};
 
 /// Why a fused run could not be set up or completed.
@@ -102,6 +104,9 @@ pub enum FusedError {
     /// The localizer refused its map or an input.
     #[error("{0}")]
     Localizer(#[from] objloc_localizer::LocalizerError),
+    /// A run's replay stopped.
+    #[error("{0}")]
+    Replay(#[from] objloc_localizer::replay::ReplayError),
     /// Errors could not be measured.
     #[error("{0}")]
     Eval(#[from] objloc_eval::trajectory_error::EvalError),

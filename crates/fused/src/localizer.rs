@@ -11,10 +11,12 @@
 //!   against the walls (`objloc_localizer::scan_refinement`). The answer is the heaviest
 //!   refined hypothesis; all of them are reported.
 
-use crate::fused_dataset::FusedRun;
 use objloc_core::Se2;
+use objloc_core::dataset::Dataset;
 use objloc_core::occupancy_grid::OccupancyGrid;
-use objloc_localizer::{Evidence, Localizer, LocalizerConfig, LocalizerError, MapBundle};
+use objloc_core::planar_scan::PlanarScan;
+use objloc_localizer::replay::{ReplayError, replay_dataset};
+use objloc_localizer::{Evidence, Localizer, LocalizerConfig, MapBundle};
 use objloc_pf::hypotheses::Hypotheses;
 use objloc_recognition::BandedLibrary;
 use serde::{Deserialize, Serialize};
@@ -34,6 +36,16 @@ pub enum Mode {
 impl Mode {
     /// Every mode, in table order.
     pub const ALL: [Mode; 3] = [Mode::Objects, Mode::Scan, Mode::Fused];
+
+    /// The mode's name, as the tables and file names write it.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Mode::Objects => "objects",
+            Mode::Scan => "scan",
+            Mode::Fused => "fused",
+        }
+    }
 
     /// The localizer's evidence for the mode.
     #[must_use]
@@ -57,33 +69,38 @@ pub struct LocalizedStep {
     pub scan_used: bool,
 }
 
-/// Runs `mode` over `run` through one [`Localizer`] of the map's objects, `grid` and `models`,
-/// configured by `cfg` with its evidence set by `mode`: each step's objects and scan together.
+/// Runs `mode` over a dataset and its scans (one per frame) through one [`Localizer`] of the
+/// dataset's objects, `grid` and `models`, configured by `cfg` with its evidence set by `mode`:
+/// each step's objects and scan together, [`replay_dataset`] — the loop `objloc localize
+/// --dataset` runs.
 pub fn localize_run(
-    run: &FusedRun,
+    ds: &Dataset,
+    scans: &[PlanarScan],
     models: &BandedLibrary,
     grid: &OccupancyGrid,
     mode: Mode,
     cfg: &LocalizerConfig,
     seed: u64,
-) -> Result<Vec<LocalizedStep>, LocalizerError> {
-    let ds = &run.dataset;
+) -> Result<Vec<LocalizedStep>, ReplayError> {
     let bundle = MapBundle::objects(ds.map.clone())
         .with_grid(grid.clone())
         .with_models(models.clone());
-    let mut lc = cfg.clone();
-    lc.evidence = mode.evidence();
-    let mut localizer = Localizer::new(bundle, lc, seed)?;
-    let mut out = Vec::with_capacity(ds.len());
-    for (t, frame) in ds.frames.iter().enumerate() {
-        let odometry = &ds.odometry[t];
-        localizer.odometry(odometry.stamp.min(frame.stamp), odometry.pose)?;
-        let e = localizer.observations_and_beams(frame.stamp, &frame.objects, &run.scans[t])?;
-        out.push(LocalizedStep {
+    let mut localizer = Localizer::new(bundle, mode_config(cfg, mode), seed)?;
+    let estimates = replay_dataset(ds, None, Some(scans), &mut localizer, |_, _, _| Ok(()))?;
+    Ok(estimates
+        .into_iter()
+        .map(|e| LocalizedStep {
             estimate: e.pose,
             hypotheses: e.hypotheses,
             scan_used: e.scan_used,
-        });
-    }
-    Ok(out)
+        })
+        .collect())
+}
+
+/// `cfg` with its evidence set by `mode`: the configuration file of a run.
+#[must_use]
+pub fn mode_config(cfg: &LocalizerConfig, mode: Mode) -> LocalizerConfig {
+    let mut lc = cfg.clone();
+    lc.evidence = mode.evidence();
+    lc
 }

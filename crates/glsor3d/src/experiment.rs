@@ -521,7 +521,7 @@ pub fn localize_dataset(
     mut observe: impl FnMut(usize, &Localizer, &LocalizerEstimate),
 ) -> Result<Vec<LocalizerEstimate>, ExperimentError> {
     let mut loc = Localizer::new(bundle, lc, seed)?;
-    Ok(replay_dataset(ds, None, &mut loc, |t, l, e| {
+    Ok(replay_dataset(ds, None, None, &mut loc, |t, l, e| {
         observe(t, l, e);
         Ok(())
     })?)

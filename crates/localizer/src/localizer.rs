@@ -22,7 +22,7 @@ use crate::config::{
     ScanModel,
 };
 use crate::error::LocalizerError;
-use crate::inputs::{DetectedClass, Detection, PlanarScan};
+use crate::inputs::{DetectedClass, Detection, PlanarScan, robot_frame_beams};
 use crate::map_bundle::MapBundle;
 use crate::scan_refinement::{ScanMap, refine_hypotheses};
 use crate::surface_offsets::library_offsets;
@@ -286,6 +286,20 @@ impl Localizer {
         camera: &FrameCamera,
     ) -> Result<LocalizerEstimate, LocalizerError> {
         self.admit(DEPTH, stamp)?;
+        let objects = self.perceive(stamp, depth, camera)?;
+        self.step(DEPTH, stamp, Some(&objects), None, None)
+    }
+
+    /// The observations `objloc` perceives in one depth frame (no filter step): what
+    /// [`Self::depth`] weighs, and what a caller weighs together with a scan
+    /// ([`Self::observations_and_scan`]). The frame must match its camera (size, a finite
+    /// transform).
+    pub fn perceive(
+        &self,
+        stamp: f64,
+        depth: &DepthImage,
+        camera: &FrameCamera,
+    ) -> Result<Vec<ObjectObservation>, LocalizerError> {
         let k = camera.intrinsics;
         if (depth.width, depth.height) != (k.width, k.height) {
             return Err(bad(
@@ -318,18 +332,6 @@ impl Localizer {
                 "is not a finite transform",
             ));
         }
-        let objects = self.perceive(stamp, depth, camera)?;
-        self.step(DEPTH, stamp, Some(&objects), None, None)
-    }
-
-    /// The observations `objloc` perceives in one depth frame (no filter step): what
-    /// [`Self::depth`] weighs.
-    pub fn perceive(
-        &self,
-        stamp: f64,
-        depth: &DepthImage,
-        camera: &FrameCamera,
-    ) -> Result<Vec<ObjectObservation>, LocalizerError> {
         let p = &self.cfg.perception;
         let mut segmentation = p.segmentation.clone();
         let pixels = f64::from(depth.width) * f64::from(depth.height);
@@ -510,7 +512,7 @@ impl Localizer {
             return Err(bad(KIND_NAMES[SCAN], stamp, field, what));
         }
         self.require_grid(stamp)?;
-        Ok(scan.beams())
+        Ok(robot_frame_beams(scan))
     }
 
     /// A scan needs a grid to weigh it against, unless the evidence ignores scans.

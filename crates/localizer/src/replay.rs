@@ -1,11 +1,14 @@
 //! A recorded dataset replayed through the [`Localizer`]: per step, its odometry, then its
-//! depth PNG (a frames dataset, perceived by the localizer) or its object observations. Every
-//! driver of a dataset — `objloc localize`, `objloc demo`, the Python binding — is this loop.
+//! depth PNG (a frames dataset, perceived by the localizer) or its object observations, and
+//! the step's planar scan when the dataset has scans (one filter step weighs both). Every
+//! driver of a dataset — `objloc localize`, `objloc demo`, the experiments, the Python
+//! binding — is this loop.
 
 use crate::error::LocalizerError;
 use crate::localizer::{Localizer, LocalizerEstimate};
 use objloc_core::FormatError;
 use objloc_core::dataset::{Dataset, DepthFrames};
+use objloc_core::planar_scan::PlanarScan;
 use objloc_mesh::png16::read_depth_png;
 use objloc_perception::frame_perception::frame_camera;
 use std::path::Path;
@@ -34,10 +37,13 @@ pub struct FramesOnDisk<'a> {
 }
 
 /// Replays `ds` through `localizer`, calling `each(t, &localizer, &estimate)` after every
-/// step (to write particles, draw a bar); an `Err` from it stops the replay.
+/// step (to write particles, draw a bar); an `Err` from it stops the replay. With `scans` (one
+/// per frame, `Dataset::load_scans`), frame `t`'s objects and scan `t` are one filter step
+/// ([`Localizer::observations_and_scan`]).
 pub fn replay_dataset(
     ds: &Dataset,
     frames: Option<FramesOnDisk<'_>>,
+    scans: Option<&[PlanarScan]>,
     localizer: &mut Localizer,
     mut each: impl FnMut(usize, &Localizer, &LocalizerEstimate) -> Result<(), String>,
 ) -> Result<Vec<LocalizerEstimate>, ReplayError> {
@@ -47,22 +53,34 @@ pub fn replay_dataset(
         let odometry = &ds.odometry[t];
         // A dataset pairs one odometry pose with each frame; its stamp may trail the frame's.
         localizer.odometry(odometry.stamp.min(frame.stamp), odometry.pose)?;
+        let scan = scans.and_then(|s| s.get(t));
         let estimate = match (frames, &camera) {
             (Some(f), Some(camera)) => {
-                let depth = read_depth_png(&f.dir.join(&f.frames.files[t].depth))?;
-                localizer
-                    .depth(frame.stamp, &depth, camera)
-                    .map_err(|e| match e {
-                        LocalizerError::BadValue { field, what, .. } if field == "image" => {
-                            ReplayError::Format(FormatError::file(
-                                &f.dir.join(&f.frames.files[t].depth),
-                                what,
-                            ))
-                        }
-                        e => ReplayError::Localizer(e),
-                    })?
+                let path = f.dir.join(&f.frames.files[t].depth);
+                let depth = read_depth_png(&path)?;
+                let bad_image = |e| match e {
+                    LocalizerError::BadValue { field, what, .. } if field == "image" => {
+                        ReplayError::Format(FormatError::file(&path, what))
+                    }
+                    e => ReplayError::Localizer(e),
+                };
+                match scan {
+                    Some(scan) => {
+                        // Perceived as `depth` perceives it, then weighed with the scan.
+                        let objects = localizer
+                            .perceive(frame.stamp, &depth, camera)
+                            .map_err(bad_image)?;
+                        localizer.observations_and_scan(frame.stamp, &objects, scan)?
+                    }
+                    None => localizer
+                        .depth(frame.stamp, &depth, camera)
+                        .map_err(bad_image)?,
+                }
             }
-            _ => localizer.observations(frame.stamp, &frame.objects)?,
+            _ => match scan {
+                Some(scan) => localizer.observations_and_scan(frame.stamp, &frame.objects, scan)?,
+                None => localizer.observations(frame.stamp, &frame.objects)?,
+            },
         };
         each(t, localizer, &estimate).map_err(ReplayError::Stopped)?;
         out.push(estimate);

@@ -62,7 +62,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     }
     let particles = cfg.filter.particles;
     let mut localizer = Localizer::new(MapBundle::objects(ds.map.clone()), cfg, a.seed)?;
-    let estimates = replay(&ds, None, &mut localizer, |_, _| Ok(()))?;
+    let estimates = replay(&ds, None, None, &mut localizer, |_, _| Ok(()))?;
     let truth = ds.ground_truth.as_deref().unwrap_or_default();
     let errors = trajectory_errors(
         truth,

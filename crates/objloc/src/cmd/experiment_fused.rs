@@ -35,9 +35,14 @@ pub struct Args {
     /// The shared real data (maps/, meshes/).
     #[arg(long, default_value = "../shared/data")]
     pub data: PathBuf,
-    /// Where the rooms' map_server files and every run (runs.json) are written.
+    /// Where the rooms' map_server files and every run are written: runs.json (each run with
+    /// the `objloc localize` command that reproduces it, run in this directory), the models,
+    /// each run's dataset (with its scans and grid) and configuration.
     #[arg(long, default_value = "results/fused")]
     pub out: PathBuf,
+    /// Drive only the first N steps of each path (a shorter protocol, for tests).
+    #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+    pub max_steps: Option<u64>,
     /// Print the rows and the papers' figures as JSON.
     #[arg(long)]
     pub json: bool,
@@ -71,6 +76,9 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     };
     if let Some(j) = a.particles {
         cfg.localizer.filter.particles = j;
+    }
+    if let Some(n) = a.max_steps {
+        cfg.max_steps = Some(usize::try_from(n)?);
     }
     cfg.localizer.scan.model = a.scan_model;
     if let Some(e) = a.appearance_outlier {

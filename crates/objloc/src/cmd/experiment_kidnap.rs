@@ -23,6 +23,10 @@ pub struct KidnapArgs {
     /// Print the result (every trial included) as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Write runs.json (the result, each trial with the `objloc localize` command that replays
+    /// it, run in this directory), each trial's dataset and the configuration here.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// Runs the experiment and prints its figures.
@@ -48,7 +52,19 @@ pub fn run(a: &KidnapArgs) -> anyhow::Result<()> {
     };
     // The failure flag's negative evidence judges what should be in view by this world's sensor.
     filter.health.view.sensor = world.sensor.spec();
-    let result = run_kidnap(&world, filter, &cfg, &super::progress::Bar::new())?;
+    let result = run_kidnap(
+        &world,
+        filter,
+        &cfg,
+        a.out.as_deref(),
+        &super::progress::Bar::new(),
+    )?;
+    if let Some(dir) = &a.out {
+        objloc_core::error::write_atomic(
+            &dir.join("runs.json"),
+            serde_json::to_string_pretty(&result)?.as_bytes(),
+        )?;
+    }
     if a.json {
         return super::print_json(&result);
     }

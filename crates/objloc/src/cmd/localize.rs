@@ -52,7 +52,9 @@ pub struct Args {
     /// Object map (JSON); the dataset's own map.json when omitted.
     #[arg(long)]
     pub map: Option<PathBuf>,
-    /// Occupancy grid (ROS map_server YAML): particles start in its free cells.
+    /// Occupancy grid (ROS map_server YAML): particles start in its free cells; the dataset's
+    /// own `grid.yaml` when omitted (what `objloc simulate` writes). With the dataset's scans
+    /// (`scans.json`) the `auto` evidence weighs them against it (fused).
     #[arg(long)]
     pub grid: Option<PathBuf>,
     /// Object-model library (a directory or `library.json` from `objloc model build`, or one
@@ -220,16 +222,17 @@ pub fn trajectory(estimates: &[LocalizerEstimate]) -> Vec<StampedPose> {
         .collect()
 }
 
-/// Replays a dataset (and its depth PNGs, for a frames dataset in `dir`) through `localizer`
+/// Replays a dataset (its depth PNGs, for a frames dataset in `dir`, and its scans) through `localizer`
 /// with a progress bar, calling `snapshot(step, particles)` after every step.
 pub fn replay(
     ds: &Dataset,
     frames: Option<FramesOnDisk<'_>>,
+    scans: Option<&[objloc_core::planar_scan::PlanarScan]>,
     localizer: &mut Localizer,
     mut snapshot: impl FnMut(usize, &Particles) -> anyhow::Result<()>,
 ) -> anyhow::Result<Vec<LocalizerEstimate>> {
     let bar = super::progress::bar(ds.len(), "localizing");
-    let estimates = replay_dataset(ds, frames, localizer, |t, loc, _| {
+    let estimates = replay_dataset(ds, frames, scans, localizer, |t, loc, _| {
         bar.inc(1);
         snapshot(t, loc.particles()).map_err(|e| super::one_line(&e))
     })?;
@@ -243,14 +246,21 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         return super::recording::localize(a);
     };
     let (mut ds, frames) = Dataset::load_with_frames(dataset)?;
+    let scans = Dataset::load_scans(dataset, ds.len())?;
     if let Some(m) = &a.map {
         ds.map = ObjectMap::load(m)?;
     }
-    let cfg = configuration(a, Some(&ds))?;
-    let mut bundle = MapBundle::objects(ds.map.clone());
-    if let Some(g) = &a.grid {
-        bundle.grid = Some(OccupancyGrid::load(g)?);
+    let mut cfg = configuration(a, Some(&ds))?;
+    if cfg.evidence == Evidence::Auto && scans.is_none() {
+        // All the evidence the dataset holds: without scans a grid is where the particles
+        // start, not evidence to weigh.
+        cfg.evidence = Evidence::Objects;
     }
+    let mut bundle = MapBundle::objects(ds.map.clone());
+    bundle.grid = match &a.grid {
+        Some(g) => Some(OccupancyGrid::load(g)?),
+        None => Dataset::load_grid(dataset)?,
+    };
     if let Some(m) = &a.models {
         bundle.models = Some(load_models(m)?);
     }
@@ -260,12 +270,16 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         frames,
         dir: dataset,
     });
-    let estimates = replay(&ds, on_disk, &mut localizer, |t, p| {
-        match &a.particles_ply {
+    let estimates = replay(
+        &ds,
+        on_disk,
+        scans.as_deref(),
+        &mut localizer,
+        |t, p| match &a.particles_ply {
             Some(dir) if steps.contains(&t) => write_particles(dir, t, p),
             _ => Ok(()),
-        }
-    })?;
+        },
+    )?;
     write_tum(&a.out, &trajectory(&estimates))?;
     if a.json {
         super::print_json(&estimates)?;

@@ -7,7 +7,8 @@ use objloc_glsor3d::simulate3d::ObservationSource;
 use objloc_sim::World;
 use std::path::PathBuf;
 
-/// Simulate a robot in a world and write a dataset directory.
+/// Simulate a robot in a world and write a dataset directory, with the world's occupancy grid
+/// (`grid.yaml`, walls and object outlines) for `objloc localize` to start in its free space.
 ///
 /// Example: `objloc simulate --world crates/sim/worlds/default.toml --seed 7 --out data/default-7`
 ///
@@ -69,6 +70,22 @@ pub fn load_world(path: Option<&PathBuf>) -> anyhow::Result<World> {
     }
 }
 
+/// Writes the world's occupancy grid into the dataset (`grid.yaml` + `grid.pgm`, as `objloc
+/// export-map` rasterizes it: walls, floor plan and object outlines at 5 cm), so `objloc
+/// localize --dataset` starts its particles in free space without `--grid`. A world too large
+/// to rasterize gets no grid, and a note says so.
+fn write_grid(world: &World, out: &std::path::Path) -> anyhow::Result<()> {
+    use objloc_sim::occupancy_export::{ExportConfig, ExportError, occupancy_grid};
+    match occupancy_grid(world, &ExportConfig::default()) {
+        Ok(grid) => Ok(objloc_core::dataset::Dataset::save_grid(out, &grid)?),
+        Err(e @ ExportError::TooLarge { .. }) => {
+            super::progress::note(format_args!("note: no grid written into the dataset: {e}"));
+            Ok(())
+        }
+        Err(e) => Err(e.into()),
+    }
+}
+
 /// Runs the subcommand.
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let world = load_world(a.world.as_ref())?;
@@ -119,6 +136,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             .with_context(|| format!("writing dataset {}", a.out.display()))?;
         ds
     };
+    write_grid(&world, &a.out)?;
     if !super::progress::quiet() {
         let seen: usize = ds.frames.iter().map(|f| f.objects.len()).sum();
         let described = ds
