@@ -254,7 +254,7 @@ fn run_trial(
     };
     // One step per frame on a clock of its own: the kidnap breaks the dataset's stamps.
     let mut clock = 0.0;
-    let mut last = None;
+    let mut last_pose = None;
     let mut step = |loc: &mut Localizer, odometry: Se2, frame: usize| {
         clock += 1.0;
         let stamped = StampedPose {
@@ -277,7 +277,7 @@ fn run_trial(
         loc.odometry(clock, as_read_back(stamped).pose)?;
         let r = loc.observations(clock, &ds.frames[frame].objects);
         if let Ok(e) = &r {
-            last = Some(e.pose);
+            last_pose = Some(e.pose);
         }
         r
     };
@@ -316,7 +316,7 @@ fn run_trial(
         t += 1;
     }
     let Some(k) = kidnap_at.filter(|&k| k == t) else {
-        return Ok(finish(trial, last, fed));
+        return Ok(finish(trial, last_pose, fed));
     };
     // Phase 2: the robot is carried `d` steps ahead along its path.
     let last = truth.len().saturating_sub(cfg.recovery_window + settle);
@@ -324,7 +324,7 @@ fn run_trial(
         .filter(|&i| truth[k].distance(&truth[i]) >= cfg.min_jump_m)
         .collect();
     if jumps.is_empty() {
-        return Ok(finish(trial, last, fed));
+        return Ok(finish(trial, last_pose, fed));
     }
     let src0 = jumps[rng.random_range(0..jumps.len())];
     trial.kidnap_step = Some(k);
@@ -353,7 +353,7 @@ fn run_trial(
         }
         count_alarm(&mut trial, localized, r.health.failure, true);
     }
-    Ok(finish(trial, last, fed))
+    Ok(finish(trial, last_pose, fed))
 }
 
 /// The trial with its last estimate and step count, and what it fed.
