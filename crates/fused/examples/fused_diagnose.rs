@@ -33,7 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let map = ScanMap::new(&world.grid, Default::default(), Default::default())?;
     let run = simulate_run(&world, k, &cfg.sim, seed)?;
     let beams: Vec<_> = run.scans.iter().map(robot_frame_beams).collect();
-    let models = objloc_recognition::BandedLibrary::single(library);
+    let models = library;
     let truth = run.dataset.ground_truth.clone().unwrap_or_default();
     let mut lc = cfg.localizer.clone();
     lc.filter.odometry = world.sim_world(k).odometry;

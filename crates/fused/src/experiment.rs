@@ -22,7 +22,6 @@ use objloc_core::tum::StampedPose;
 use objloc_eval::summary::stats;
 use objloc_eval::{SuccessBounds, trajectory_errors};
 use objloc_localizer::{LocalizerConfig, Preset};
-use objloc_pvhk::ModelLibrary;
 use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -168,11 +167,12 @@ pub struct ExperimentOutput {
 }
 
 /// The five prototype meshes as object models, seen as the experiment's camera sees them,
-/// in one range band (2.1 m, the middle of the default bands).
+/// in one range band (2.1 m, the middle of the default bands), saved and loaded as
+/// `objloc model build` writes it.
 pub fn build_models(
     cfg: &FusedExperimentConfig,
     world: &FusedWorld,
-) -> Result<ModelLibrary, FusedError> {
+) -> Result<objloc_recognition::BandedLibrary, FusedError> {
     let mut names: Vec<&str> = world.map.objects.iter().map(|o| o.class.as_str()).collect();
     names.sort_unstable();
     names.dedup();
@@ -186,13 +186,8 @@ pub fn build_models(
     };
     let mut build = build;
     build.sensor.resolution_scale = cfg.sim.depth.resolution_scale;
-    Ok(
-        build_library(&sources, &build, &objloc_core::progress::Silent)?
-            .library
-            .bands()[0]
-            .library
-            .clone(),
-    )
+    // The built library (one band, with its view depths), as `objloc model build` saves it.
+    Ok(build_library(&sources, &build, &objloc_core::progress::Silent)?.library)
 }
 
 /// Runs the protocol.
@@ -218,10 +213,7 @@ pub fn run_experiment(
         }
     }
     let models_dir = cfg.work_dir.join("models");
-    objloc_recognition::save_library(
-        &objloc_recognition::BandedLibrary::single(build_models(cfg, &world)?),
-        &models_dir,
-    )?;
+    objloc_recognition::save_library(&build_models(cfg, &world)?, &models_dir)?;
     // What `objloc localize --models models` reads.
     let models = objloc_recognition::load_library(&models_dir)?;
     progress.start(
