@@ -382,7 +382,7 @@ impl Localizer {
 
     /// A planar range scan, as `sensor_msgs/LaserScan` carries it: beam `i` at bearing
     /// `angle_min + i·angle_increment` (radians, counter-clockwise, laser frame); ranges outside
-    /// `[range_min, range_max]`, NaN or infinite mean no return (`range_max` defaults to the
+    /// `[range_min, range_max)`, NaN or infinite mean no return (`range_max` defaults to the
     /// largest finite range). `laser_pose` is the laser's `(x, y, yaw)` on the robot. Needs a
     /// `grid`.
     #[pyo3(signature = (stamp, ranges, angle_min, angle_increment, range_min=0.0, range_max=None, laser_pose=(0.0, 0.0, 0.0), *, particles=false))]

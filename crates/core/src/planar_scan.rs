@@ -23,12 +23,16 @@ pub struct PlanarScan {
     pub angle_min: f64,
     /// Bearing step between beams (radians, may be negative).
     pub angle_increment: f64,
-    /// Ranges (metres); values outside `[range_min, range_max]`, NaN or infinite mean no return.
+    /// Ranges (metres); values below `range_min`, at or beyond `range_max`, NaN or infinite
+    /// mean no return.
     #[serde(serialize_with = "ranges_out", deserialize_with = "ranges_in")]
     pub ranges: Vec<f64>,
     /// Shortest valid range (metres).
     pub range_min: f64,
-    /// Longest valid range (metres).
+    /// The sensor's maximum range (metres): a reading at or beyond it is no return. Drivers and
+    /// CARMEN logs write a beam that saw nothing as `range_max` itself (REP 117 asks for +∞;
+    /// both are read alike), and AMCL's likelihood field skips such readings the same way
+    /// (`obs_range >= range_max`).
     pub range_max: f64,
     /// The laser's pose in the robot frame (planar: x, y, yaw).
     pub robot_from_laser: Se2,
@@ -56,12 +60,12 @@ impl PlanarScan {
         self.angle_min + i as f64 * self.angle_increment
     }
 
-    /// Whether beam `i`'s range is a return: finite and within `[range_min, range_max]`.
+    /// Whether beam `i`'s range is a return: finite, at least `range_min`, below `range_max`.
     #[must_use]
     pub fn is_return(&self, i: usize) -> bool {
         self.ranges
             .get(i)
-            .is_some_and(|&r| r.is_finite() && r >= self.range_min && r <= self.range_max)
+            .is_some_and(|&r| r.is_finite() && r >= self.range_min && r < self.range_max)
     }
 
     /// The first field that is not a finite number or is out of range, with what is wrong.
