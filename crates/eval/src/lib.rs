@@ -2,6 +2,7 @@
 //!
 //! - [`trajectory_error`]: per-step and final errors, RMSE, steps to converge (matched by time).
 //! - [`figures`]: PNG figures: error per step (Fig. 7), particle snapshots (Fig. 6, 9).
+//! - [`run_steps`], [`particle_file`]: a run's per-step record and particle snapshots.
 //! - [`html_report`]: a self-contained HTML page of sections, tables and embedded figures.
 //! - [`carmen_global`]: global localization on real CARMEN logs, tuning and held-out windows.
 //! - [`kidnap`]: the kidnapped-robot experiment (recovery and the failure flag).
@@ -26,6 +27,8 @@ pub mod carmen_global;
 pub mod figures;
 pub mod html_report;
 pub mod kidnap;
+pub mod particle_file;
+pub mod run_steps;
 pub mod summary;
 pub mod trajectory_error;
 

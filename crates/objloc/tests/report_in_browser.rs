@@ -1,6 +1,8 @@
-//! `objloc report` as a user opens it: the page is rendered in headless Chromium and every
-//! figure must decode. Without Chromium the test says so and passes, unless
-//! `OBJLOC_REQUIRE_CHROMIUM=1` (set by `.ci/run`, which installs Debian's `chromium`).
+//! `objloc report` as a user opens it: the page is rendered in headless Chromium, every
+//! figure must decode, and a screenshot of the page is taken (and kept at
+//! `$OBJLOC_SCREENSHOT_OUT` when set: that is how `docs/figures/report.png` is made). Without
+//! Chromium the test says so and passes, unless `OBJLOC_REQUIRE_CHROMIUM=1` (set by
+//! `.ci/run`, which installs Debian's `chromium`).
 
 mod common;
 
@@ -23,22 +25,56 @@ fn chromium() -> Option<PathBuf> {
     found
 }
 
+/// The flags every headless run of the page takes.
+const HEADLESS: [&str; 9] = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--virtual-time-budget=10000",
+];
+
+/// A screenshot of the top of `page`, `width` × `height` pixels, as PNG bytes.
+fn screenshot(browser: &Path, page: &Path, width: u32, height: u32) -> Vec<u8> {
+    let profile = tempfile::tempdir().unwrap();
+    let shot = profile.path().join("shot.png");
+    let out = Command::new(browser)
+        .args(HEADLESS)
+        .arg("--hide-scrollbars")
+        .arg(format!("--window-size={width},{height}"))
+        .arg(format!("--screenshot={}", shot.display()))
+        .arg(format!(
+            "--user-data-dir={}",
+            profile.path().join("p").display()
+        ))
+        .arg(format!("file://{}", page.canonicalize().unwrap().display()))
+        .output()
+        .expect("chromium runs");
+    std::fs::read(&shot).unwrap_or_else(|e| {
+        panic!(
+            "no screenshot ({e}): {}",
+            String::from_utf8_lossy(&out.stderr)
+        )
+    })
+}
+
+/// Width and height from a PNG's IHDR chunk.
+fn png_size(bytes: &[u8]) -> (u32, u32) {
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "not a PNG");
+    let be = |i: usize| u32::from_be_bytes(bytes[i..i + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
 /// The `<body>` attributes after the page's load handler ran: (figures, figures decoded).
 fn figures_loaded(browser: &Path, page: &Path) -> (usize, usize) {
     let profile = tempfile::tempdir().unwrap();
     let out = Command::new(browser)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--disable-quic",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--disable-component-update",
-            "--disable-sync",
-            "--virtual-time-budget=10000",
-            "--dump-dom",
-        ])
+        .args(HEADLESS)
+        .arg("--dump-dom")
         .arg(format!("--user-data-dir={}", profile.path().display()))
         .arg(format!("file://{}", page.canonicalize().unwrap().display()))
         .output()
@@ -69,12 +105,7 @@ fn run_and_experiment_reports_load_every_figure() {
     simulate_and_localize(
         dir.path(),
         "2",
-        &[
-            "--particles-ply",
-            &p("particles"),
-            "--snapshot-steps",
-            "0,40",
-        ],
+        &["--particles-ply", &p("particles"), "--snapshot-every", "10"],
     );
     objloc(&[
         "report",
@@ -87,18 +118,36 @@ fn run_and_experiment_reports_load_every_figure() {
         "--out",
         &p("run"),
     ]);
-    let (total, loaded) = figures_loaded(&browser, &dir.path().join("run/index.html"));
+    let page = dir.path().join("run/index.html");
+    let (total, loaded) = figures_loaded(&browser, &page);
     assert_eq!(
-        total, 4,
-        "trajectories, error per step, two particle snapshots"
+        total, 7,
+        "trajectories, timeline, four belief panels, the animation"
     );
     assert_eq!(loaded, total);
+    let html = std::fs::read_to_string(&page).unwrap();
+    for heading in ["Timeline", "Belief", "Animation"] {
+        assert!(html.contains(&format!("<h2>{heading}</h2>")), "{heading}");
+    }
+    // The animation is an APNG: its acTL chunk comes before the first image data.
+    let anim = std::fs::read(dir.path().join("run/animation.png")).unwrap();
+    let actl = anim.windows(4).position(|w| w == b"acTL").expect("acTL");
+    let idat = anim.windows(4).position(|w| w == b"IDAT").unwrap();
+    assert!(actl < idat);
+    let frames = u32::from_be_bytes(anim[actl + 4..actl + 8].try_into().unwrap());
+    assert!(frames >= 3, "{frames} frames");
+
+    let shot = screenshot(&browser, &page, 1100, 1800);
+    assert_eq!(png_size(&shot), (1100, 1800));
+    if let Ok(keep) = std::env::var("OBJLOC_SCREENSHOT_OUT") {
+        std::fs::write(&keep, &shot).unwrap();
+    }
 
     // An experiment directory: its figures (here the run's) and a JSON of rows.
     let exp = dir.path().join("exp/sub");
     std::fs::create_dir_all(&exp).unwrap();
     std::fs::copy(
-        dir.path().join("run/error.png"),
+        dir.path().join("run/timeline.png"),
         exp.join("fig7_error_per_step.png"),
     )
     .unwrap();

@@ -2,20 +2,31 @@
 //! (Bitstream Vera licence, `assets/DejaVuSans.LICENSE`), so no system font is needed:
 //!
 //! - [`error_per_step`]: error against step for several series (GLSOR-3D's Fig. 7);
-//! - [`particle_snapshot`]: the map's objects, the particles, the truth and the estimate
-//!   (Fig. 6 and Fig. 9);
-//! - [`trajectory_map`]: the map with the ground-truth and estimated trajectories;
+//! - [`trajectory_map`]: the world ([`MapView`]: walls, object outlines turned by their
+//!   heading, labels clear of them) with the ground-truth and estimated trajectories;
+//! - [`belief_panel`]: the particles coloured by weight, the hypotheses as covariance
+//!   ellipses, zoomed to the weight with the whole map as an inset (Fig. 6 and Fig. 9);
+//! - [`timeline`]: errors, the failure flag, particles injected and hypotheses per step;
+//! - [`particle_animation`]: the particle cloud over a run, as an animated PNG;
+//! - [`recognition_panels`]: per observation, the class and view-angle posteriors vs the truth;
 //! - [`confusion_matrix`]: recognition counts of (true class, predicted class).
 
+mod animation;
+mod belief;
 mod confusion_matrix;
 mod error_per_step;
 mod map_canvas;
-mod particle_snapshot;
+mod recognition;
+mod timeline;
 mod trajectory_map;
 
+pub use animation::{AnimationFrame, particle_animation};
+pub use belief::belief_panel;
 pub use confusion_matrix::confusion_matrix;
 pub use error_per_step::error_per_step;
-pub use particle_snapshot::particle_snapshot;
+pub use map_canvas::{MapView, ObjectOutline};
+pub use recognition::{RecognitionColumn, recognition_panels};
+pub use timeline::{TimelineStep, timeline};
 pub use trajectory_map::trajectory_map;
 
 use plotters::prelude::*;
@@ -89,6 +100,7 @@ mod tests {
     use super::*;
     use objloc_core::Se2;
     use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
+    use objloc_pf::Particles;
 
     fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
         let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
@@ -137,22 +149,28 @@ mod tests {
             }],
         };
         let g = dir.path().join("p.png");
-        let parts: Vec<[f64; 2]> = (0..500)
-            .map(|i| [f64::from(i % 50) * 0.1, f64::from(i / 50) * 0.4])
-            .collect();
-        particle_snapshot(
+        let parts = Particles {
+            x: (0..500).map(|i| f64::from(i % 50) * 0.1).collect(),
+            y: (0..500).map(|i| f64::from(i / 50) * 0.4).collect(),
+            theta: vec![0.0; 500],
+            weight: (0..500).map(|i| f64::from(i % 7)).collect(),
+        };
+        let view = MapView::new(&map);
+        belief_panel(
             &g,
             "particles",
-            &map,
+            &view,
             &parts,
+            &[],
             Some(Se2::new(1.0, 1.0, 0.0)),
             Some(Se2::new(1.1, 1.0, 0.1)),
         )
         .unwrap();
         let (w, _, px) = decode(&g);
-        assert_eq!(w, 700);
-        // The estimate is drawn in red.
+        assert_eq!(w, 720 + 68 + map_canvas::LEGEND_WIDTH);
+        // The estimate is drawn in red, the heaviest particles in dark viridis purple.
         assert!(px.chunks(3).any(|c| c[0] > 180 && c[1] < 60 && c[2] < 60));
+        assert!(px.chunks(3).any(|c| c == [68, 1, 84]));
     }
 
     #[test]
@@ -172,7 +190,7 @@ mod tests {
             .collect();
         let est: Vec<Se2> = gt.iter().map(|p| Se2::new(p.x, p.y + 0.5, 0.0)).collect();
         let f = dir.path().join("traj.png");
-        trajectory_map(&f, "run", &map, &gt, &est).unwrap();
+        trajectory_map(&f, "run", &MapView::new(&map), &gt, &est).unwrap();
         let (_, _, px) = decode(&f);
         assert!(
             px.chunks(3).any(|c| c[0] > 180 && c[1] < 60 && c[2] < 60),

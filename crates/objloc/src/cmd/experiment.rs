@@ -1,6 +1,6 @@
 //! `objloc experiment`: the papers' experiments, end to end, with tables, JSON and figures.
 
-use objloc_eval::figures::{Series, error_per_step, particle_snapshot};
+use objloc_eval::figures::{MapView, Series, belief_panel, error_per_step};
 use objloc_glsor3d::experiment::{
     ExperimentOutput, Glsor3dExperimentConfig, build_models, run_experiment,
 };
@@ -316,11 +316,19 @@ fn write_figures(out: &ExperimentOutput, dir: &Path) -> anyhow::Result<()> {
         let name =
             format!("particles_{}_{:?}_step{}.png", s.layout, s.update, s.step).to_lowercase();
         let title = format!("{} map, {:?} update, step {}", s.layout, s.update, s.step);
-        particle_snapshot(
+        // The experiment keeps positions only: every particle is drawn with the same weight.
+        let particles = objloc_pf::Particles {
+            x: s.particles.iter().map(|p| p[0]).collect(),
+            y: s.particles.iter().map(|p| p[1]).collect(),
+            theta: vec![0.0; s.particles.len()],
+            weight: vec![1.0; s.particles.len()],
+        };
+        belief_panel(
             &dir.join(name),
             &title,
-            &s.map,
-            &s.particles,
+            &MapView::new(&s.map),
+            &particles,
+            &[],
             Some(s.truth),
             Some(s.estimate),
         )?;

@@ -6,6 +6,7 @@ use objloc_core::dataset::Dataset;
 use objloc_core::object_map::ObjectMap;
 use objloc_core::occupancy_grid::OccupancyGrid;
 use objloc_core::tum::{StampedPose, write_tum};
+use objloc_eval::run_steps::{StepRecord, steps_path, write_steps};
 use objloc_localizer::replay::{FramesOnDisk, replay_dataset};
 use objloc_localizer::{
     Evidence, Localizer, LocalizerConfig, LocalizerEstimate, MapBundle, ObjectUpdate, Preset,
@@ -93,7 +94,9 @@ pub struct Args {
     /// Seed of every random draw.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Estimated trajectory (TUM) to write.
+    /// Estimated trajectory (TUM) to write; a dataset's run also writes what happened at each
+    /// step (health, particles injected, hypotheses) beside it as JSON Lines, `est.tum` →
+    /// `est.steps.jsonl`, which `objloc report` draws as the timeline.
     #[arg(long)]
     pub out: PathBuf,
     /// Print every step's estimate (pose, covariance, hypotheses, health, the filter's report)
@@ -108,6 +111,10 @@ pub struct Args {
     /// steps when omitted.
     #[arg(long, value_delimiter = ',', requires = "particles_ply")]
     pub snapshot_steps: Option<Vec<usize>>,
+    /// Snapshot every N-th step (and the last), e.g. for `objloc report`'s animation.
+    #[arg(long, requires = "particles_ply", conflicts_with = "snapshot_steps",
+          value_parser = clap::value_parser!(u64).range(1..))]
+    pub snapshot_every: Option<u64>,
     /// Frames datasets: the smallest segment kept, in pixels of a 320 × 240 image (scaled with
     /// the frames' pixel count; the configuration's 150 when omitted).
     #[arg(long)]
@@ -255,7 +262,14 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         bundle.models = Some(load_models(m)?);
     }
     let mut localizer = Localizer::new(bundle, cfg, a.seed)?;
-    let steps = snapshot_steps(a.snapshot_steps.as_deref(), ds.len());
+    let steps = match a.snapshot_every {
+        Some(n) => {
+            let mut s: Vec<usize> = (0..ds.len()).step_by(usize::try_from(n)?).collect();
+            s.extend(ds.len().checked_sub(1).filter(|l| !s.contains(l)));
+            s
+        }
+        None => snapshot_steps(a.snapshot_steps.as_deref(), ds.len()),
+    };
     let on_disk = frames.as_ref().map(|frames| FramesOnDisk {
         frames,
         dir: dataset,
@@ -267,6 +281,8 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         }
     })?;
     write_tum(&a.out, &trajectory(&estimates))?;
+    let records: Vec<StepRecord> = estimates.iter().map(StepRecord::from).collect();
+    write_steps(&steps_path(&a.out), &records)?;
     if a.json {
         super::print_json(&estimates)?;
     }

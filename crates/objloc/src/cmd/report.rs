@@ -3,13 +3,24 @@
 
 use objloc_core::Se2;
 use objloc_core::dataset::Dataset;
+use objloc_core::occupancy_grid::OccupancyGrid;
 use objloc_core::tum::read_tum;
-use objloc_eval::figures::{Series, error_per_step, particle_snapshot, trajectory_map};
+use objloc_eval::figures::{
+    AnimationFrame, MapView, Series, TimelineStep, belief_panel, error_per_step,
+    particle_animation, timeline, trajectory_map,
+};
 use objloc_eval::html_report::{Figure, Report, Section, Table};
+use objloc_eval::particle_file::{read_particles, snapshot_files};
+use objloc_eval::run_steps::{StepRecord, read_steps, steps_path};
 use objloc_eval::{SuccessBounds, trajectory_errors};
 use std::path::{Path, PathBuf};
 
 /// Write an HTML report of a localization run or of an experiment's output directory.
+///
+/// A run's report shows the map with both trajectories, the timeline (errors, failure flag,
+/// particles injected, hypotheses per step, from the `est.steps.jsonl` that `localize` writes
+/// beside `est.tum`), and with `--particles` the belief at up to four snapshot steps and an
+/// animation of the particle cloud (`animation.png`, an animated PNG).
 ///
 /// Example: `objloc report --dataset crates/objloc/tests/data/tiny-dataset --est est.tum --out report/`
 /// (`est.tum`: `objloc localize`'s example; add `--particles DIR` of `localize --particles-ply DIR`)
@@ -28,8 +39,15 @@ pub struct Args {
     /// Directory of particle snapshots (`particles_stepNNNN.ply`, from `localize --particles-ply`).
     #[arg(long, requires = "dataset")]
     pub particles: Option<PathBuf>,
+    /// Object-model library (as for `objloc localize --models`): adds the recognition panels,
+    /// the class and view-angle posteriors of every described observation against the truth.
+    #[arg(long, requires = "dataset")]
+    pub models: Option<PathBuf>,
+    /// Occupancy grid (ROS map_server YAML) whose occupied cells are drawn as walls.
+    #[arg(long, requires = "dataset")]
+    pub grid: Option<PathBuf>,
     /// An experiment's output directory: every PNG and JSON in it (and its subdirectories).
-    #[arg(long, conflicts_with_all = ["dataset", "est", "particles"])]
+    #[arg(long, conflicts_with_all = ["dataset", "est", "particles", "grid", "models"])]
     pub experiment: Option<PathBuf>,
     /// Output directory; `index.html` is written there.
     #[arg(long)]
@@ -39,7 +57,16 @@ pub struct Args {
 /// Runs the subcommand.
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let report = match (&a.dataset, &a.est, &a.experiment) {
-        (Some(ds), Some(est), _) => run_report(ds, est, a.particles.as_deref(), &a.out)?,
+        (Some(ds), Some(est), _) => {
+            run_report(ds, est, a.particles.as_deref(), a.grid.as_deref(), &a.out).and_then(
+                |mut r| {
+                    if let Some(m) = &a.models {
+                        r.sections.push(recognition_section(ds, m, &a.out)?);
+                    }
+                    Ok(r)
+                },
+            )?
+        }
         (_, _, Some(dir)) => experiment_report(dir)?,
         _ => anyhow::bail!("give --dataset and --est, or --experiment"),
     };
@@ -48,12 +75,14 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The report of one localization run: errors, the map with both trajectories, error per
-/// step, and the particle snapshots found in `particles`.
+/// The report of one localization run: errors, the map with both trajectories, the timeline
+/// (or the error per step without a step file), and the belief at the particle snapshots
+/// found in `particles` with an animation of them.
 fn run_report(
     dataset: &Path,
     est: &Path,
     particles: Option<&Path>,
+    grid: Option<&Path>,
     out: &Path,
 ) -> anyhow::Result<Report> {
     let ds = Dataset::load(dataset)?;
@@ -64,30 +93,31 @@ fn run_report(
             dataset.display()
         )
     })?;
-    let e = trajectory_errors(&truth, &estimate, 0.01, SuccessBounds::default())?;
+    let bounds = SuccessBounds::default();
+    let e = trajectory_errors(&truth, &estimate, 0.01, bounds)?;
+    let steps_file = steps_path(est);
+    let steps = if steps_file.is_file() {
+        Some(read_steps(&steps_file)?)
+    } else {
+        None
+    };
     std::fs::create_dir_all(out)?;
+    let mut view = MapView::with_meshes(&ds.map, &mut objloc_render::ClassMeshes::builtin())?;
+    if let Some(g) = grid {
+        view = view.with_grid(&OccupancyGrid::load(g)?);
+    }
     let gt: Vec<Se2> = truth.iter().map(|p| p.pose).collect();
     let es: Vec<Se2> = estimate.iter().map(|p| p.pose).collect();
     let f_map = out.join("trajectories.png");
-    trajectory_map(&f_map, &ds.meta.name, &ds.map, &gt, &es)?;
-    let f_err = out.join("error.png");
-    let series = |f: fn(&objloc_eval::trajectory_error::StepError) -> f64| {
-        vec![Series {
-            name: "estimate".into(),
-            values: e.per_step.iter().map(f).collect(),
-        }]
-    };
-    error_per_step(
-        &f_err,
-        "error per step",
-        &series(|s| s.position_m),
-        &series(|s| s.heading_deg),
-    )?;
+    trajectory_map(&f_map, &ds.meta.name, &view, &gt, &es)?;
     let converged = e
         .steps_to_converge
         .map_or("never".to_string(), |s| format!("step {s}"));
     let summary = Table {
-        caption: "errors against ground truth (success: within 0.3 m and 10°)".into(),
+        caption: format!(
+            "errors against ground truth (success: within {} m and {}°)",
+            bounds.position_m, bounds.heading_deg
+        ),
         header: vec!["measure".into(), "value".into()],
         rows: [
             ("matched steps", e.steps.to_string()),
@@ -116,23 +146,50 @@ fn run_report(
         Section {
             heading: "Map and trajectories".into(),
             paragraphs: vec![format!(
-                "{} objects; ground truth in green, estimate in red (arrows at both ends).",
+                "{} objects, drawn as their footprints turned by their heading; ground truth in \
+                 green, estimate in red, with heading arrows at the start, the end and along \
+                 the way.",
                 ds.map.objects.len()
             )],
             figures: vec![Figure::from_file(&f_map, "ground truth and estimate")?],
             ..Section::default()
         },
-        Section {
-            heading: "Error per step".into(),
-            figures: vec![Figure::from_file(
-                &f_err,
-                "position and heading error per step",
-            )?],
-            ..Section::default()
-        },
     ];
+    match &steps {
+        Some(steps) => sections.push(timeline_section(steps, &e, bounds, out)?),
+        None => {
+            let f_err = out.join("error.png");
+            let series = |f: fn(&objloc_eval::trajectory_error::StepError) -> f64| {
+                vec![Series {
+                    name: "estimate".into(),
+                    values: e.per_step.iter().map(f).collect(),
+                }]
+            };
+            error_per_step(
+                &f_err,
+                "error per step",
+                &series(|s| s.position_m),
+                &series(|s| s.heading_deg),
+            )?;
+            sections.push(Section {
+                heading: "Error per step".into(),
+                paragraphs: vec![format!(
+                    "{} not found, so no timeline of health and hypotheses (objloc localize \
+                     writes it beside its --out).",
+                    steps_file.display()
+                )],
+                figures: vec![Figure::from_file(
+                    &f_err,
+                    "position and heading error per step",
+                )?],
+                ..Section::default()
+            });
+        }
+    }
     if let Some(dir) = particles {
-        sections.push(particle_section(dir, &ds, &gt, &es, out)?);
+        let no_steps = Vec::new();
+        let steps = steps.as_ref().unwrap_or(&no_steps);
+        sections.extend(particle_sections(dir, &ds, &view, steps, &gt, &es, out)?);
     }
     Ok(Report {
         title: format!("objloc localization report: {}", ds.meta.name),
@@ -144,57 +201,262 @@ fn run_report(
     })
 }
 
-/// One figure per `particles_stepNNNN.ply` in `dir`, drawn with the truth and the estimate
-/// of that step.
-fn particle_section(
+/// The timeline of a run: the step file's health, injections and hypotheses, with the errors
+/// of the steps whose stamp matches one of the ground truth's.
+fn timeline_section(
+    steps: &[StepRecord],
+    e: &objloc_eval::TrajectoryErrors,
+    bounds: SuccessBounds,
+    out: &Path,
+) -> anyhow::Result<Section> {
+    let error_at = |stamp: f64| e.per_step.iter().find(|s| (s.stamp - stamp).abs() <= 0.01);
+    let rows: Vec<TimelineStep> = steps
+        .iter()
+        .map(|s| {
+            let err = error_at(s.stamp);
+            TimelineStep {
+                position_m: err.map(|x| x.position_m),
+                heading_deg: err.map(|x| x.heading_deg),
+                failure: s.failure,
+                injected: s.injected,
+                hypotheses: s.hypotheses.len(),
+            }
+        })
+        .collect();
+    let f = out.join("timeline.png");
+    timeline(
+        &f,
+        "the run, step by step",
+        &rows,
+        (bounds.position_m, bounds.heading_deg),
+    )?;
+    let flagged = rows.iter().filter(|r| r.failure).count();
+    let injected: usize = rows.iter().map(|r| r.injected).sum();
+    Ok(Section {
+        heading: "Timeline".into(),
+        paragraphs: vec![format!(
+            "{} steps; the failure flag was raised at {flagged}, recovery injected {injected} \
+             particles in all. Red bands: steps the localizer itself did not trust.",
+            rows.len()
+        )],
+        figures: vec![Figure::from_file(
+            &f,
+            "position and heading error, failure flag, particles injected, hypotheses per step",
+        )?],
+        ..Section::default()
+    })
+}
+
+/// Largest number of observations in the recognition panels (the first ones of the run).
+const RECOGNITION_COLUMNS: usize = 150;
+
+/// The recognition panels: each described observation's class posterior over the map's
+/// classes (uniform prior, Eq. 7 summed over the views) and its true class's view-angle
+/// posterior, from the model library as it is (no blur, blend or outlier mixing).
+fn recognition_section(dataset: &Path, models: &Path, out: &Path) -> anyhow::Result<Section> {
+    use objloc_eval::figures::{RecognitionColumn, recognition_panels};
+    use objloc_perception::appearance::{Calibration, class_models, frame_appearance_banded};
+    use objloc_pf::{Appearance, UpdateModel};
+    let ds = Dataset::load(dataset)?;
+    let lib = super::localize::load_models(models)?;
+    let mut classes: Vec<String> = ds.map.objects.iter().map(|o| o.class.clone()).collect();
+    classes.sort();
+    classes.dedup();
+    let index = class_models(&lib.bands()[0].library, &classes)?;
+    let softmax = |logs: &[f64]| {
+        let top = logs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let e: Vec<f64> = logs.iter().map(|l| (l - top).exp()).collect();
+        let sum: f64 = e.iter().sum();
+        e.into_iter().map(|v| v / sum).collect::<Vec<f64>>()
+    };
+    let mut columns = Vec::new();
+    'frames: for frame in &ds.frames {
+        let app = frame_appearance_banded(
+            &lib,
+            &index,
+            &frame.objects,
+            UpdateModel::Glsor3d,
+            &Calibration::default(),
+        )?;
+        let Appearance::View {
+            classes: c,
+            bins,
+            log_p,
+        } = app
+        else {
+            continue;
+        };
+        for (n, o) in frame.objects.iter().enumerate() {
+            if o.descriptor.is_none() {
+                continue;
+            }
+            let row = &log_p[n * c * bins..(n + 1) * c * bins];
+            // p(c | d) ∝ Σ_v p(d | c, v): a log-sum-exp per class.
+            let per_class: Vec<f64> = (0..c)
+                .map(|k| {
+                    let r = &row[k * bins..(k + 1) * bins];
+                    let top = r.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+                    top + r.iter().map(|l| (l - top).exp()).sum::<f64>().ln()
+                })
+                .collect();
+            let truth = o.truth.as_ref();
+            let true_class = truth
+                .and_then(|t| t.object_id)
+                .and_then(|id| ds.map.objects.iter().find(|m| m.id == id))
+                .and_then(|m| classes.iter().position(|k| *k == m.class));
+            columns.push(RecognitionColumn {
+                class_posterior: softmax(&per_class),
+                true_class,
+                view_posterior: true_class
+                    .map(|k| softmax(&row[k * bins..(k + 1) * bins]))
+                    .unwrap_or_default(),
+                true_view: truth.and_then(|t| t.view_angle),
+            });
+            if columns.len() == RECOGNITION_COLUMNS {
+                break 'frames;
+            }
+        }
+    }
+    if columns.is_empty() {
+        anyhow::bail!(
+            "{}: no observation has a descriptor, so there is nothing to recognize",
+            dataset.display()
+        );
+    }
+    let with_truth: Vec<&RecognitionColumn> =
+        columns.iter().filter(|c| c.true_class.is_some()).collect();
+    let right = with_truth
+        .iter()
+        .filter(|c| {
+            let best = c
+                .class_posterior
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .map(|(k, _)| k);
+            best == c.true_class
+        })
+        .count();
+    let f = out.join("recognition.png");
+    recognition_panels(&f, "recognition per observation", &classes, &columns)?;
+    Ok(Section {
+        heading: "Recognition".into(),
+        paragraphs: vec![format!(
+            "The first {} described observations; the most probable class is the true one for \
+             {right} of the {} that came from a map object.",
+            columns.len(),
+            with_truth.len()
+        )],
+        figures: vec![Figure::from_file(
+            &f,
+            "class posterior and view-angle posterior of the true class, per observation",
+        )?],
+        ..Section::default()
+    })
+}
+
+/// Largest number of belief panels; the snapshots are picked evenly over the run.
+const BELIEF_PANELS: usize = 4;
+/// Largest number of animation frames.
+const ANIMATION_FRAMES: usize = 60;
+
+/// `k` indices spread evenly over `0..n`, first and last included.
+fn spread(n: usize, k: usize) -> Vec<usize> {
+    if n <= k {
+        return (0..n).collect();
+    }
+    let mut v: Vec<usize> = (0..k).map(|i| i * (n - 1) / (k - 1).max(1)).collect();
+    v.dedup();
+    v
+}
+
+/// The belief panels at up to [`BELIEF_PANELS`] of the `particles_stepNNNN.ply` in `dir`, and
+/// an animation of all of them (up to [`ANIMATION_FRAMES`]) when there are three or more.
+fn particle_sections(
     dir: &Path,
     ds: &Dataset,
+    view: &MapView,
+    steps: &[StepRecord],
     truth: &[Se2],
     estimate: &[Se2],
     out: &Path,
-) -> anyhow::Result<Section> {
-    let mut files: Vec<(usize, PathBuf)> = std::fs::read_dir(dir)
-        .map_err(|e| anyhow::anyhow!("{}: {e}", dir.display()))?
-        .filter_map(Result::ok)
-        .filter_map(|d| {
-            let name = d.file_name().to_string_lossy().to_string();
-            let step = name
-                .strip_prefix("particles_step")?
-                .strip_suffix(".ply")?
-                .parse()
-                .ok()?;
-            Some((step, d.path()))
-        })
-        .collect();
-    files.sort();
+) -> anyhow::Result<Vec<Section>> {
+    let files = snapshot_files(dir)?;
     if files.is_empty() {
         anyhow::bail!(
             "{}: no particles_stepNNNN.ply files (write them with `objloc localize --particles-ply DIR`)",
             dir.display()
         );
     }
+    let hypotheses = |step: usize| {
+        steps
+            .iter()
+            .find(|s| s.step == step)
+            .map(|s| s.hypotheses.clone())
+            .unwrap_or_default()
+    };
     let mut figures = Vec::new();
-    for (step, path) in files {
-        let cloud = objloc_pvhk::cloud_io::read_ply_cloud(&path)?;
-        let xy: Vec<[f64; 2]> = cloud.points.iter().map(|p| [p[0], p[1]]).collect();
-        let png = out.join(format!("particles_{step}.png"));
-        let title = format!("step {step}: {} particles", xy.len());
-        particle_snapshot(
+    for &k in &spread(files.len(), BELIEF_PANELS) {
+        let (step, path) = &files[k];
+        let p = read_particles(path)?;
+        let png = out.join(format!("belief_{step}.png"));
+        let hyps = hypotheses(*step);
+        let title = format!(
+            "step {step}: {} particles, {} hypothesis(es)",
+            p.len(),
+            hyps.len()
+        );
+        belief_panel(
             &png,
             &title,
-            &ds.map,
-            &xy,
-            truth.get(step).copied(),
-            estimate.get(step).copied(),
+            view,
+            &p,
+            &hyps,
+            truth.get(*step).copied(),
+            estimate.get(*step).copied(),
         )?;
         figures.push(Figure::from_file(&png, title)?);
     }
-    Ok(Section {
-        heading: "Particles".into(),
-        paragraphs: vec!["truth in green, estimate in red".into()],
+    let mut sections = vec![Section {
+        heading: "Belief".into(),
+        paragraphs: vec![
+            "Particles coloured by weight × J (1 = the uniform weight; after resampling every \
+             weight is uniform), hypotheses as 2σ ellipses of their position covariance \
+             labelled with their weight, the truth in green and the estimate in red. A panel \
+             zooms to where the weight is once it is concentrated; the inset then shows the \
+             whole map and the zoomed window."
+                .into(),
+        ],
         figures,
         ..Section::default()
-    })
+    }];
+    if files.len() >= 3 {
+        let frames = spread(files.len(), ANIMATION_FRAMES)
+            .into_iter()
+            .map(|k| {
+                let (step, path) = &files[k];
+                Ok(AnimationFrame {
+                    step: *step,
+                    particles: read_particles(path)?,
+                    truth: truth.get(*step).copied(),
+                    estimate: estimate.get(*step).copied(),
+                })
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        let png = out.join("animation.png");
+        particle_animation(&png, &ds.meta.name, view, &frames, truth, 250)?;
+        sections.push(Section {
+            heading: "Animation".into(),
+            paragraphs: vec![format!(
+                "The particle cloud at {} snapshots (animation.png, an animated PNG beside \
+                 this page).",
+                frames.len()
+            )],
+            figures: vec![Figure::from_file(&png, "the particle cloud over the run")?],
+            ..Section::default()
+        });
+    }
+    Ok(sections)
 }
 
 /// Every PNG under `dir` as a figure and every JSON file as tables.
