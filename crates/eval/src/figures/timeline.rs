@@ -91,7 +91,8 @@ pub fn timeline(
             if last {
                 mesh.x_desc("step");
             }
-            if k == 3 {
+            if k >= 2 {
+                // Counts (particles injected, hypotheses) are whole numbers.
                 mesh.y_label_formatter(&|v| format!("{v:.0}"));
             }
             mesh.draw().map_err(|e| err(e.to_string()))?;
