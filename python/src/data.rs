@@ -329,7 +329,8 @@ impl Dataset {
     }
 }
 
-fn trajectory_array<'py>(py: Python<'py>, t: &[StampedPose]) -> Bound<'py, PyArray2<f64>> {
+/// A trajectory as an (N, 4) array of rows `stamp, x, y, theta`.
+pub fn trajectory_array<'py>(py: Python<'py>, t: &[StampedPose]) -> Bound<'py, PyArray2<f64>> {
     let v: Vec<f64> = t
         .iter()
         .flat_map(|s| [s.stamp, s.pose.x, s.pose.y, s.pose.theta])

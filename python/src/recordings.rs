@@ -2,16 +2,14 @@
 //! topics) and the streams `Localizer.replay_bag` / `Localizer.replay_carmen` feed through
 //! objloc-bag's one driver, as `objloc localize --bag` / `--carmen` do.
 
-use crate::data::CarmenLog;
+use crate::data::{CarmenLog, trajectory_array};
 use crate::errors::{FormatError, RecordingError, localizer_error, one_line};
 use crate::types::Estimate;
-use numpy::ndarray::Array2;
-use numpy::{IntoPyArray, PyArray2};
+use numpy::PyArray2;
 use objloc_bag::BagError;
 use objloc_bag::carmen::carmen_events;
 use objloc_bag::driver::{self, DriveOptions, Event, Ordering, Summary, Topics};
 use objloc_bag::recording::{self, Format, ReadOptions, Topic};
-use objloc_core::tum::StampedPose;
 use objloc_localizer::{Localizer, LocalizerEstimate};
 use objloc_pf::Particles;
 use pyo3::prelude::*;
@@ -221,23 +219,12 @@ pub fn replay_carmen(
             })
         })
         .map_err(bag_error)?;
-    let gt = poses_array(py, &rec.ground_truth);
+    let gt = trajectory_array(py, &rec.ground_truth);
     let (estimates, summary) = finish(py, run, Some(gt))?;
     summary
         .bind(py)
         .set_item("scans_without_odometry", rec.scans_without_odometry)?;
     Ok((estimates, summary))
-}
-
-/// Rows `stamp, x, y, theta`.
-fn poses_array<'py>(py: Python<'py>, poses: &[StampedPose]) -> Bound<'py, PyArray2<f64>> {
-    let v: Vec<f64> = poses
-        .iter()
-        .flat_map(|p| [p.stamp, p.pose.x, p.pose.y, p.pose.theta])
-        .collect();
-    Array2::from_shape_vec((poses.len(), 4), v)
-        .expect("4 values a pose")
-        .into_pyarray(py)
 }
 
 fn finish(
