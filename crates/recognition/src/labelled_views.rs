@@ -12,15 +12,13 @@
 //! depth camera driver publishes it, or a 16-bit depth PNG of the view alone.
 
 use crate::RecognitionError;
-use crate::described_views::view_depth;
 use crate::range_bands::BandedLibrary;
 use crate::recognition_eval::{EvalReport, ScoredView, library_indices, report_of};
 use crate::recognition_stats::ViewScore;
-use crate::recognize::library_pvhk;
+use crate::recognize::{describe_for, library_pvhk};
 use crate::view_input::ViewSource;
 use objloc_core::FormatError;
 use objloc_core::progress::Progress;
-use objloc_pvhk::compute_descriptor;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -179,7 +177,8 @@ pub fn evaluate_labelled_views(
         }
     }
     let lib_index = library_indices(library, &classes)?;
-    let pvhk = library_pvhk(library)?;
+    // Refuse a library of mixed PVHK parameters before reading any view.
+    library_pvhk(library)?;
     let start = Instant::now();
     let mut rejected = vec![0usize; classes.len()];
     let mut examples = Vec::new();
@@ -190,14 +189,7 @@ pub fn evaluate_labelled_views(
             .iter()
             .position(|x| *x == v.class)
             .expect("listed above");
-        let source = ViewSource::from_path(&v.file)?;
-        let described = source.load_at(library.focal_px).and_then(|cloud| {
-            let d = compute_descriptor(&cloud, pvhk).map_err(|e| RecognitionError::Descriptor {
-                file: v.file.clone(),
-                source: Box::new(e),
-            })?;
-            Ok((d, view_depth(&cloud)))
-        });
+        let described = describe_for(library, &ViewSource::from_path(&v.file)?);
         progress.advance(1);
         let (descriptor, depth) = match described {
             Ok(x) => x,

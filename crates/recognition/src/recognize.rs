@@ -77,6 +77,16 @@ pub fn recognize(
     library: &BandedLibrary,
     view: &ViewSource,
 ) -> Result<RecognitionResult, RecognitionError> {
+    let (d, depth) = describe_for(library, view)?;
+    recognize_descriptor(library, &d, depth)
+}
+
+/// Reads the view in `view` at the library's resolution and describes it with the library's
+/// PVHK parameters: its descriptor and its median depth (which picks the range band).
+pub fn describe_for(
+    library: &BandedLibrary,
+    view: &ViewSource,
+) -> Result<(Pvhk, Option<f64>), RecognitionError> {
     let cloud = view.load_at(library.focal_px)?;
     let d = compute_descriptor(&cloud, library_pvhk(library)?).map_err(|source| {
         RecognitionError::Descriptor {
@@ -84,7 +94,7 @@ pub fn recognize(
             source: Box::new(source),
         }
     })?;
-    recognize_descriptor(library, &d, view_depth(&cloud))
+    Ok((d, view_depth(&cloud)))
 }
 
 /// Recognises an already computed descriptor of a view of median depth `view_depth_m`
