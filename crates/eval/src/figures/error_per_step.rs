@@ -1,6 +1,6 @@
 //! Error against step for several series: GLSOR-3D's Fig. 7.
 
-use super::{FigureError, PALETTE, Series, fail, register, write_rgb_png};
+use super::{FigureError, PALETTE, Series, fail, register, series_legend, write_rgb_png};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -73,14 +73,7 @@ pub fn error_per_step(
                         PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2))
                     });
             }
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font(("sans-serif", 13))
-                .draw()
-                .map_err(|e| err(e.to_string()))?;
+            series_legend(&mut chart, SeriesLabelPosition::UpperRight, 0.85).map_err(&err)?;
         }
         root.present().map_err(|e| err(e.to_string()))?;
     }

@@ -3,7 +3,7 @@
 //! diagonal; bars below it are over-confident, above it under-confident (Guo et al., ICML 2017,
 //! Fig. 1). The number of views in each bin is printed above it.
 
-use super::{FigureError, fail, register, write_rgb_png};
+use super::{FigureError, fail, register, series_legend, write_rgb_png};
 use plotters::prelude::*;
 use std::path::Path;
 
@@ -102,14 +102,7 @@ pub fn reliability_diagram(
             .map_err(|e| err(e.to_string()))?
             .label("mean confidence in the bin")
             .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], RED.stroke_width(3)));
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 13))
-            .draw()
-            .map_err(|e| err(e.to_string()))?;
+        series_legend(&mut chart, SeriesLabelPosition::UpperLeft, 0.9).map_err(&err)?;
         root.present().map_err(|e| err(e.to_string()))?;
     }
     write_rgb_png(path, w, h, &buf)
