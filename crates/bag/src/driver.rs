@@ -298,6 +298,18 @@ impl FrameTree {
         None
     }
 
+    /// The error for a sensor message on `topic` at `stamp` whose `frame` has no transform to
+    /// `base`, listing the frames the tree knows.
+    fn missing(&self, topic: &str, stamp: f64, frame: &str, base: String) -> BagError {
+        BagError::NoTransform {
+            topic: topic.to_string(),
+            stamp,
+            frame: frame.to_string(),
+            base,
+            known: self.known(),
+        }
+    }
+
     fn known(&self) -> String {
         let mut k: Vec<&str> = self.parent.keys().map(String::as_str).collect();
         k.sort_unstable();
@@ -390,7 +402,7 @@ pub fn drive(
                 }),
             }
         };
-        let estimate = match &e.message {
+        let (answer, weighed) = match &e.message {
             Message::Tf(t) if e.topic == topics.tf => {
                 tree.add(t);
                 summary.transforms += 1;
@@ -410,53 +422,39 @@ pub fn drive(
             }
             Message::LaserScan(m) if topics.scan.as_deref() == Some(e.topic.as_str()) => {
                 let base = base_frame(options, odom.as_ref());
-                let extrinsic = match tree.lookup(&base, &m.header.frame_id) {
+                let frame = &m.header.frame_id;
+                let extrinsic = match tree.lookup(&base, frame) {
                     Some((t, _)) => t,
-                    None if options.laser_at_base || m.header.frame_id.is_empty() => Se2::default(),
-                    None => {
-                        return Err(BagError::NoTransform {
-                            topic: e.topic.clone(),
-                            stamp: s,
-                            frame: m.header.frame_id.clone(),
-                            base,
-                            known: tree.known(),
-                        });
-                    }
+                    None if options.laser_at_base || frame.is_empty() => Se2::default(),
+                    None => return Err(tree.missing(&e.topic, s, frame, base)),
                 };
-                match localizer.scan(s, &planar_scan(m, extrinsic)) {
-                    Ok(est) => {
-                        summary.scans += 1;
-                        est
-                    }
-                    Err(err) => {
-                        refused(err, &mut summary)?;
-                        continue;
-                    }
-                }
+                (
+                    localizer.scan(s, &planar_scan(m, extrinsic)),
+                    &mut summary.scans,
+                )
             }
             Message::Detections(m) if topics.detections.as_deref() == Some(e.topic.as_str()) => {
                 let base = base_frame(options, odom.as_ref());
-                let Some(t) = tree.lookup(&base, &m.header.frame_id) else {
-                    return Err(BagError::NoTransform {
-                        topic: e.topic.clone(),
-                        stamp: s,
-                        frame: m.header.frame_id.clone(),
-                        base,
-                        known: tree.known(),
-                    });
+                let frame = &m.header.frame_id;
+                let Some(t) = tree.lookup(&base, frame) else {
+                    return Err(tree.missing(&e.topic, s, frame, base));
                 };
-                match localizer.detections(s, &detections(m, t)) {
-                    Ok(est) => {
-                        summary.detections += 1;
-                        est
-                    }
-                    Err(err) => {
-                        refused(err, &mut summary)?;
-                        continue;
-                    }
-                }
+                (
+                    localizer.detections(s, &detections(m, t)),
+                    &mut summary.detections,
+                )
             }
             _ => continue,
+        };
+        let estimate = match answer {
+            Ok(est) => {
+                *weighed += 1;
+                est
+            }
+            Err(err) => {
+                refused(err, &mut summary)?;
+                continue;
+            }
         };
         summary.span = Some(match summary.span {
             None => (s, s),
