@@ -6,6 +6,7 @@
 //! `objloc_perception::segmentation::SegmentationConfig`, the scan models' in `objloc_pf`; the
 //! presets only say where they depart from those.
 
+use crate::depth_scan::DepthScanConfig;
 use crate::error::LocalizerError;
 use crate::scan_refinement::RefineConfig;
 use objloc_core::FormatError;
@@ -130,6 +131,9 @@ pub struct PerceptionConfig {
     pub segmentation: SegmentationConfig,
     /// Describe views that touch the image border (they may be cut off).
     pub describe_border_views: bool,
+    /// The planar scan taken from each depth frame, weighed against the grid's walls when the
+    /// evidence weighs scans ([`crate::depth_scan`]).
+    pub depth_scan: DepthScanConfig,
 }
 
 /// The fewest pixels a segment keeps at any resolution.
@@ -393,6 +397,9 @@ impl LocalizerConfig {
                     self.version
                 ),
             );
+        }
+        if let Some((key, what)) = self.perception.depth_scan.invalid_field() {
+            return bad(key, what);
         }
         let f = &self.filter;
         if f.particles == 0 {

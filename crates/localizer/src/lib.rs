@@ -7,6 +7,7 @@
 //! | configuration and presets (TOML, `version = 1`) | [`config`] | |
 //! | the map: objects, grid, models | [`map_bundle`] | GLSOR-3D Sec. III-A |
 //! | inputs: scans, detections | [`inputs`] | |
+//! | a planar scan from a depth frame (`pointcloud_to_laserscan`) | [`depth_scan`] | |
 //! | the loop: perceive, weigh, estimate | [`localizer`] | GLSOR-3D Sec. II-B, III; Eq. 3–7 |
 //! | a recorded dataset, replayed | [`replay`] | |
 //! | the models' surface offsets | [`surface_offsets`] | Eq. 4 with the visible surface |
@@ -21,6 +22,7 @@
 //! step, and returns a [`LocalizerEstimate`]: stamp, pose, covariance, hypotheses, health.
 
 pub mod config;
+pub mod depth_scan;
 pub mod error;
 pub mod inputs;
 pub mod localizer;

@@ -278,7 +278,8 @@ impl Localizer {
     }
 
     /// A depth frame (`objloc_mesh::DepthImage`, metres, 0 = no data) and the camera that took
-    /// it: perceived, then weighed as objects.
+    /// it: perceived, then weighed as objects — and, when the evidence weighs scans and the map
+    /// has a grid, as the planar scan it holds ([`Self::depth_beams`]), in the same step.
     pub fn depth(
         &mut self,
         stamp: f64,
@@ -287,7 +288,17 @@ impl Localizer {
     ) -> Result<LocalizerEstimate, LocalizerError> {
         self.admit(DEPTH, stamp)?;
         let objects = self.perceive(stamp, depth, camera)?;
-        self.step(DEPTH, stamp, Some(&objects), None, None)
+        let beams = self.depth_beams(depth, camera);
+        self.step(DEPTH, stamp, Some(&objects), None, beams.as_ref())
+    }
+
+    /// The planar scan a depth frame gives ([`crate::depth_scan`]), when the evidence weighs
+    /// scans, the map has a grid and `perception.depth_scan` is enabled.
+    #[must_use]
+    pub fn depth_beams(&self, depth: &DepthImage, camera: &FrameCamera) -> Option<BeamScan> {
+        let cfg = &self.cfg.perception.depth_scan;
+        (cfg.enabled && self.scan_map.is_some() && self.evidence != Evidence::Objects)
+            .then(|| crate::depth_scan::depth_scan(depth, camera, cfg))
     }
 
     /// The observations `objloc` perceives in one depth frame (no filter step): what

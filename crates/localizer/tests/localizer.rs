@@ -297,3 +297,95 @@ fn scans_alone_localize_in_a_grid_and_particles_start_in_its_free_cells() {
     loc.odometry(0.0, pose(0)).unwrap();
     assert!(!loc.scan(0.0, &scan_at(&field, pose(0))).unwrap().scan_used);
 }
+
+/// What a level depth camera 0.5 m above the floor, looking along the robot's heading, sees
+/// of the grid's walls from `pose` (walls are as high as the image: every row of a column has
+/// the wall's optical depth).
+fn depth_at(
+    field: &DistanceField,
+    pose: Se2,
+    camera: &objloc_perception::partial_view::FrameCamera,
+) -> objloc_mesh::DepthImage {
+    let k = camera.intrinsics;
+    let mut depth = objloc_mesh::DepthImage::new(k.width, k.height);
+    for u in 0..k.width as usize {
+        // Optical x is to the robot's right.
+        let bearing = -((u as f64 + 0.5 - k.cx) / k.fx).atan();
+        let r = field.cast_ray(pose.x, pose.y, pose.theta + bearing, 8.0);
+        if r >= 8.0 {
+            continue;
+        }
+        let z = (r * bearing.cos()) as f32;
+        for v in 0..k.height as usize {
+            depth.data[v * k.width as usize + u] = z;
+        }
+    }
+    depth
+}
+
+#[test]
+fn depth_frames_alone_localize_by_their_planar_scan_in_a_grid() {
+    use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion};
+    let grid = l_room();
+    let map = ObjectMap {
+        version: 1,
+        bounds: Bounds {
+            min: [0.0, 0.0],
+            max: [6.0, 4.5],
+        },
+        free_space: None,
+        objects: vec![],
+    };
+    let field = DistanceField::from_occupancy(&grid, 2.0).unwrap();
+    // Optical (x right, y down, z forward) in the robot frame (x forward, y left, z up).
+    let optical = Rotation3::from_matrix_unchecked(Matrix3::new(
+        0.0, 0.0, 1.0, -1.0, 0.0, 0.0, 0.0, -1.0, 0.0,
+    ));
+    let camera = objloc_perception::partial_view::FrameCamera {
+        intrinsics: objloc_core::camera::CameraIntrinsics {
+            width: 320,
+            height: 60,
+            fx: 100.0,
+            fy: 100.0,
+            cx: 160.0,
+            cy: 30.0,
+        },
+        robot_from_camera: Isometry3::from_parts(
+            Translation3::new(0.0, 0.0, 0.5),
+            UnitQuaternion::from_rotation_matrix(&optical),
+        ),
+    };
+    let mut cfg = config(2000);
+    cfg.evidence = Evidence::Scan;
+    cfg.perception.depth_scan.range_max = 8.0;
+    let pose = |t: usize| {
+        Se2::new(
+            1.0 + 0.08 * t as f64,
+            1.2 + 0.03 * t as f64,
+            0.2 + 0.1 * t as f64,
+        )
+    };
+    let run = |cfg: &LocalizerConfig| {
+        let bundle = MapBundle::objects(map.clone()).with_grid(grid.clone());
+        let mut loc = Localizer::new(bundle, cfg.clone(), 5).unwrap();
+        let mut last = None;
+        for t in 0..30 {
+            loc.odometry(t as f64, pose(t)).unwrap();
+            let depth = depth_at(&field, pose(t), &camera);
+            last = Some(loc.depth(t as f64, &depth, &camera).unwrap());
+        }
+        last.unwrap()
+    };
+    let e = run(&cfg);
+    assert!(e.scan_used);
+    assert!(
+        e.pose.distance(&pose(29)) < 0.2,
+        "{:?} vs {:?}",
+        e.pose,
+        pose(29)
+    );
+    assert!(e.pose.heading_error(&pose(29)).to_degrees() < 5.0);
+    // Turned off, the frame holds no evidence a scan-only localizer weighs.
+    cfg.perception.depth_scan.enabled = false;
+    assert!(!run(&cfg).scan_used);
+}

@@ -258,9 +258,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         ds.map = ObjectMap::load(m)?;
     }
     let mut cfg = configuration(a, Some(&ds))?;
-    if cfg.evidence == Evidence::Auto && scans.is_none() {
-        // All the evidence the dataset holds: without scans a grid is where the particles
-        // start, not evidence to weigh.
+    if cfg.evidence == Evidence::Auto && scans.is_none() && frames.is_none() {
+        // All the evidence the dataset holds: without scans or depth frames (whose planar
+        // scan `objloc_localizer::depth_scan` takes) a grid is where the particles start, not
+        // evidence to weigh.
         cfg.evidence = Evidence::Objects;
     }
     let mut bundle = MapBundle::objects(ds.map.clone());
