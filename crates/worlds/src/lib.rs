@@ -6,12 +6,15 @@
 //! - [`gazebo`]: the real Gazebo building worlds of `../shared/data/worlds` (bookstore,
 //!   warehouse, hospital) as world files, the laser map's furniture cells recognized as the
 //!   map's objects (`objloc world import-gazebo`).
+//! - [`experiment`]: `objloc experiment worlds`, localization in those worlds with each kind of
+//!   evidence.
 //! - [`footprint`]: an object's footprint and its back, from its mesh.
 //! - [`plan`]: occupancy rasters, inflation, A* and line-of-sight shortening for the paths.
 //!
 //! Every random draw comes from `objloc_core::rng::stream(seed, [WORLD_GEN, …])`, so the same
 //! seed writes the same file, bit for bit.
 
+pub mod experiment;
 pub mod footprint;
 pub mod gazebo;
 pub mod house;

@@ -43,6 +43,11 @@ pub enum Which {
     ///
     /// Example: `objloc experiment carmen-global --log ../shared/data/laser/intel-corrected.log.gz --quick --windows 2 --window-scans 10 --particles 200 --model likelihood-field`
     CarmenGlobal(super::experiment_carmen::Args),
+    /// Worlds nobody tuned for: generated houses and the real Gazebo buildings, each localized
+    /// globally with position, glsor3d, scan (the depth frame's) and fused evidence.
+    ///
+    /// Example: `objloc experiment worlds --quick --modes scan --real-worlds none --meshes ../shared/data/meshes --out results/worlds`
+    Worlds(super::experiment_worlds::Args),
 }
 
 /// Options of `experiment hybrid`.
@@ -132,6 +137,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         Which::Fused(f) => super::experiment_fused::run(f),
         Which::Kidnap(k) => super::experiment_kidnap::run(k),
         Which::CarmenGlobal(c) => super::experiment_carmen::run(c),
+        Which::Worlds(w) => super::experiment_worlds::run(w),
     }
 }
 

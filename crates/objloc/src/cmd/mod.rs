@@ -27,6 +27,7 @@ pub mod experiment;
 pub mod experiment_carmen;
 pub mod experiment_fused;
 pub mod experiment_kidnap;
+pub mod experiment_worlds;
 pub mod export_map;
 pub mod hybrid;
 pub mod localize;
