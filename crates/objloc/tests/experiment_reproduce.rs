@@ -1,4 +1,4 @@
-//! Every run of an experiment (`objloc experiment glsor3d`, `fused`, `kidnap`) is reproduced by
+//! Every run of an experiment (`objloc experiment glsor3d`, `fused`, `kidnap`, `worlds`) is reproduced by
 //! the `objloc localize` command its `runs.json` records, from the models, datasets and
 //! configurations the experiment wrote under `--out`: the same final pose, bit for bit. The
 //! experiments and the command run the one Localizer; any difference between them (a setting
@@ -138,4 +138,45 @@ fn a_kidnap_trial_is_reproduced_by_its_localize_command() {
         .find(|r| !r["kidnap_step"].is_null())
         .expect("a kidnapped trial");
     replays_bit_for_bit(&out, run, "final_pose", "kidnap");
+}
+
+#[test]
+fn a_worlds_experiment_run_is_reproduced_by_its_localize_command() {
+    let meshes = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/meshes");
+    if !meshes.is_dir() {
+        eprintln!("skipped: the worlds experiment needs {}", meshes.display());
+        return;
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("worlds");
+    common::objloc_ok(&[
+        "experiment",
+        "worlds",
+        "--quick",
+        "--modes",
+        "position,scan",
+        "--real-worlds",
+        "none",
+        "--meshes",
+        meshes.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let report: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("runs.json")).unwrap()).unwrap();
+    // Two quick houses, two modes: a row per mode, a figure per house.
+    assert_eq!(report["rows"].as_array().unwrap().len(), 2);
+    for seed in [1, 2] {
+        assert!(
+            out.join(format!("figures/house-{seed}-seed{seed}.png"))
+                .is_file()
+        );
+    }
+    let runs = runs_of(&out);
+    assert_eq!(runs.len(), 4);
+    for mode in ["position", "scan"] {
+        let run = runs.iter().find(|r| r["mode"] == mode).unwrap();
+        replays_bit_for_bit(&out, run, "final_pose", mode);
+    }
 }

@@ -32,7 +32,7 @@ use objloc_eval::trajectory_error::{SuccessBounds, trajectory_errors};
 use objloc_glsor3d::DepthSimConfig;
 use objloc_glsor3d::frame_observations::write_frames_dataset;
 use objloc_localizer::replay::{FramesOnDisk, replay_dataset};
-use objloc_localizer::{Evidence, Localizer, LocalizerConfig, MapBundle, ObjectUpdate, Preset};
+use objloc_localizer::{Evidence, Localizer, LocalizerConfig, MapBundle, ObjectUpdate};
 use objloc_recognition::{BandedLibrary, ModelBuildConfig, ObjectSource, build_library};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -104,6 +104,10 @@ pub struct WorldsConfig {
     pub real_seeds: Vec<u64>,
     /// The modes.
     pub modes: Vec<Mode>,
+    /// The configuration each mode starts from (its evidence and object update are the mode's;
+    /// the object sensor is the dataset's, as `objloc localize --dataset` takes it; each run's is
+    /// written as `configs/<world>-seed<seed>-<mode>.toml`).
+    pub base: LocalizerConfig,
     /// Where the worlds, datasets, models, figures and `runs.json` go.
     pub out: PathBuf,
 }
@@ -125,6 +129,8 @@ pub struct WorldRun {
     pub final_position_m: f64,
     /// Final heading error (degrees).
     pub final_heading_deg: f64,
+    /// The last estimate.
+    pub final_pose: Se2,
     /// The first step from which the error stays within the bounds to the end.
     pub steps_to_converge: Option<usize>,
     /// Within the bounds over the last [`SUCCESS_HELD_STEPS`] steps.
@@ -214,7 +220,7 @@ pub fn run_worlds(
     progress: &dyn Progress,
 ) -> Result<WorldsReport, WorldsExperimentError> {
     let out = &cfg.out;
-    for sub in ["worlds", "datasets", "models", "figures", "runs"] {
+    for sub in ["worlds", "datasets", "models", "figures", "runs", "configs"] {
         std::fs::create_dir_all(out.join(sub))
             .map_err(|e| objloc_core::FormatError::io(&out.join(sub), e))?;
     }
@@ -407,12 +413,15 @@ fn run_world(
             }
             (_, false) => None,
         };
-        let mut lc = LocalizerConfig::preset(Preset::Objloc);
+        let mut lc = cfg.base.clone();
         lc.evidence = mode.evidence();
         lc.objects.update = mode.update();
         // `objloc localize --dataset` takes the dataset's object sensor.
         lc.filter.update.sigma_position = ds.meta.sensor.sigma_position;
         lc.filter.health.view.sensor = ds.meta.sensor;
+        let config_file =
+            PathBuf::from("configs").join(format!("{}-seed{seed}-{}.toml", w.name, mode.name()));
+        objloc_core::error::write_atomic(&cfg.out.join(&config_file), lc.to_toml().as_bytes())?;
         let mut bundle = MapBundle::objects(ds.map.clone()).with_grid(w.grid.clone());
         if let Some((_, lib)) = models {
             bundle = bundle.with_models(lib.clone());
@@ -435,18 +444,10 @@ fn run_world(
             .map_err(|e| run_err(&w.name, e))?;
         let held = errors.steps.saturating_sub(SUCCESS_HELD_STEPS);
         let mut command = format!(
-            "objloc localize --dataset {} --grid {} --evidence {} --update {} --seed {seed} --out runs/{}-seed{seed}-{}.tum",
+            "objloc localize --dataset {} --grid {} --config {} --seed {seed} --out runs/{}-seed{seed}-{}.tum",
             rel.display(),
             w.grid_file.display(),
-            match mode.evidence() {
-                Evidence::Objects => "objects",
-                Evidence::Scan => "scan",
-                _ => "fused",
-            },
-            match mode.update() {
-                ObjectUpdate::Position => "position",
-                _ => "glsor3d",
-            },
+            config_file.display(),
             w.name,
             mode.name()
         );
@@ -470,6 +471,7 @@ fn run_world(
             steps: errors.steps,
             final_position_m: errors.final_position_error_m,
             final_heading_deg: errors.final_heading_error_deg,
+            final_pose: est.last().map_or(Se2::default(), |p| p.pose),
             steps_to_converge: errors.steps_to_converge,
             success: errors.steps > 0 && errors.steps_to_converge.is_some_and(|s| s <= held),
             command,
@@ -575,6 +577,7 @@ mod tests {
             steps: 50,
             final_position_m: pos,
             final_heading_deg: 1.0,
+            final_pose: Se2::default(),
             steps_to_converge: conv,
             success,
             command: String::new(),

@@ -35,6 +35,11 @@ pub struct Args {
         default_value = "position,glsor3d,scan,fused"
     )]
     pub modes: Vec<String>,
+    /// The localizer configuration each mode starts from (a TOML file, `objloc config show`);
+    /// the `objloc` preset when omitted. Each run's own is written under `--out`
+    /// (`configs/<world>-seed<seed>-<mode>.toml`), and its command names it.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
     /// Two 2-room houses and one seed of each real world.
     #[arg(long)]
     pub quick: bool,
@@ -95,6 +100,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             a.real_seeds.0.clone()
         },
         modes,
+        base: match &a.config {
+            Some(p) => objloc_localizer::LocalizerConfig::load(p)?,
+            None => objloc_localizer::LocalizerConfig::default(),
+        },
         out: a.out.clone(),
     };
     let report = run_worlds(&cfg, &super::progress::Bar::new())?;
