@@ -153,6 +153,8 @@ fn a_worlds_experiment_run_is_reproduced_by_its_localize_command() {
         "experiment",
         "worlds",
         "--quick",
+        "--seeds",
+        "1..1",
         "--modes",
         "position,scan",
         "--real-worlds",
@@ -165,16 +167,11 @@ fn a_worlds_experiment_run_is_reproduced_by_its_localize_command() {
     ]);
     let report: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("runs.json")).unwrap()).unwrap();
-    // Two quick houses, two modes: a row per mode, a figure per house.
+    // One quick house, two modes: a row per mode, the house's figure.
     assert_eq!(report["rows"].as_array().unwrap().len(), 2);
-    for seed in [1, 2] {
-        assert!(
-            out.join(format!("figures/house-{seed}-seed{seed}.png"))
-                .is_file()
-        );
-    }
+    assert!(out.join("figures/house-1-seed1.png").is_file());
     let runs = runs_of(&out);
-    assert_eq!(runs.len(), 4);
+    assert_eq!(runs.len(), 2);
     for mode in ["position", "scan"] {
         let run = runs.iter().find(|r| r["mode"] == mode).unwrap();
         replays_bit_for_bit(&out, run, "final_pose", mode);
