@@ -41,13 +41,15 @@ pub struct Report {
     pub sections: Vec<Section>,
 }
 
-/// One section: a heading, then paragraphs, tables and figures, in that order.
+/// One section: a heading, then paragraphs, comparisons, tables and figures, in that order.
 #[derive(Debug, Clone, Default)]
 pub struct Section {
     /// The section heading.
     pub heading: String,
     /// Paragraphs of plain text.
     pub paragraphs: Vec<String>,
+    /// The papers' numbers beside objloc's, each with objloc's figure.
+    pub comparisons: Vec<Comparison>,
     /// Tables of values.
     pub tables: Vec<Table>,
     /// PNG figures.
@@ -63,6 +65,28 @@ pub struct Table {
     pub header: Vec<String>,
     /// Rows of cells, each as long as `header`.
     pub rows: Vec<Vec<String>>,
+}
+
+/// One table of a paper's printed numbers beside objloc's measured ones: per group (a figure
+/// or table of the paper) rows of (quantity, paper, objloc), then objloc's figure of it across
+/// the table's width.
+#[derive(Debug, Clone, Default)]
+pub struct Comparison {
+    /// Shown above the table.
+    pub caption: String,
+    /// One group per figure or table of the paper.
+    pub groups: Vec<ComparisonGroup>,
+}
+
+/// The rows of one of a paper's figures or tables, and objloc's figure of it.
+#[derive(Debug, Clone, Default)]
+pub struct ComparisonGroup {
+    /// Which figure or table of the paper, e.g. "Fig. 20b (home, 150 positions)".
+    pub reference: String,
+    /// Rows of (quantity, the paper's printed number, objloc's measured number).
+    pub rows: Vec<Vec<String>>,
+    /// objloc's drawing of the figure, shown under the rows.
+    pub figure: Option<Figure>,
 }
 
 /// A PNG figure and its caption.
@@ -92,7 +116,18 @@ impl Report {
     /// The whole page as one HTML document.
     #[must_use]
     pub fn to_html(&self) -> String {
-        let figures: usize = self.sections.iter().map(|s| s.figures.len()).sum();
+        let figures: usize = self
+            .sections
+            .iter()
+            .map(|s| {
+                s.figures.len()
+                    + s.comparisons
+                        .iter()
+                        .flat_map(|c| &c.groups)
+                        .filter(|g| g.figure.is_some())
+                        .count()
+            })
+            .sum();
         let mut h = String::new();
         let _ = write!(
             h,
@@ -117,17 +152,15 @@ impl Report {
             for p in &s.paragraphs {
                 let _ = writeln!(h, "<p>{}</p>", escape(p));
             }
+            for c in &s.comparisons {
+                write_comparison(&mut h, c);
+            }
             for t in &s.tables {
                 write_table(&mut h, t);
             }
             for f in &s.figures {
-                let data = base64::engine::general_purpose::STANDARD.encode(&f.png);
-                let _ = writeln!(
-                    h,
-                    "<figure><img class=\"figure\" alt=\"{c}\" src=\"data:image/png;base64,{data}\">\
-                     <figcaption>{c}</figcaption></figure>",
-                    c = escape(&f.caption)
-                );
+                write_figure(&mut h, f);
+                h.push('\n');
             }
             h.push_str("</section>\n");
         }
@@ -151,6 +184,50 @@ impl Report {
         })?;
         Ok(path)
     }
+}
+
+fn write_figure(h: &mut String, f: &Figure) {
+    let data = base64::engine::general_purpose::STANDARD.encode(&f.png);
+    let _ = write!(
+        h,
+        "<figure><img class=\"figure\" alt=\"{c}\" src=\"data:image/png;base64,{data}\">\
+         <figcaption>{c}</figcaption></figure>",
+        c = escape(&f.caption)
+    );
+}
+
+fn write_comparison(h: &mut String, c: &Comparison) {
+    h.push_str("<table class=\"comparison\">\n");
+    if !c.caption.is_empty() {
+        let _ = writeln!(h, "<caption>{}</caption>", escape(&c.caption));
+    }
+    h.push_str(
+        "<thead><tr><th>paper</th><th>quantity</th><th>paper (printed)</th>\
+         <th>objloc (measured)</th></tr></thead>\n<tbody>\n",
+    );
+    for g in &c.groups {
+        for (i, r) in g.rows.iter().enumerate() {
+            h.push_str("<tr>");
+            if i == 0 {
+                let _ = write!(
+                    h,
+                    "<th rowspan=\"{}\" scope=\"rowgroup\">{}</th>",
+                    g.rows.len(),
+                    escape(&g.reference)
+                );
+            }
+            for cell in r {
+                let _ = write!(h, "<td>{}</td>", escape(cell));
+            }
+            h.push_str("</tr>\n");
+        }
+        if let Some(f) = &g.figure {
+            h.push_str("<tr><td class=\"figure\" colspan=\"4\">");
+            write_figure(h, f);
+            h.push_str("</td></tr>\n");
+        }
+    }
+    h.push_str("</tbody></table>\n");
 }
 
 fn write_table(h: &mut String, t: &Table) {
@@ -195,7 +272,9 @@ color:#222}h1{font-size:1.6em}h2{border-bottom:1px solid #ccc;padding-bottom:.2e
 table{border-collapse:collapse;margin:1em 0;font-size:.9em}caption{text-align:left;\
 font-weight:bold;padding:.3em 0}th,td{border:1px solid #ccc;padding:.25em .6em;text-align:right}\
 th{background:#f3f3f3}td:first-child,th:first-child{text-align:left}figure{margin:1em 0}\
-img.figure{max-width:100%;border:1px solid #ddd}figcaption{color:#555;font-size:.9em}";
+img.figure{max-width:100%;border:1px solid #ddd}figcaption{color:#555;font-size:.9em}\
+table.comparison{width:100%}table.comparison th[scope]{text-align:left;vertical-align:top;\
+background:#fafafa}td.figure{text-align:left}";
 
 const SCRIPT: &str = "<script>\nwindow.addEventListener('load', function () {\n  \
 var imgs = document.querySelectorAll('img.figure');\n  var ok = 0;\n  \
@@ -231,6 +310,30 @@ mod tests {
         assert!(h.contains("<td>&quot;1&quot;</td>"));
         assert!(h.contains("data:image/png;base64,iVBORw=="));
         assert!(h.contains("data-figures=\"1\""));
+        // A comparison: its group heads span their rows, its figure is counted and shown once.
+        let mut c = r.clone();
+        c.sections[0].comparisons.push(Comparison {
+            caption: "paper vs objloc".into(),
+            groups: vec![ComparisonGroup {
+                reference: "Fig. 20b".into(),
+                rows: vec![
+                    vec!["mean".into(), "38.61 mm".into(), "2.9 mm".into()],
+                    vec!["median".into(), "30.54 mm".into(), "2.1 mm".into()],
+                ],
+                figure: Some(Figure {
+                    caption: "objloc's".into(),
+                    png: vec![1, 2, 3],
+                }),
+            }],
+        });
+        let hc = c.to_html();
+        assert!(hc.contains("data-figures=\"2\""));
+        assert!(hc.contains(
+            "<tr><th rowspan=\"2\" scope=\"rowgroup\">Fig. 20b</th><td>mean</td>\
+             <td>38.61 mm</td><td>2.9 mm</td></tr>"
+        ));
+        assert!(hc.contains("<td class=\"figure\" colspan=\"4\"><figure><img class=\"figure\""));
+        assert_eq!(hc.matches("base64,AQID").count(), 1);
         let dir = tempfile::tempdir().unwrap();
         let p = r.write(&dir.path().join("out")).unwrap();
         assert_eq!(std::fs::read_to_string(p).unwrap(), h);

@@ -4,6 +4,7 @@
 //! - [`figures`]: PNG figures: error per step (Fig. 7), particle snapshots (Fig. 6, 9).
 //! - [`run_steps`], [`particle_file`]: a run's per-step record and particle snapshots.
 //! - [`html_report`]: a self-contained HTML page of sections, tables and embedded figures.
+//! - [`paper_comparison`]: the papers' printed numbers beside an experiment's, for its page.
 //! - [`carmen_global`]: global localization on real CARMEN logs, tuning and held-out windows.
 //! - [`kidnap`]: the kidnapped-robot experiment (recovery and the failure flag).
 //! - [`summary`]: mean / median over many runs, the form of GLSOR-3D's Tables I and II.
@@ -27,6 +28,7 @@ pub mod carmen_global;
 pub mod figures;
 pub mod html_report;
 pub mod kidnap;
+pub mod paper_comparison;
 pub mod particle_file;
 pub mod run_steps;
 pub mod summary;

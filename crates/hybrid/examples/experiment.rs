@@ -1,9 +1,11 @@
 //! Runs the hybrid-map experiment of Sec. 5 and prints its summary as JSON.
 //!
-//! `cargo run --release -p objloc-hybrid --example experiment -- home [dynamic] [quick] [paper|tuned|fast] [n=<positions>] [figures=<dir>] [trials]`
+//! `cargo run --release -p objloc-hybrid --example experiment -- home [dynamic] [quick] [paper|tuned|fast] [n=<positions>] [trials]`
+//!
+//! The figures (Fig. 13, 16, 20) are `objloc experiment hybrid --out DIR`'s.
 
 use objloc_hybrid::environments::Environment;
-use objloc_hybrid::experiment::{HybridExperimentConfig, run_experiment, write_figures};
+use objloc_hybrid::experiment::{HybridExperimentConfig, run_experiment};
 use objloc_hybrid::localize::SsmPreset;
 
 fn main() {
@@ -29,14 +31,7 @@ fn main() {
         cfg.min_inlier_share = x.parse().expect("share=<fraction>");
     }
     let t = std::time::Instant::now();
-    let (mut result, artifacts) = run_experiment(&cfg, &objloc_core::progress::Silent);
-    if let Some(dir) = args.iter().find_map(|a| a.strip_prefix("figures=")) {
-        for p in
-            write_figures(&result, &artifacts, std::path::Path::new(dir)).expect("figures written")
-        {
-            eprintln!("wrote {}", p.display());
-        }
-    }
+    let (mut result, _) = run_experiment(&cfg, &objloc_core::progress::Silent);
     let per_trial = std::mem::take(&mut result.per_trial);
     println!(
         "{}",

@@ -12,7 +12,7 @@
 //!   [`localize()`](localize::localize).
 //! - Experiments (Sec. 5): [`environments`] (home, office), [`experiment`] and
 //!   [`experiment_trials`]
-//!   ([`run_experiment`]), [`figures`] (Fig. 13, 16, 20 as PNG) on [`raster`].
+//!   ([`run_experiment`], [`traced_trial`] for Fig. 16); objloc-eval draws Fig. 13, 16 and 20.
 //!
 //! # Example
 //!
@@ -73,18 +73,16 @@ pub mod experiments {
     pub mod environments;
     pub mod experiment;
     pub mod experiment_trials;
-    pub mod figures;
-    pub mod raster;
 }
 
-pub use experiments::{environments, experiment, experiment_trials, figures, raster};
+pub use experiments::{environments, experiment, experiment_trials};
 pub use localization::{candidate_nodes, coarse_pose, kabsch3d, localize};
 pub use map::{map_builder, map_file, node, node_alignment, topological_map};
 pub use perception::{features, observation, recognition, spectral, stereo};
 
 pub use environments::Environment;
 pub use experiment::{
-    ExperimentArtifacts, ExperimentResult, HybridExperimentConfig, run_experiment, write_figures,
+    ExperimentArtifacts, ExperimentResult, HybridExperimentConfig, run_experiment, traced_trial,
 };
 pub use experiment_trials::TrialRecord;
 pub use localize::{HybridResult, LocalizeConfig, LocalizeError, SsmPreset, localize};

@@ -171,3 +171,52 @@ fn run_and_experiment_reports_load_every_figure() {
     assert!(html.contains("GLSOR-3D Fig. 7"));
     assert_eq!(figures_loaded(&browser, &page), (2, 1));
 }
+
+#[test]
+fn the_hybrid_experiment_page_sets_the_paper_beside_objloc() {
+    let Some(browser) = chromium() else { return };
+    let dir = tempfile::tempdir().unwrap();
+    let p = |s: &str| dir.path().join(s).display().to_string();
+    objloc(&[
+        "experiment",
+        "hybrid",
+        "--env",
+        "home",
+        "--positions",
+        "6",
+        "--out",
+        &p("hybrid"),
+    ]);
+    let run = dir.path().join("hybrid/home-static");
+    for f in [
+        "fig13_alignment_map.png",
+        "fig16_sample_convergence.png",
+        "fig20_error_distribution.png",
+        "hybrid.json",
+    ] {
+        assert!(run.join(f).is_file(), "{f}");
+    }
+    objloc(&["report", "--experiment", &p("hybrid"), "--out", &p("page")]);
+    let page = dir.path().join("page/index.html");
+    let html = std::fs::read_to_string(&page).unwrap();
+    // The paper's printed numbers (Fig. 20b) beside objloc's measured ones (hybrid.json).
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("hybrid.json")).unwrap()).unwrap();
+    let ours = format!(
+        "{:.2} mm, {:.2} mm, {:.2}° (6 positions)",
+        json["mean_abs_x_mm"].as_f64().unwrap(),
+        json["mean_abs_y_mm"].as_f64().unwrap(),
+        json["mean_abs_theta_deg"].as_f64().unwrap()
+    );
+    let row = format!("<td>38.61 mm, 39.95 mm, 2.91°</td><td>{ours}</td>");
+    assert!(html.contains(&row), "no row {row}");
+    assert!(html.contains("<table class=\"comparison\">"));
+    assert!(html.contains("Fig. 20b (home, 150 positions)"));
+    // The three figures sit in the comparison table, each once, and all decode.
+    assert_eq!(figures_loaded(&browser, &page), (3, 3));
+    let shot = screenshot(&browser, &page, 1100, 1400);
+    assert_eq!(png_size(&shot), (1100, 1400));
+    if let Ok(keep) = std::env::var("OBJLOC_EXPERIMENT_SCREENSHOT_OUT") {
+        std::fs::write(&keep, &shot).unwrap();
+    }
+}

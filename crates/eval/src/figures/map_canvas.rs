@@ -146,6 +146,8 @@ pub(crate) enum Mark {
     Dot(RGBColor),
     /// An ellipse outline (a hypothesis).
     Ring(RGBColor),
+    /// A cross (a pose that was not given).
+    Cross(RGBColor),
     /// An object outline.
     Outline,
 }
@@ -423,6 +425,9 @@ fn draw_legend(area: &Pixels<'_>, entries: &[(String, Mark)]) -> Result<i32, Str
             Mark::Arrow(c) => draw_arrow_px(area, (x0, y), (x1, y), c, 3)?,
             Mark::Dot(c) => area
                 .draw(&Circle::new(((x0 + x1) / 2, y), 4, c.filled()))
+                .map_err(e)?,
+            Mark::Cross(c) => area
+                .draw(&Cross::new(((x0 + x1) / 2, y), 6, c.stroke_width(3)))
                 .map_err(e)?,
             Mark::Ring(c) => area
                 .draw(&Circle::new(((x0 + x1) / 2, y), 8, c.stroke_width(2)))

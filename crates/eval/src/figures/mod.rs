@@ -10,12 +10,15 @@
 //! - [`particle_animation`]: the particle cloud over a run, as an animated PNG;
 //! - [`recognition_panels`]: per observation, the class and view-angle posteriors vs the truth;
 //! - [`confusion_matrix`]: recognition counts of (true class, predicted class);
-//! - [`reliability_diagram`]: how often recognition is right at each confidence.
+//! - [`reliability_diagram`]: how often recognition is right at each confidence;
+//! - [`hybrid_figures`]: the hybrid-map paper's Fig. 13 ([`alignment_map`]), Fig. 16
+//!   ([`sample_convergence`]) and Fig. 20 ([`localization_results`]).
 
 mod animation;
 mod belief;
 mod confusion_matrix;
 mod error_per_step;
+mod hybrid;
 mod map_canvas;
 mod recognition;
 mod reliability_diagram;
@@ -26,6 +29,9 @@ pub use animation::{AnimationFrame, particle_animation};
 pub use belief::belief_panel;
 pub use confusion_matrix::confusion_matrix;
 pub use error_per_step::error_per_step;
+pub use hybrid::{
+    alignment_map, hybrid_figures, localization_results, sample_convergence, world_view,
+};
 pub use map_canvas::{MapView, ObjectOutline};
 pub use recognition::{RecognitionColumn, recognition_panels};
 pub use reliability_diagram::reliability_diagram;

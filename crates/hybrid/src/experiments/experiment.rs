@@ -13,14 +13,12 @@ use crate::environments::{Environment, HybridWorld, world};
 use crate::experiment_trials::trial_observation;
 use crate::experiment_trials::{TrialRecord, run_trials};
 use crate::features::{FeatureConfig, FeatureObject, sample_feature_objects, wall_clutter};
-use crate::figures;
-use crate::localize::localize;
+use crate::localize::{HybridResult, localize};
 use crate::localize::{LocalizeConfig, SsmPreset};
 use crate::map_builder::{BuildConfig, build_hybrid_map};
 use crate::topological_map::HybridMap;
-use objloc_core::FormatError;
+use objloc_core::Se2;
 use serde::Serialize;
-use std::path::{Path, PathBuf};
 
 /// Everything an experiment run depends on.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -238,25 +236,14 @@ fn summarize(
     }
 }
 
-/// Writes Fig. 13, 16 and 20 of the run into `dir` (`fig13_alignment_map.png`,
-/// `fig16_sample_convergence.png`, `fig20_error_distribution.png`). Fig. 16 re-runs, traced,
-/// the first test position with the most candidate nodes among the first ten.
-///
-/// # Errors
-/// [`FormatError`] when a file cannot be written.
-pub fn write_figures(
+/// The localization Fig. 16 shows: the first test position with the most candidate nodes
+/// among the first ten, localized again with its samples traced. Returns the true pose and the
+/// traced result, or `None` when that position gets no pose.
+#[must_use]
+pub fn traced_trial(
     result: &ExperimentResult,
     art: &ExperimentArtifacts,
-    dir: &Path,
-) -> Result<Vec<PathBuf>, FormatError> {
-    std::fs::create_dir_all(dir).map_err(|e| FormatError::io(dir, e))?;
-    let names = [
-        "fig13_alignment_map.png",
-        "fig16_sample_convergence.png",
-        "fig20_error_distribution.png",
-    ];
-    let paths: Vec<PathBuf> = names.iter().map(|n| dir.join(n)).collect();
-    figures::alignment_map(&art.map, &art.world, &paths[0])?;
+) -> Option<(Se2, HybridResult)> {
     let pick = (0..result.per_trial.len().min(10))
         .max_by_key(|&t| (result.per_trial[t].candidates, usize::MAX - t))
         .unwrap_or(0);
@@ -264,11 +251,10 @@ pub fn write_figures(
         trial_observation(&art.world, &art.objects, &art.build, &result.config, pick);
     let loc = LocalizeConfig {
         trace: true,
+        min_inlier_share: result.config.min_inlier_share,
         ..LocalizeConfig::with_preset(result.config.ssm)
     };
-    if let Ok(traced) = localize(&art.map, &obs, &loc, seed) {
-        figures::sample_convergence(&art.map, &art.world, &traced, truth, &paths[1])?;
-    }
-    figures::error_distribution(result, &art.world, &paths[2])?;
-    Ok(paths)
+    localize(&art.map, &obs, &loc, seed)
+        .ok()
+        .map(|traced| (truth, traced))
 }

@@ -58,6 +58,9 @@ pub struct HybridArgs {
     /// 30 test positions instead of the paper's count.
     #[arg(long)]
     pub quick: bool,
+    /// This many test positions (instead of the paper's count or --quick's 30).
+    #[arg(long, value_parser = clap::value_parser!(u32).range(1..=100_000))]
+    pub positions: Option<u32>,
     /// The fine pose's SSM: tuned (default), paper or fast.
     #[arg(long, default_value = "tuned", value_parser = super::hybrid::parse_preset)]
     pub ssm: objloc_hybrid::SsmPreset,
@@ -67,7 +70,9 @@ pub struct HybridArgs {
     /// Print the result as JSON.
     #[arg(long)]
     pub json: bool,
-    /// Directory for the figures (Fig. 13, 16, 20).
+    /// Directory for the figures (Fig. 13, 16, 20) and `hybrid.json` (the summary and every
+    /// trial), in a subdirectory `ENV-static` or `ENV-dynamic`; `objloc report --experiment
+    /// DIR` sets them beside the paper's.
     #[arg(long, default_value = "results/hybrid")]
     pub out: PathBuf,
 }
@@ -228,6 +233,9 @@ fn hybrid(a: &HybridArgs) -> anyhow::Result<()> {
     };
     let mut cfg = objloc_hybrid::HybridExperimentConfig::new(env, a.dynamic, a.quick, a.seed);
     cfg.ssm = a.ssm;
+    if let Some(n) = a.positions {
+        cfg.positions = n as usize;
+    }
     let (result, artifacts) =
         objloc_hybrid::experiment::run_experiment(&cfg, &super::progress::Bar::new());
     let dir = a.out.join(format!(
@@ -235,7 +243,12 @@ fn hybrid(a: &HybridArgs) -> anyhow::Result<()> {
         a.env,
         if a.dynamic { "dynamic" } else { "static" }
     ));
-    let figures = objloc_hybrid::write_figures(&result, &artifacts, &dir)?;
+    let figures = objloc_eval::figures::hybrid_figures(&result, &artifacts, &dir)?;
+    // The summary and every trial, which `objloc report --experiment` sets against the paper.
+    objloc_core::error::write_atomic(
+        &dir.join("hybrid.json"),
+        serde_json::to_string_pretty(&result)?.as_bytes(),
+    )?;
     if a.json {
         return super::print_json(&result);
     }

@@ -27,8 +27,11 @@ use std::path::{Path, PathBuf};
 ///
 /// Example: `objloc report --experiment results/glsor3d --out report-glsor3d/` (the output of
 /// `objloc experiment glsor3d`'s example)
+///
+/// Example: `objloc report --recording carmen-est.tum --truth carmen-gt.tum --grid map.yaml --out report-carmen/`
+/// (the files of `objloc localize --carmen`'s example)
 #[derive(clap::Args)]
-#[command(group(clap::ArgGroup::new("input").required(true).args(["dataset", "experiment"])))]
+#[command(group(clap::ArgGroup::new("input").required(true).args(["dataset", "experiment", "recording"])))]
 pub struct Args {
     /// The dataset that was localized (map, ground truth); use with --est.
     #[arg(long, requires = "est")]
@@ -36,6 +39,13 @@ pub struct Args {
     /// The estimated trajectory (TUM) of `objloc localize`.
     #[arg(long)]
     pub est: Option<PathBuf>,
+    /// A run of `objloc localize --bag` or `--carmen` (no dataset): this is its `--out`
+    /// trajectory, drawn over `--grid`, with `--truth` when there is one.
+    #[arg(long, requires = "grid", conflicts_with_all = ["dataset", "est", "particles", "models"])]
+    pub recording: Option<PathBuf>,
+    /// Ground truth of a --recording (TUM), e.g. `localize --carmen … --gt-out gt.tum`.
+    #[arg(long, requires = "recording")]
+    pub truth: Option<PathBuf>,
     /// Directory of particle snapshots (`particles_stepNNNN.ply`, from `localize --particles-ply`).
     #[arg(long, requires = "dataset")]
     pub particles: Option<PathBuf>,
@@ -44,7 +54,7 @@ pub struct Args {
     #[arg(long, requires = "dataset")]
     pub models: Option<PathBuf>,
     /// Occupancy grid (ROS map_server YAML) whose occupied cells are drawn as walls.
-    #[arg(long, requires = "dataset")]
+    #[arg(long)]
     pub grid: Option<PathBuf>,
     /// An experiment's output directory: every PNG and JSON in it (and its subdirectories).
     #[arg(long, conflicts_with_all = ["dataset", "est", "particles", "grid", "models"])]
@@ -57,6 +67,12 @@ pub struct Args {
 /// Runs the subcommand.
 pub fn run(a: &Args) -> anyhow::Result<()> {
     let report = match (&a.dataset, &a.est, &a.experiment) {
+        _ if a.recording.is_some() => {
+            let (Some(est), Some(grid)) = (&a.recording, &a.grid) else {
+                anyhow::bail!("--recording needs --grid");
+            };
+            recording_report(est, grid, a.truth.as_deref(), &a.out)?
+        }
         (Some(ds), Some(est), _) => {
             run_report(ds, est, a.particles.as_deref(), a.grid.as_deref(), &a.out).and_then(
                 |mut r| {
@@ -68,7 +84,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
             )?
         }
         (_, _, Some(dir)) => experiment_report(dir)?,
-        _ => anyhow::bail!("give --dataset and --est, or --experiment"),
+        _ => anyhow::bail!("give --dataset and --est, --recording and --grid, or --experiment"),
     };
     let page = report.write(&a.out)?;
     super::progress::note(format_args!("wrote {}", page.display()));
@@ -110,33 +126,7 @@ fn run_report(
     let es: Vec<Se2> = estimate.iter().map(|p| p.pose).collect();
     let f_map = out.join("trajectories.png");
     trajectory_map(&f_map, &ds.meta.name, &view, &gt, &es)?;
-    let converged = e
-        .steps_to_converge
-        .map_or("never".to_string(), |s| format!("step {s}"));
-    let summary = Table {
-        caption: format!(
-            "errors against ground truth (success: within {} m and {}°)",
-            bounds.position_m, bounds.heading_deg
-        ),
-        header: vec!["measure".into(), "value".into()],
-        rows: [
-            ("matched steps", e.steps.to_string()),
-            (
-                "final position error",
-                format!("{:.3} m", e.final_position_error_m),
-            ),
-            (
-                "final heading error",
-                format!("{:.2}°", e.final_heading_error_deg),
-            ),
-            ("RMSE position", format!("{:.3} m", e.rmse_position_m)),
-            ("RMSE heading", format!("{:.2}°", e.rmse_heading_deg)),
-            ("converged from", converged),
-        ]
-        .into_iter()
-        .map(|(k, v)| vec![k.to_string(), v])
-        .collect(),
-    };
+    let summary = error_table(&e, bounds);
     let mut sections = vec![
         Section {
             heading: "Errors".into(),
@@ -156,7 +146,7 @@ fn run_report(
         },
     ];
     match &steps {
-        Some(steps) => sections.push(timeline_section(steps, &e, bounds, out)?),
+        Some(steps) => sections.push(timeline_section(steps, Some(&e), bounds, out)?),
         None => {
             let f_err = out.join("error.png");
             let series = |f: fn(&objloc_eval::trajectory_error::StepError) -> f64| {
@@ -201,15 +191,115 @@ fn run_report(
     })
 }
 
+/// The report of a robot recording's run (`localize --bag` / `--carmen`): the grid with the
+/// estimate (and the truth when given), the errors when there is a truth, and the timeline
+/// from the step file beside the trajectory.
+fn recording_report(
+    est: &Path,
+    grid: &Path,
+    truth: Option<&Path>,
+    out: &Path,
+) -> anyhow::Result<Report> {
+    let estimate = read_tum(est)?;
+    let truth = truth.map(read_tum).transpose()?;
+    let grid_map = OccupancyGrid::load(grid)?;
+    let bounds = SuccessBounds::default();
+    let errors = truth
+        .as_ref()
+        .map(|t| trajectory_errors(t, &estimate, 0.01, bounds))
+        .transpose()?;
+    let steps_file = steps_path(est);
+    if !steps_file.is_file() {
+        anyhow::bail!(
+            "{}: no step file beside the trajectory (objloc localize writes it beside --out)",
+            steps_file.display()
+        );
+    }
+    let steps = read_steps(&steps_file)?;
+    std::fs::create_dir_all(out)?;
+    let view = MapView::new(&objloc_core::object_map::ObjectMap::over_grid(&grid_map))
+        .with_grid(&grid_map);
+    let gt: Vec<Se2> = truth.iter().flatten().map(|p| p.pose).collect();
+    let es: Vec<Se2> = estimate.iter().map(|p| p.pose).collect();
+    let name = est
+        .file_stem()
+        .map_or_else(|| "run".into(), |s| s.to_string_lossy().to_string());
+    let f_map = out.join("trajectories.png");
+    trajectory_map(&f_map, &name, &view, &gt, &es)?;
+    let mut sections = Vec::new();
+    if let Some(e) = &errors {
+        sections.push(Section {
+            heading: "Errors".into(),
+            tables: vec![error_table(e, bounds)],
+            ..Section::default()
+        });
+    }
+    sections.push(Section {
+        heading: "Map and trajectories".into(),
+        paragraphs: vec![format!(
+            "the occupancy grid {}; estimate in red{}",
+            grid.display(),
+            if errors.is_some() {
+                ", reference poses in green"
+            } else {
+                " (no reference poses given)"
+            }
+        )],
+        figures: vec![Figure::from_file(&f_map, "the estimate over the grid")?],
+        ..Section::default()
+    });
+    sections.push(timeline_section(&steps, errors.as_ref(), bounds, out)?);
+    Ok(Report {
+        title: format!("objloc localization report: {name}"),
+        intro: vec![
+            format!("estimate {}", est.display()),
+            format!("grid {}", grid.display()),
+        ],
+        sections,
+    })
+}
+
+/// The errors of a run against its ground truth as a table.
+fn error_table(e: &objloc_eval::TrajectoryErrors, bounds: SuccessBounds) -> Table {
+    let converged = e
+        .steps_to_converge
+        .map_or("never".to_string(), |s| format!("step {s}"));
+    Table {
+        caption: format!(
+            "errors against ground truth (success: within {} m and {}°)",
+            bounds.position_m, bounds.heading_deg
+        ),
+        header: vec!["measure".into(), "value".into()],
+        rows: [
+            ("matched steps", e.steps.to_string()),
+            (
+                "final position error",
+                format!("{:.3} m", e.final_position_error_m),
+            ),
+            (
+                "final heading error",
+                format!("{:.2}°", e.final_heading_error_deg),
+            ),
+            ("RMSE position", format!("{:.3} m", e.rmse_position_m)),
+            ("RMSE heading", format!("{:.2}°", e.rmse_heading_deg)),
+            ("converged from", converged),
+        ]
+        .into_iter()
+        .map(|(k, v)| vec![k.to_string(), v])
+        .collect(),
+    }
+}
+
 /// The timeline of a run: the step file's health, injections and hypotheses, with the errors
 /// of the steps whose stamp matches one of the ground truth's.
 fn timeline_section(
     steps: &[StepRecord],
-    e: &objloc_eval::TrajectoryErrors,
+    e: Option<&objloc_eval::TrajectoryErrors>,
     bounds: SuccessBounds,
     out: &Path,
 ) -> anyhow::Result<Section> {
-    let error_at = |stamp: f64| e.per_step.iter().find(|s| (s.stamp - stamp).abs() <= 0.01);
+    let error_at =
+        |stamp: f64| e.and_then(|e| e.per_step.iter().find(|s| (s.stamp - stamp).abs() <= 0.01));
     let rows: Vec<TimelineStep> = steps
         .iter()
         .map(|s| {
@@ -319,7 +409,9 @@ fn recognition_section(dataset: &Path, models: &Path, out: &Path) -> anyhow::Res
     }
     if columns.is_empty() {
         anyhow::bail!(
-            "{}: no observation has a descriptor, so there is nothing to recognize",
+            "{}: no observation has a descriptor, so there is nothing to recognize (a \
+             `simulate --frames` dataset holds depth images, which only `localize` describes; \
+             `simulate --depth-camera` without --frames writes described observations)",
             dataset.display()
         );
     }
@@ -459,12 +551,15 @@ fn particle_sections(
     Ok(sections)
 }
 
-/// Every PNG under `dir` as a figure and every JSON file as tables.
+/// Every experiment result under `dir` set against the papers (their printed numbers beside
+/// objloc's, with objloc's drawing of each figure), then every JSON file as tables and every
+/// other PNG as a figure.
 fn experiment_report(dir: &Path) -> anyhow::Result<Report> {
     let mut files = Vec::new();
     collect_files(dir, 0, &mut files)?;
     files.sort();
     let mut sections = Vec::new();
+    let mut comparisons = Vec::new();
     let mut tables = Vec::new();
     for f in files
         .iter()
@@ -473,7 +568,32 @@ fn experiment_report(dir: &Path) -> anyhow::Result<Report> {
         let text = objloc_core::error::read_text_limited(f, 256 << 20)?;
         let value: serde_json::Value = serde_json::from_str(&text)
             .map_err(|e| objloc_core::FormatError::file(f, format!("not JSON: {e}")))?;
-        tables.extend(json_tables(&relative(dir, f), &value));
+        let name = relative(dir, f);
+        let folder = f.parent().unwrap_or(dir);
+        if let Some(c) = objloc_eval::paper_comparison::comparison(folder, &name, &value)? {
+            comparisons.push(c);
+        }
+        tables.extend(json_tables(&name, &value));
+    }
+    // A figure shown beside the paper's numbers is not repeated below.
+    let compared: Vec<Vec<u8>> = comparisons
+        .iter()
+        .flat_map(|c| &c.groups)
+        .filter_map(|g| g.figure.as_ref().map(|f| f.png.clone()))
+        .collect();
+    if !comparisons.is_empty() {
+        sections.push(Section {
+            heading: "The papers beside objloc".into(),
+            paragraphs: vec![
+                "Paper numbers are those printed in the papers' text (GLSOR-3D Tables I and \
+                 II; Park et al. 2009 Table 1, 3, 5, Fig. 20b and 26b); objloc's are measured \
+                 by the experiment whose JSON file is named in each caption. objloc's runs are \
+                 simulations, the papers' are real robots."
+                    .into(),
+            ],
+            comparisons,
+            ..Section::default()
+        });
     }
     if !tables.is_empty() {
         sections.push(Section {
@@ -486,6 +606,7 @@ fn experiment_report(dir: &Path) -> anyhow::Result<Report> {
         .iter()
         .filter(|f| f.extension().is_some_and(|e| e == "png"))
         .map(|f| Figure::from_file(f, caption(&relative(dir, f))))
+        .filter(|f| f.as_ref().map_or(true, |f| !compared.contains(&f.png)))
         .collect::<Result<Vec<_>, _>>()?;
     if !figures.is_empty() {
         sections.push(Section {
