@@ -10,6 +10,7 @@ use objloc_bag::recording::{self, ReadOptions};
 use objloc_core::object_map::ObjectMap;
 use objloc_core::occupancy_grid::OccupancyGrid;
 use objloc_core::tum::{StampedPose, write_tum};
+use objloc_eval::run_steps::{StepRecord, steps_path, write_steps};
 use objloc_localizer::{Localizer, MapBundle};
 use objloc_scanmatch::carmen::{CarmenOptions, read_carmen};
 use std::path::PathBuf;
@@ -158,6 +159,9 @@ pub fn localize(a: &Args) -> anyhow::Result<()> {
 
     let trajectory: Vec<StampedPose> = super::localize::trajectory(&estimates);
     write_tum(&a.out, &trajectory)?;
+    // The same step file as a dataset's run, which `objloc report --recording` draws.
+    let records: Vec<StepRecord> = estimates.iter().map(StepRecord::from).collect();
+    write_steps(&steps_path(&a.out), &records)?;
     if let (Some(p), Some(gt)) = (&r.gt_out, &ground_truth) {
         write_tum(p, gt)?;
     }
