@@ -23,7 +23,11 @@ pub struct RecognitionColumn {
 
 /// Two heat maps over the observations: class posterior (rows: `classes`) and view-angle
 /// posterior of the true class (rows: view angle, 0° at the bottom); white rings mark the
-/// truth. Each column is scaled to its own maximum.
+/// truth. Every column is on one scale, with a colour bar beside each panel: the class
+/// posterior is the probability itself (0 to 1); the view posterior is `p · B` (B bins) on a
+/// log scale from 1 (uniform: dark, the view says nothing, as for a round object) to B (all
+/// the probability in one bin). A column scaled to its own maximum would paint a flat
+/// posterior as bright as a certain one.
 pub fn recognition_panels(
     path: &Path,
     title: &str,
@@ -51,12 +55,20 @@ pub fn recognition_panels(
         .map(|c| c.view_posterior.len())
         .max()
         .unwrap_or(0);
-    let (w, h) = (1000u32, 300 + 22 * classes.len() as u32);
+    let (w, h) = (1000u32 + BAR_COLUMN, 300 + 22 * classes.len() as u32);
     let mut buf = vec![0u8; (w * h * 3) as usize];
     {
         let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
         let (top, bottom) = root.split_vertically(40 + 22 * classes.len() as u32 + 30);
+        let (top, top_bar) = top.split_horizontally(w - BAR_COLUMN);
+        let (bottom, bottom_bar) = bottom.split_horizontally(w - BAR_COLUMN);
+        colour_bar(
+            &top_bar,
+            "p(class)",
+            &[(0.0, "0"), (0.5, "0.5"), (1.0, "1")],
+        )
+        .map_err(&err)?;
         let mut chart = ChartBuilder::on(&top)
             .caption(title, ("sans-serif", 18))
             .margin(8)
@@ -74,15 +86,10 @@ pub fn recognition_panels(
             .draw()
             .map_err(|e| err(e.to_string()))?;
         let cells = columns.iter().enumerate().flat_map(|(i, c)| {
-            let top = c
-                .class_posterior
-                .iter()
-                .copied()
-                .fold(f64::MIN_POSITIVE, f64::max);
             c.class_posterior.iter().enumerate().map(move |(k, p)| {
                 Rectangle::new(
                     [(i as i32, k as i32), (i as i32 + 1, k as i32 + 1)],
-                    viridis(p / top).filled(),
+                    viridis(*p).filled(),
                 )
             })
         });
@@ -96,6 +103,20 @@ pub fn recognition_panels(
         });
         chart.draw_series(truth).map_err(|e| err(e.to_string()))?;
         if bins > 0 {
+            let b = bins as f64;
+            colour_bar(
+                &bottom_bar,
+                "p(view) × bins",
+                &[
+                    (0.0, "1".to_string()),
+                    (0.5, format!("{:.0}", b.sqrt())),
+                    (1.0, format!("{bins}")),
+                ]
+                .iter()
+                .map(|(f, t)| (*f, t.as_str()))
+                .collect::<Vec<_>>(),
+            )
+            .map_err(&err)?;
             let mut chart = ChartBuilder::on(&bottom)
                 .margin(8)
                 .x_label_area_size(40)
@@ -112,17 +133,12 @@ pub fn recognition_panels(
                 .draw()
                 .map_err(|e| err(e.to_string()))?;
             let cells = columns.iter().enumerate().flat_map(|(i, c)| {
-                let top = c
-                    .view_posterior
-                    .iter()
-                    .copied()
-                    .fold(f64::MIN_POSITIVE, f64::max);
                 let b = c.view_posterior.len().max(1) as f64;
                 c.view_posterior.iter().enumerate().map(move |(k, p)| {
                     let (lo, hi) = (360.0 * k as f64 / b, 360.0 * (k + 1) as f64 / b);
                     Rectangle::new(
                         [(i as i32, lo), (i as i32 + 1, hi)],
-                        viridis(p / top).filled(),
+                        viridis(view_shade(*p, b)).filled(),
                     )
                 })
             });
@@ -137,14 +153,65 @@ pub fn recognition_panels(
             chart.draw_series(truth).map_err(|e| err(e.to_string()))?;
         }
         root.draw(&Text::new(
-            "colour: probability, each column scaled to its maximum (yellow); white ring: the truth",
-            (130, h as i32 - 18),
+            "white ring: the truth",
+            (w as i32 - BAR_COLUMN as i32 - 150, 10),
             ("sans-serif", 13),
         ))
         .map_err(|e| err(e.to_string()))?;
         root.present().map_err(|e| err(e.to_string()))?;
     }
     write_rgb_png(path, w, h, &buf)
+}
+
+/// Width of the column right of each panel that holds its colour bar (pixels).
+const BAR_COLUMN: u32 = 110;
+
+/// Shade of a view bin holding probability `p` of `bins`: `ln(p · bins) / ln(bins)`, 0 at
+/// the uniform probability (and below), 1 when the bin holds it all.
+fn view_shade(p: f64, bins: f64) -> f64 {
+    if bins <= 1.0 {
+        return 1.0;
+    }
+    ((p * bins).max(1.0).ln() / bins.ln()).clamp(0.0, 1.0)
+}
+
+/// A vertical viridis bar from `ticks`' 0 (bottom) to 1 (top), labelled at each tick.
+fn colour_bar(
+    area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    label: &str,
+    ticks: &[(f64, &str)],
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<_>| e.to_string();
+    let (_, height) = area.dim_in_pixel();
+    let (x, y0) = (8, 40);
+    let h = (height as i32 - 90).max(40);
+    area.draw(&Text::new(label.to_string(), (4, 14), ("sans-serif", 13)))
+        .map_err(e)?;
+    for k in 0..h {
+        let c = viridis(1.0 - f64::from(k) / f64::from(h));
+        area.draw(&Rectangle::new(
+            [(x, y0 + k), (x + 16, y0 + k + 1)],
+            c.filled(),
+        ))
+        .map_err(e)?;
+    }
+    area.draw(&Rectangle::new(
+        [(x, y0), (x + 16, y0 + h)],
+        BLACK.stroke_width(1),
+    ))
+    .map_err(e)?;
+    for (f, t) in ticks {
+        let ty = y0 + ((1.0 - f) * f64::from(h)) as i32;
+        area.draw(&PathElement::new(vec![(x + 16, ty), (x + 21, ty)], BLACK))
+            .map_err(e)?;
+        area.draw(&Text::new(
+            (*t).to_string(),
+            (x + 25, ty - 7),
+            ("sans-serif", 13),
+        ))
+        .map_err(e)?;
+    }
+    Ok(())
 }
 
 /// Half a column's width in pixels, to centre the truth marks.
@@ -155,4 +222,59 @@ where
 {
     let r = chart.plotting_area().get_pixel_range().0;
     ((r.end - r.start) / (2 * n.max(1) as i32)).max(1)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_flat_view_posterior_is_dark_and_a_certain_one_bright() {
+        assert_eq!(view_shade(1.0 / 36.0, 36.0), 0.0);
+        assert_eq!(view_shade(0.001, 36.0), 0.0);
+        assert!((view_shade(1.0, 36.0) - 1.0).abs() < 1e-12);
+        assert!((view_shade(6.0 / 36.0, 36.0) - 0.5).abs() < 1e-12);
+
+        // Two observations: a round object (flat view posterior, class sure) and one whose
+        // view is certain (class unsure). The flat column must not be drawn bright.
+        let dir = tempfile::tempdir().unwrap();
+        let f = dir.path().join("r.png");
+        let classes = vec!["a".to_string(), "b".to_string()];
+        let mut certain = vec![0.0; 36];
+        certain[9] = 1.0;
+        let columns = [
+            RecognitionColumn {
+                class_posterior: vec![1.0, 0.0],
+                true_class: Some(0),
+                view_posterior: vec![1.0 / 36.0; 36],
+                true_view: None,
+            },
+            RecognitionColumn {
+                class_posterior: vec![0.5, 0.5],
+                true_class: Some(1),
+                view_posterior: certain,
+                true_view: Some(1.6),
+            },
+        ];
+        recognition_panels(&f, "t", &classes, &columns).unwrap();
+        let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&f).unwrap()));
+        let mut reader = dec.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert_eq!(info.width, 1000 + BAR_COLUMN);
+        let px = |x: u32, y: u32| {
+            let i = 3 * (y * info.width + x) as usize;
+            [buf[i], buf[i + 1], buf[i + 2]]
+        };
+        // Left column (the flat one), in the view panel: dark viridis; the bright yellow of
+        // the certain bin appears only in the right column.
+        let (x_left, x_right) = (300, 800);
+        let rows = (info.height * 2 / 3)..(info.height - 60);
+        assert!(
+            rows.clone()
+                .all(|y| px(x_left, y) == [68, 1, 84] || px(x_left, y)[0] > 200)
+        );
+        assert!(rows.clone().any(|y| px(x_right, y) == [253, 231, 37]));
+        assert!(!rows.clone().any(|y| px(x_left, y) == [253, 231, 37]));
+    }
 }
