@@ -362,7 +362,14 @@ fn glsor3d(dir: &Path, name: &str, rows: &[Value]) -> Result<Comparison, ReportE
             )
         });
         let row = vec![
-            format!("{} objects, mean and median", p.objects),
+            format!(
+                "{}, mean and median",
+                match p.objects {
+                    "single" => "single objects",
+                    "pairs" => "object pairs",
+                    _ => "all objects",
+                }
+            ),
             format!(
                 "{:.3}, {:.3} m; {:.2}, {:.2}°",
                 p.position_m[0], p.position_m[1], p.angle_deg[0], p.angle_deg[1]

@@ -228,7 +228,7 @@ pub fn alignment_map(
 }
 
 /// Fig. 16: three snapshots of the SSM samples of one traced localization, in the world
-/// frame: the initial samples, after the 3rd iteration and the last iteration. Each sample is
+/// frame, top to bottom: the initial samples, after the 3rd iteration and the last iteration. Each sample is
 /// coloured by its candidate node; the map's depth maps (at the nodes' true poses) are grey
 /// and the true pose is the green arrow. All three panels show the same window: the samples
 /// of every snapshot and the truth, with a metre around them.
@@ -338,25 +338,26 @@ pub fn sample_convergence(
             |_, _| Ok(()),
         )?);
     }
-    let (w, h, buf) = side_by_side(&panels);
+    // One above the other, so each stays legible on a page.
+    let (w, h, buf) = stacked(&panels);
     write_rgb_png(path, w, h, &buf)
 }
 
-/// Panels `(width, height, rgb)` placed left to right on white, tops aligned.
-fn side_by_side(panels: &[(u32, u32, Vec<u8>)]) -> (u32, u32, Vec<u8>) {
-    let w: u32 = panels.iter().map(|p| p.0).sum();
-    let h = panels.iter().map(|p| p.1).max().unwrap_or(1);
-    let mut out = vec![255u8; (w * h * 3) as usize];
-    let mut x0 = 0usize;
+/// Panels `(width, height, rgb)` placed top to bottom on white, left edges aligned.
+fn stacked(panels: &[(u32, u32, Vec<u8>)]) -> (u32, u32, Vec<u8>) {
+    let w = panels.iter().map(|p| p.0).max().unwrap_or(1) as usize;
+    let h: u32 = panels.iter().map(|p| p.1).sum();
+    let mut out = vec![255u8; w * h as usize * 3];
+    let mut y0 = 0usize;
     for (pw, ph, px) in panels {
         let (pw, ph) = (*pw as usize, *ph as usize);
         for y in 0..ph {
-            let dst = 3 * (y * w as usize + x0);
+            let dst = 3 * ((y0 + y) * w);
             out[dst..dst + 3 * pw].copy_from_slice(&px[3 * y * pw..3 * (y + 1) * pw]);
         }
-        x0 += pw;
+        y0 += ph;
     }
-    (w, h, out)
+    (w as u32, h, out)
 }
 
 /// Half side of the Δx–Δy square and the top of the |Δθ| histogram: the paper's ranges.
@@ -364,7 +365,7 @@ const SCATTER_MM: f64 = 100.0;
 const HISTOGRAM_DEG: f64 = 5.0;
 const HISTOGRAM_BINS: usize = 25;
 
-/// Fig. 20 (Fig. 26 for the office): (a) at every test position the true pose (green) and the
+/// Fig. 20 (Fig. 26 for the office), (a) above (b) and (c): (a) at every test position the true pose (green) and the
 /// estimate (red, joined to its truth by a line; a black cross where no pose was given), the
 /// nodes as black arrows; (b) the error distribution in the chosen node's frame: Δx against
 /// Δy (mm) in a ±100 mm square with 50 and 100 mm rings, and the |Δθ| histogram over 0–5° in
@@ -447,19 +448,20 @@ pub fn localization_results(
         },
         |_, _| Ok(()),
     )?;
+    // The error distribution below the map, its two charts side by side, so the figure
+    // stays about as wide as the map and reads on a page.
     let side = 430u32;
-    let height = map_panel.1.max(side);
-    let mut buf = vec![0u8; (2 * side * height * 3) as usize];
+    let width = map_panel.0.max(2 * side);
+    let mut buf = vec![0u8; (width * side * 3) as usize];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (2 * side, height)).into_drawing_area();
+        let root = BitMapBackend::with_buffer(&mut buf, (width, side)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
-        let (top, _) = root.split_vertically(side);
-        let (left, right) = top.split_horizontally(side);
+        let (left, right) = root.split_horizontally(width / 2);
         error_scatter(&left, result, paper).map_err(&err)?;
         theta_histogram(&right, result, paper).map_err(&err)?;
         root.present().map_err(|e| err(e.to_string()))?;
     }
-    let (w, h, buf) = side_by_side(&[map_panel, (2 * side, height, buf)]);
+    let (w, h, buf) = stacked(&[map_panel, (width, side, buf)]);
     write_rgb_png(path, w, h, &buf)
 }
 
@@ -676,16 +678,16 @@ mod tests {
             "text, axes, arrows"
         );
 
-        let (w, _, px) = decode(&files[1]);
+        let (w, h, px) = decode(&files[1]);
         let (truth, traced) = traced_trial(&result, &art).unwrap();
         assert!(traced.trace.0.len() >= 2, "a traced run");
         assert!(truth.x.is_finite());
-        assert_eq!(w % 3, 0, "three panels of one width");
-        assert!(w / 3 > LEGEND_WIDTH + 160);
+        assert_eq!(h % 3, 0, "three panels of one size, stacked");
+        assert!(w > LEGEND_WIDTH + 160 && h / 3 > 160);
         assert!(has(&px, TRUTH) && has(&px, ESTIMATE));
 
         let (w, h, px) = decode(&files[2]);
-        assert_eq!((w, h), (mw + LEGEND_WIDTH + 860, mh.max(430)));
+        assert_eq!((w, h), ((mw + LEGEND_WIDTH).max(860), mh + 430));
         assert!(has(&px, TRUTH) && has(&px, ESTIMATE) && has(&px, PALETTE[0]));
     }
 }

@@ -21,12 +21,16 @@ pub fn trajectory_map(
     estimate: &[Se2],
 ) -> Result<(), FigureError> {
     let finite = |p: &&Se2| p.x.is_finite() && p.y.is_finite() && p.theta.is_finite();
-    let legend = [
-        ("ground truth".to_string(), Mark::Arrow(TRUTH)),
-        ("estimate".to_string(), Mark::Arrow(ESTIMATE)),
-        ("object (label: class)".to_string(), Mark::Outline),
-        ("wall".to_string(), Mark::Line(RGBColor(70, 70, 70))),
-    ];
+    // Only what is drawn: a recording over a grid has no truth or no objects.
+    let legend: Vec<(String, Mark)> = [
+        (!truth.is_empty()).then(|| ("ground truth".to_string(), Mark::Arrow(TRUTH))),
+        Some(("estimate".to_string(), Mark::Arrow(ESTIMATE))),
+        (!view.objects.is_empty()).then(|| ("object (label: class)".to_string(), Mark::Outline)),
+        Some(("wall".to_string(), Mark::Line(RGBColor(70, 70, 70)))),
+    ]
+    .into_iter()
+    .flatten()
+    .collect();
     draw_map_figure(
         path,
         title,

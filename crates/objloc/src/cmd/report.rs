@@ -221,9 +221,13 @@ fn recording_report(
         .with_grid(&grid_map);
     let gt: Vec<Se2> = truth.iter().flatten().map(|p| p.pose).collect();
     let es: Vec<Se2> = estimate.iter().map(|p| p.pose).collect();
-    let name = est
-        .file_stem()
-        .map_or_else(|| "run".into(), |s| s.to_string_lossy().to_string());
+    let name = format!(
+        "{} over {}",
+        est.file_name()
+            .map_or_else(|| "run".into(), |s| s.to_string_lossy().to_string()),
+        grid.file_name()
+            .map_or_else(|| "the grid".into(), |s| s.to_string_lossy().to_string())
+    );
     let f_map = out.join("trajectories.png");
     trajectory_map(&f_map, &name, &view, &gt, &es)?;
     let mut sections = Vec::new();
