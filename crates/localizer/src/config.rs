@@ -103,6 +103,11 @@ pub struct ObjectEvidenceConfig {
     /// surface offsets (without them `T̃` is biased by more than σ_p); `weight = 0` turns it
     /// off.
     pub precise: PrecisePosition,
+    /// Eq. 4 widened by each object's size where the surface offsets are not applied: an
+    /// object of class `c` is compared with variance `σ_T² + E_v |δ_c(v)|²`, the mean square
+    /// offset of its visible surface's centroid that its model measured
+    /// (`objloc_pf::object_update::log_position_term_with`). Takes effect with a model library.
+    pub size_aware: bool,
 }
 
 impl Default for ObjectEvidenceConfig {
@@ -117,6 +122,7 @@ impl Default for ObjectEvidenceConfig {
             // experiment, on labelled views from a hand-held camera, turns them on.
             surface_offsets: false,
             precise: OBJLOC_PRECISE,
+            size_aware: false,
         }
     }
 }
@@ -352,6 +358,7 @@ impl LocalizerConfig {
                         weight: 0.0,
                         ..OBJLOC_PRECISE
                     },
+                    size_aware: false,
                 },
                 ..base
             },

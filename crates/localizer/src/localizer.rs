@@ -165,6 +165,14 @@ impl Localizer {
         let mut filter = ParticleFilter::with_free_space(&map.objects, free, filter_cfg, seed)?;
         if offsets.is_some() {
             filter.set_observation_offsets(offsets)?;
+        } else if cfg.objects.size_aware
+            && let Some(table) = map
+                .models
+                .as_ref()
+                .and_then(|lib| library_offsets(lib, &map.objects))
+        {
+            // Where the offsets are not applied, the objects' sizes widen Eq. 4 instead.
+            filter.set_extent_variances(Some(table.second_moments()));
         }
         let scan_map = match (&map.grid, evidence) {
             (Some(grid), Evidence::Scan | Evidence::Fused) => Some(ScanMap::new(

@@ -146,6 +146,22 @@ impl ParticleFilter {
         self.index.set_observation_offsets(offsets)
     }
 
+    /// Widens Eq. 4 per object by its extent: `variances[c]` (m², one per class in
+    /// `index().classes` order, e.g. `ObservationOffsets::second_moments` of the models'
+    /// visible-surface offsets) is added to σ_T² for every object of class `c`
+    /// (`object_update::log_position_term_with`). `None` goes back to σ_T alone. Returns false
+    /// (and changes nothing) for a table of the wrong length or with a negative or non-finite
+    /// variance.
+    pub fn set_extent_variances(&mut self, variances: Option<Vec<f64>>) -> bool {
+        let u = self.cfg.update;
+        let widest = variances
+            .as_ref()
+            .map_or(0.0, |v| v.iter().copied().fold(0.0, f64::max));
+        let extra = u.gate_sigmas
+            * ((u.sigma_position * u.sigma_position + widest).sqrt() - u.sigma_position);
+        self.index.set_extent_variances(variances, extra)
+    }
+
     /// The map objects as the filter indexes them (class indices follow `index().classes`).
     #[must_use]
     pub fn index(&self) -> &LandmarkIndex {

@@ -30,6 +30,9 @@ pub struct LandmarkIndex {
     grid: Grid,
     radius: f64,
     offsets: Option<ObservationOffsets>,
+    /// Per class, the variance added to Eq. 4's σ_T² for the object's extent, and how much
+    /// farther than `radius` the gate then reaches ([`Self::set_extent_variances`]).
+    extents: Option<(Vec<f64>, f64)>,
     /// `(cos θ_k, sin θ_k)` per object, for [`Self::predicted_position`].
     heading: Vec<(f64, f64)>,
 }
@@ -72,6 +75,7 @@ impl LandmarkIndex {
             classes,
             radius,
             offsets: None,
+            extents: None,
             heading,
         }
     }
@@ -86,10 +90,52 @@ impl LandmarkIndex {
         if let Some(o) = &offsets {
             o.validate(self.classes.len())?;
         }
-        let reach = self.radius + offsets.as_ref().map_or(0.0, ObservationOffsets::max_norm);
-        self.grid = Grid::new(&self.landmarks, reach);
         self.offsets = offsets;
+        self.rebuild_grid();
         Ok(())
+    }
+
+    /// Makes Eq. 4 an object-size-aware Gaussian: object `k` of class `c_k` is compared with
+    /// variance `σ_T² + variances[c_k]` (see `crate::object_update::log_likelihood`), and the
+    /// grid widened by `extra_reach` so that the wider gates still find every object. `None`
+    /// goes back to one σ_T for every object. Variances must be finite and non-negative, one
+    /// per class; others are refused (`false`).
+    pub fn set_extent_variances(&mut self, variances: Option<Vec<f64>>, extra_reach: f64) -> bool {
+        if let Some(v) = &variances
+            && (v.len() != self.classes.len()
+                || v.iter().any(|x| !(x.is_finite() && *x >= 0.0))
+                || !(extra_reach.is_finite() && extra_reach >= 0.0))
+        {
+            return false;
+        }
+        self.extents = variances.map(|v| (v, extra_reach));
+        self.rebuild_grid();
+        true
+    }
+
+    /// The variance object `k`'s extent adds to σ_T² (0 without extents).
+    #[inline]
+    #[must_use]
+    pub fn extent_variance(&self, k: usize) -> f64 {
+        self.extents
+            .as_ref()
+            .map_or(0.0, |(v, _)| v[self.landmarks[k].class])
+    }
+
+    /// True when the objects' extents widen Eq. 4.
+    #[must_use]
+    pub fn has_extents(&self) -> bool {
+        self.extents.is_some()
+    }
+
+    fn rebuild_grid(&mut self) {
+        let reach = self.radius
+            + self
+                .offsets
+                .as_ref()
+                .map_or(0.0, ObservationOffsets::max_norm)
+            + self.extents.as_ref().map_or(0.0, |(_, r)| *r);
+        self.grid = Grid::new(&self.landmarks, reach);
     }
 
     /// The offset table, if the filter uses one.

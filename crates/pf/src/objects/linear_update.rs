@@ -70,6 +70,11 @@ impl<'a> FrameTables<'a> {
         cfg: &'a ObjectUpdateConfig,
         index: &LandmarkIndex,
     ) -> Option<Self> {
+        // One σ_T for every object is what the tables are made of; per-object extents take the
+        // log-domain path.
+        if index.has_extents() {
+            return None;
+        }
         let s2 = cfg.sigma_position * cfg.sigma_position;
         // The position term's peak density `log p(0)`, by row.
         let broad = (-(TAU * s2).ln(), None);

@@ -76,7 +76,27 @@ impl Default for ObjectUpdateConfig {
 /// [`PrecisePosition`] for a `described` observation.
 #[must_use]
 pub fn log_position_term(d2: f64, cfg: &ObjectUpdateConfig, described: bool) -> f64 {
-    let broad = log_position_likelihood(d2, cfg.sigma_position);
+    log_position_term_with(d2, cfg.sigma_position, cfg, described)
+}
+
+/// [`log_position_term`] with the broad component's σ given: σ_T, or for an object of
+/// extent variance `e` (`LandmarkIndex::set_extent_variances`), Eq. 4 widened by its size,
+///
+/// `p(T̃_n | s, o_k) = N(s ⊕ T̃_n; o_k, (σ_T² + e_{c_k}) I)`, `e_c = E_v |δ_c(v)|²`,
+///
+/// `δ_c(v)` the offset of the visible surface's centroid from the centre of a class-`c`
+/// object seen from view angle `v`, as its model measured it on its ring of views: a sofa
+/// seen from the front is observed half its depth nearer the robot than its centre, a chair
+/// a few centimetres, so a large object's observation is trusted less, by what its own mesh
+/// says, instead of vetoing the true pose.
+#[must_use]
+pub fn log_position_term_with(
+    d2: f64,
+    sigma: f64,
+    cfg: &ObjectUpdateConfig,
+    described: bool,
+) -> f64 {
+    let broad = log_position_likelihood(d2, sigma);
     match cfg.precise {
         Some(p) if described => {
             let a = p.weight.ln() + log_position_likelihood(d2, p.sigma);
@@ -308,7 +328,15 @@ pub(crate) fn log_likelihood(
                 [o.x, o.y]
             };
             let d2 = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2);
-            if d2 <= gate2 {
+            let extent = index.extent_variance(k);
+            if extent > 0.0 {
+                // Eq. 4 widened by the object's extent, its gate with it.
+                let sigma = (cfg.sigma_position * cfg.sigma_position + extent).sqrt();
+                if d2 <= (cfg.gate_sigmas * sigma).powi(2) {
+                    let app = appearance.log_likelihood(n, o.class, view);
+                    row[col] = log_position_term_with(d2, sigma, cfg, described) + app + log_detect;
+                }
+            } else if d2 <= gate2 {
                 // Eq. 4 times the appearance term (Eq. 5 or Eq. 6–7).
                 let app = appearance.log_likelihood(n, o.class, view);
                 row[col] = log_position_term(d2, cfg, described) + app + log_detect;

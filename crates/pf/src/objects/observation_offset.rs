@@ -70,6 +70,19 @@ impl ObservationOffsets {
         }
     }
 
+    /// Per class, the mean square offset length over the view angles, `E_v |δ_c(v)|²`: how far
+    /// (squared) a partial view's `T̃` lies from the object's centre on average, which
+    /// [`crate::landmark_index::LandmarkIndex::set_extent_variances`] adds to Eq. 4's σ_T² when the
+    /// offsets themselves are not applied.
+    #[must_use]
+    pub fn second_moments(&self) -> Vec<f64> {
+        let bins = self.bins.max(1);
+        self.offsets
+            .chunks(bins)
+            .map(|c| c.iter().map(|o| o[0] * o[0] + o[1] * o[1]).sum::<f64>() / bins as f64)
+            .collect()
+    }
+
     /// The largest offset's length: the gate must reach this much farther.
     #[must_use]
     pub fn max_norm(&self) -> f64 {
