@@ -230,8 +230,18 @@ fn the_estimate_mcap_holds_every_topic_and_reads_back() {
     writer.finish().unwrap();
     assert_eq!(summary.scans, 20);
     let truth = Se2::new(1.5 + 1.9, 1.2, 0.3);
+    // The empty 6 × 4 m room looks the same turned by 180° about its centre: the scans cannot
+    // tell the truth from its twin, and which one the filter settles on is the seed's draw.
+    let twin = Se2::new(
+        6.0 - truth.x,
+        4.0 - truth.y,
+        truth.theta - std::f64::consts::PI,
+    );
     let est = last.unwrap();
-    assert!(est.distance(&truth) < 0.3, "{est:?} vs {truth:?}");
+    assert!(
+        est.distance(&truth) < 0.3 || est.distance(&twin) < 0.3,
+        "{est:?} vs {truth:?} or {twin:?}"
+    );
     let rec = read(&out, &|_| true, &ReadOptions::default()).unwrap();
     let count = |t: &str| rec.topic(t).map_or(0, |t| t.count);
     assert_eq!(count("/objloc/pose"), 20);

@@ -67,8 +67,9 @@ pub enum Source {
     Bag,
 }
 
-/// The `scan` preset as this experiment runs it: `particles`, `model`, and the settings chosen
-/// on the tuning windows (the even-numbered ones) of both logs.
+/// The `scan` preset as this experiment runs it: `particles` (after the preset's dense
+/// start), `model` and 60 beams; the preset's own settings (its start density) were chosen on
+/// the tuning windows (the even-numbered ones) of both logs.
 #[must_use]
 pub fn experiment_localizer_config(particles: usize, model: ScanModel) -> LocalizerConfig {
     let mut cfg = LocalizerConfig::preset(Preset::Scan);
@@ -144,8 +145,10 @@ pub struct CarmenGlobalResult {
     pub log: String,
     /// The scan model.
     pub model: String,
-    /// Particles.
+    /// Particles (after the first step).
     pub particles: usize,
+    /// Particles of the uniform start (the preset's start density times the free area).
+    pub start_particles: usize,
     /// Beams weighed per scan.
     pub beams: usize,
     /// Scans in the log.
@@ -404,6 +407,10 @@ pub fn run_carmen_global(
         }
         .to_string(),
         particles: lc.filter.particles,
+        start_particles: objloc_pf::filter::start_count(
+            &lc.filter,
+            &objloc_pf::free_space::FreeSpace::with_grid(&ObjectMap::over_grid(grid), grid),
+        ),
         beams: match lc.scan.model {
             ScanModel::LikelihoodField => lc.scan.likelihood_field.beams,
             ScanModel::Beam => lc.scan.beam.beams,

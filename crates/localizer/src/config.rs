@@ -316,6 +316,13 @@ const OBJLOC_PRECISE: PrecisePosition = PrecisePosition {
     weight: 0.2,
 };
 
+/// Particles per m² of free space at the `scan` preset's uniform start
+/// ([`FilterConfig::start_density`]; 325 000 over the intel map's 650 m²): with 2000 the
+/// first scan of a real log picks the truth out in 1–4 of 10 windows. Chosen on the tuning
+/// windows of `experiment carmen-global` (500, 1000 and 1500 tried; README, "Global
+/// localization on real laser logs").
+pub const SCAN_START_DENSITY: f64 = 500.0;
+
 impl Default for LocalizerConfig {
     /// The `objloc` preset.
     fn default() -> Self {
@@ -353,6 +360,10 @@ impl LocalizerConfig {
             },
             Preset::Scan => LocalizerConfig {
                 evidence: Evidence::Scan,
+                filter: FilterConfig {
+                    start_density: Some(SCAN_START_DENSITY),
+                    ..base.filter
+                },
                 ..base
             },
             Preset::Fused => LocalizerConfig {
@@ -402,6 +413,14 @@ impl LocalizerConfig {
             return bad(
                 "filter.particles",
                 &format!("must be at most {MAX_PARTICLES}"),
+            );
+        }
+        if let Some(d) = f.start_density
+            && !(d.is_finite() && d > 0.0)
+        {
+            return bad(
+                "filter.start_density",
+                "must be a positive density (particles per m²)",
             );
         }
         if !(f.update.sigma_position.is_finite() && f.update.sigma_position > 0.0) {
@@ -534,10 +553,10 @@ mod tests {
         assert!(!paper.objects.surface_offsets && paper.objects.precise.weight == 0.0);
         assert_eq!(ours.objects.appearance.class_blend, 0.3);
         assert_eq!(ours.filter, FilterConfig::default());
-        assert_eq!(
-            LocalizerConfig::preset(Preset::Scan).evidence,
-            Evidence::Scan
-        );
+        let scan = LocalizerConfig::preset(Preset::Scan);
+        assert_eq!(scan.evidence, Evidence::Scan);
+        assert_eq!(scan.filter.start_density, Some(SCAN_START_DENSITY));
+        assert_eq!(ours.filter.start_density, None);
     }
 
     #[test]

@@ -634,7 +634,22 @@ impl Localizer {
                 };
             }
         };
-        let report = if objects.is_some() {
+        let report = if let (Evidence::Scan, None, Some(beams), Some(map)) =
+            (evidence, objects, scan, scan_map)
+        {
+            // Scans alone: the scan's own evidence drives recovery.
+            scan_used = true;
+            self.filter.step_scan(odometry, |p| match model {
+                ScanModel::LikelihoodField => (
+                    map.field.update(p, beams),
+                    map.field.end_points(beams).len(),
+                ),
+                ScanModel::Beam => (
+                    map.beam.update(p, beams),
+                    beams.spread(map.beam.config().beams, true).len(),
+                ),
+            })
+        } else if objects.is_some() {
             self.filter
                 .step_with(odometry, &positions, &appearance, |p| {
                     weigh_scan(p, &mut scan_used);

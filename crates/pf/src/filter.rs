@@ -4,7 +4,7 @@
 use crate::anchor_estimate::{Estimate, EstimateConfig, estimate_pose};
 use crate::augmented_mcl::{LikelihoodAverages, RecoveryConfig};
 use crate::free_space::FreeSpace;
-use crate::global_initialization::{InitError, draw_free_pose, initialize_uniform};
+use crate::global_initialization::{InitError, draw_free_pose, draw_uniform, initialize_uniform};
 use crate::health::{Health, HealthConfig, HealthMonitor};
 use crate::kld_sampling::{KldConfig, grow_for_injections, resample_kld};
 use crate::landmark_index::LandmarkIndex;
@@ -13,7 +13,7 @@ use crate::object_update::{ObjectUpdateConfig, UpdateOutcome, update_weights};
 use crate::observation_seeding::seed_from_observations;
 use crate::particles::Particles;
 use crate::prediction::predict;
-use crate::resampling::resample_if_needed;
+use crate::resampling::{comb_offset, resample_if_needed, resample_systematic_count};
 use objloc_core::Se2;
 use objloc_core::dataset::Dataset;
 use objloc_core::object_map::ObjectMap;
@@ -28,6 +28,13 @@ use serde::{Deserialize, Serialize};
 pub struct FilterConfig {
     /// Number of particles J (2000 in GLSOR-3D).
     pub particles: usize,
+    /// Particles per m² of free space at the uniform start, when global localization needs
+    /// more than `J` to begin with: the first scan can only pick the truth out if some
+    /// particle starts near it, which 2000 particles over hundreds of m² and 2π rarely do
+    /// (Fox 2003 and ROS AMCL start with their maximum count and shrink). The start draws
+    /// `max(J, density · area)` particles (at most [`MAX_START_PARTICLES`]) and the first
+    /// resampling draws `J` of them (or the KLD sample size); `None`: start with `J`.
+    pub start_density: Option<f64>,
     /// The motion model's α1..α4.
     pub odometry: OdometryNoise,
     /// The object update.
@@ -49,6 +56,7 @@ impl Default for FilterConfig {
     fn default() -> Self {
         FilterConfig {
             particles: 2000,
+            start_density: None,
             odometry: OdometryNoise::default(),
             update: ObjectUpdateConfig::default(),
             resample_threshold: 0.5,
@@ -57,6 +65,22 @@ impl Default for FilterConfig {
             health: HealthConfig::default(),
             kld: None,
         }
+    }
+}
+
+/// The most particles a dense start ([`FilterConfig::start_density`]) draws.
+pub const MAX_START_PARTICLES: usize = 4_000_000;
+
+/// The particles the uniform start draws: `J`, or with a start density
+/// `max(J, density · area)` up to [`MAX_START_PARTICLES`].
+#[must_use]
+pub fn start_count(cfg: &FilterConfig, free: &FreeSpace) -> usize {
+    match cfg.start_density {
+        Some(d) if d.is_finite() && d > 0.0 => {
+            let n = (d * free.area()).ceil().min(MAX_START_PARTICLES as f64) as usize;
+            n.max(cfg.particles)
+        }
+        _ => cfg.particles,
     }
 }
 
@@ -110,7 +134,7 @@ impl ParticleFilter {
         cfg: FilterConfig,
         seed: u64,
     ) -> Result<Self, InitError> {
-        let particles = initialize_uniform(&free, cfg.particles, seed)?;
+        let particles = initialize_uniform(&free, start_count(&cfg, &free), seed)?;
         let index = LandmarkIndex::new(map, cfg.update.gate_radius());
         Ok(ParticleFilter {
             cfg,
@@ -206,6 +230,41 @@ impl ParticleFilter {
         self.step_inner(odometry, &[], &Appearance::None, update, false)
     }
 
+    /// A step on a planar scan: [`Self::step_other_sensor`] with `weigh` as the update, and
+    /// with [`RecoveryConfig::from_scans`] augmented-MCL recovery (Probabilistic Robotics
+    /// Table 8.3) driven by the scan's own evidence. `weigh` reweights any particle set by the scan and returns the outcome and the
+    /// beams it weighed (the averages track the per-beam geometric mean likelihood).
+    ///
+    /// With a [`FilterConfig::start_density`], recovery is sensor resetting (Lenser and Veloso
+    /// 2000) by importance sampling: as many uniform poses as the dense start drew are weighed
+    /// by the scan, and the injected particles are drawn from them by those weights, so they
+    /// land where the scan fits the map rather than anywhere; without one they are uniform.
+    pub fn step_scan(
+        &mut self,
+        odometry: Se2,
+        weigh: impl Fn(&mut Particles) -> (UpdateOutcome, usize),
+    ) -> StepReport {
+        let mut outcome = None;
+        let mut report = self.step_inner(
+            odometry,
+            &[],
+            &Appearance::None,
+            |p| outcome = Some(weigh(p)),
+            false,
+        );
+        if let Some((update, beams)) = outcome {
+            report.update = update;
+            let t = report.step as u64;
+            report.injected = self.recover_by_scan(&update, beams, &weigh, t);
+            if let Some(kld) = &self.cfg.kld
+                && report.injected > 0
+            {
+                grow_for_injections(&mut self.particles, kld, self.seed, t);
+            }
+        }
+        report
+    }
+
     fn step_inner(
         &mut self,
         odometry: Se2,
@@ -257,6 +316,12 @@ impl ParticleFilter {
         };
         let resampled = match &self.cfg.kld {
             Some(kld) => resample_kld(&mut self.particles, kld, self.seed, t) > 0,
+            // The start's larger set goes down to J at the first step, whatever its ESS.
+            None if self.particles.len() != self.cfg.particles => {
+                let u = comb_offset(self.seed, t);
+                resample_systematic_count(&mut self.particles, self.cfg.particles, u);
+                true
+            }
             None => resample_if_needed(
                 &mut self.particles,
                 self.cfg.resample_threshold,
@@ -335,6 +400,55 @@ impl ParticleFilter {
         for p in &poses {
             let j = rng.random_range(0..self.particles.len());
             self.particles.set_pose(j, *p);
+            self.particles.weight[j] = w;
+        }
+        let total: f64 = self.particles.weight.iter().sum();
+        self.particles.weight.iter_mut().for_each(|v| *v /= total);
+        poses.len()
+    }
+}
+
+impl ParticleFilter {
+    /// Augmented MCL on a scan's evidence; returns the particles replaced.
+    fn recover_by_scan(
+        &mut self,
+        update: &UpdateOutcome,
+        beams: usize,
+        weigh: &impl Fn(&mut Particles) -> (UpdateOutcome, usize),
+        t: u64,
+    ) -> usize {
+        let Some(rc) = self.cfg.recovery.filter(|rc| rc.from_scans) else {
+            return 0;
+        };
+        let mut share = self.averages.update(&rc, update.log_evidence, beams);
+        if update.degenerate {
+            share = rc.max_injection;
+        }
+        let n = (share * self.particles.len() as f64).round() as usize;
+        if n == 0 {
+            return 0;
+        }
+        let drawn = match self.cfg.start_density {
+            Some(_) => draw_uniform(
+                &self.free,
+                start_count(&self.cfg, &self.free),
+                self.seed,
+                &[label::INJECT, t, 1],
+            )
+            .map(|mut candidates| {
+                weigh(&mut candidates);
+                let u = stream(self.seed, &[label::INJECT, t, 2]).random::<f64>();
+                resample_systematic_count(&mut candidates, n, u);
+                candidates
+            }),
+            None => draw_uniform(&self.free, n, self.seed, &[label::INJECT, t, 1]),
+        };
+        let Ok(poses) = drawn else { return 0 };
+        let mut rng = stream(self.seed, &[label::INJECT, t]);
+        let w = 1.0 / self.particles.len() as f64;
+        for k in 0..poses.len() {
+            let j = rng.random_range(0..self.particles.len());
+            self.particles.set_pose(j, poses.pose(k));
             self.particles.weight[j] = w;
         }
         let total: f64 = self.particles.weight.iter().sum();

@@ -124,7 +124,7 @@ pub use scan::{scan_beam_model, scan_beams, scan_distance_field, scan_likelihood
 pub use anchor_estimate::{Estimate, EstimateConfig};
 pub use assignment_permanent::Association;
 pub use augmented_mcl::RecoveryConfig;
-pub use filter::{FilterConfig, ParticleFilter, StepReport, run_dataset};
+pub use filter::{FilterConfig, MAX_START_PARTICLES, ParticleFilter, StepReport, run_dataset};
 pub use health::{FailureCause, Health, HealthConfig};
 pub use kld_sampling::KldConfig;
 pub use landmark_likelihood::{Appearance, UpdateModel};

@@ -51,12 +51,14 @@ pub struct BenchReport {
     /// One `Localizer` scan step (odometry motion model, likelihood-field sensor model over 60
     /// beams, resampling, estimate and hypotheses) with 2 000 particles, on the real Intel
     /// lab log and its map ray-cast from the corrected poses (`objloc map from-carmen`); the
-    /// median over consecutive scans of the log after 20 scans of global localization. `None`
+    /// median over consecutive scans of the log after 20 scans of global localization (the
+    /// `scan` preset's settings, but 2 000 particles from the start, no dense start). `None`
     /// when `../shared/data/laser/intel-corrected.log.gz` is absent. nav2_amcl's own step at
     /// this size is 8.4–10.7 ms on this machine, Beluga's 3.9–5.0 ms (DESIGN.md).
     pub scan_step_ms_2k_60beams: Option<f64>,
-    /// How many times faster than real time a 10 Hz laser recording is localized at that
-    /// step time (100 ms / `scan_step_ms_2k_60beams`).
+    /// How many times faster than real time a 10 Hz laser recording is localized: the whole
+    /// intel log (910 scans, taken as 91 s at 10 Hz) through the same Localizer, its recorded
+    /// duration over the wall time of all its steps (odometry and scan, global phase included).
     pub scan_realtime_factor_10hz: Option<f64>,
     /// The machine.
     pub machine: Machine,
@@ -105,8 +107,10 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         scan_realtime_factor_10hz: None,
         machine,
     };
-    report.scan_step_ms_2k_60beams = scan_step_ms(reps(60, 300))?;
-    report.scan_realtime_factor_10hz = report.scan_step_ms_2k_60beams.map(|ms| 100.0 / ms);
+    if let Some((ms, factor)) = scan_step_ms(reps(60, 300))? {
+        report.scan_step_ms_2k_60beams = Some(ms);
+        report.scan_realtime_factor_10hz = Some(factor);
+    }
     let cores = report.machine.cores as f64;
     report.machine.cpu_share = process_cpu_s()
         .zip(cpu0)
@@ -230,8 +234,9 @@ pub fn intel_log() -> Option<std::path::PathBuf> {
     p.exists().then_some(p)
 }
 
-/// [`BenchReport::scan_step_ms_2k_60beams`]: the median of `reps` Localizer scan steps.
-fn scan_step_ms(reps: usize) -> anyhow::Result<Option<f64>> {
+/// [`BenchReport::scan_step_ms_2k_60beams`] and [`BenchReport::scan_realtime_factor_10hz`]:
+/// the whole intel log through one Localizer, every step timed.
+fn scan_step_ms(reps: usize) -> anyhow::Result<Option<(f64, f64)>> {
     use objloc_eval::carmen_global::{experiment_localizer_config, grid_map_bundle, planar_scan};
     use objloc_localizer::Localizer;
     use objloc_localizer::config::ScanModel;
@@ -242,21 +247,31 @@ fn scan_step_ms(reps: usize) -> anyhow::Result<Option<f64>> {
         return Ok(None);
     };
     let (log, grid) = super::map::carmen_map(&path, 0.05, 30.0)?;
-    let cfg = experiment_localizer_config(2_000, ScanModel::LikelihoodField);
+    let mut cfg = experiment_localizer_config(2_000, ScanModel::LikelihoodField);
+    // 2 000 particles from the first step on: the dense global start is not what is measured.
+    cfg.filter.start_density = None;
     let map = grid_map_bundle(&grid);
     let mut loc = Localizer::new(map, cfg, 1)?;
     let warmup = 20;
     let mut times = Vec::new();
-    for (k, s) in log.scans.iter().take(warmup + reps).enumerate() {
+    let mut total = 0.0;
+    let scans = log.scans.len().max(warmup + reps);
+    for (k, s) in log.scans.iter().take(scans).enumerate() {
+        // The log as a 10 Hz recording.
         let stamp = k as f64 * 0.1;
         let scan = planar_scan(s, log.max_range_m, 0.05);
         let start = Instant::now();
         loc.odometry(stamp, s.odometry.unwrap_or(s.flaser_odom))?;
         black_box(loc.scan(stamp, &scan)?);
-        if k >= warmup {
-            times.push(start.elapsed().as_secs_f64() * 1e3);
+        let dt = start.elapsed().as_secs_f64();
+        total += dt;
+        if k >= warmup && times.len() < reps {
+            times.push(dt * 1e3);
         }
     }
     times.sort_by(f64::total_cmp);
-    Ok(times.get(times.len() / 2).copied())
+    let recorded = log.scans.len().min(scans) as f64 * 0.1;
+    Ok(times
+        .get(times.len() / 2)
+        .map(|&ms| (ms, recorded / total.max(1e-12))))
 }

@@ -54,6 +54,28 @@ impl FreeSpace {
         &self.map
     }
 
+    /// The area of `S` (m²): with a grid, its cells whose centre is in `S`; without, the
+    /// bounds rectangle (footprints and polygons aside).
+    #[must_use]
+    pub fn area(&self) -> f64 {
+        match &self.grid {
+            Some(g) => {
+                let mut cells = 0usize;
+                for j in 0..g.height as i64 {
+                    for i in 0..g.width as i64 {
+                        let [x, y] = g.cell_center(i, j);
+                        cells += usize::from(g.cell(i, j) == Cell::Free && self.contains(x, y));
+                    }
+                }
+                cells as f64 * g.resolution * g.resolution
+            }
+            None => {
+                let b = &self.map.bounds;
+                (b.max[0] - b.min[0]).max(0.0) * (b.max[1] - b.min[1]).max(0.0)
+            }
+        }
+    }
+
     /// True when a robot at `(x, y)` is in `S`; agrees with [`ObjectMap::is_free`].
     #[must_use]
     pub fn contains(&self, x: f64, y: f64) -> bool {

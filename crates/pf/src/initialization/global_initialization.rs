@@ -37,6 +37,17 @@ pub fn initialize_uniform(
     count: usize,
     seed: u64,
 ) -> Result<Particles, InitError> {
+    draw_uniform(free, count, seed, &[label::INIT])
+}
+
+/// [`initialize_uniform`] with chunk `c`'s draws from the random stream `(seed, path…, c)`,
+/// for uniform sets drawn after the start (recovery's candidates).
+pub fn draw_uniform(
+    free: &FreeSpace,
+    count: usize,
+    seed: u64,
+    path: &[u64],
+) -> Result<Particles, InitError> {
     if count == 0 {
         return Err(InitError::NoParticles);
     }
@@ -47,7 +58,9 @@ pub fn initialize_uniform(
             .zip(p.theta.par_chunks_mut(CHUNK))
             .enumerate()
             .map(|(c, ((xs, ys), ts))| {
-                let mut rng = stream(seed, &[label::INIT, c as u64]);
+                let mut key = path.to_vec();
+                key.push(c as u64);
+                let mut rng = stream(seed, &key);
                 let mut tried = 0usize;
                 for j in 0..xs.len() {
                     let (pose, draws) = draw_free_pose(free, &mut rng);

@@ -22,6 +22,11 @@ pub struct RecoveryConfig {
     pub from_observations: f64,
     /// Share of the particles re-drawn from the first frame that has observations.
     pub initial_seeding: f64,
+    /// Also on steps weighed by a planar scan alone
+    /// ([`crate::ParticleFilter::step_scan`]), driven by the scan's evidence. Off: on the
+    /// tuning windows of `experiment carmen-global` it did not raise the success rate, and with
+    /// a dense start every injection weighs as many candidates as the start drew.
+    pub from_scans: bool,
 }
 
 impl Default for RecoveryConfig {
@@ -32,6 +37,7 @@ impl Default for RecoveryConfig {
             max_injection: 0.25,
             from_observations: 0.9,
             initial_seeding: 0.5,
+            from_scans: false,
         }
     }
 }
