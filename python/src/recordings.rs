@@ -125,6 +125,8 @@ impl TopicArgs {
             odom: self.odom,
             scan: self.scan,
             detections: self.detections,
+            depth: None,
+            camera_info: None,
             tf: self.tf,
             tf_static: self.tf_static,
         }
@@ -243,6 +245,7 @@ fn finish(
     d.set_item("odometry", s.odometry)?;
     d.set_item("scans", s.scans)?;
     d.set_item("detections", s.detections)?;
+    d.set_item("depth_frames", s.depth_frames)?;
     d.set_item("transforms", s.transforms)?;
     d.set_item("skipped", s.skipped.clone())?;
     d.set_item("gaps", s.gaps.clone())?;

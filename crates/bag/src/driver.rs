@@ -12,13 +12,19 @@
 //! is counted (the estimate carries on from odometry). Both appear in the [`Summary`].
 
 use crate::error::BagError;
-use crate::msg::{Detection3DArray, LaserScan, Message, MessageType, Time, Transform};
+use crate::msg::{
+    CameraInfo, Detection3DArray, Image, LaserScan, Message, MessageType, Time, Transform,
+};
 use crate::recording::Recording;
+use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
 use objloc_core::Se2;
+use objloc_core::camera::CameraIntrinsics;
 use objloc_core::tum::yaw_from_quaternion;
 use objloc_localizer::{
     DetectedClass, Detection, Localizer, LocalizerError, LocalizerEstimate, PlanarScan,
 };
+use objloc_mesh::DepthImage;
+use objloc_perception::partial_view::FrameCamera;
 use std::collections::{BTreeMap, HashMap};
 
 /// One message of a recording, on its topic.
@@ -47,6 +53,11 @@ pub struct Topics {
     pub scan: Option<String>,
     /// `vision_msgs/Detection3DArray` (required when given).
     pub detections: Option<String>,
+    /// `sensor_msgs/Image` depth frames, `16UC1` millimetres or `32FC1` metres (required when
+    /// given), perceived by the localizer as a depth camera's frames.
+    pub depth: Option<String>,
+    /// `sensor_msgs/CameraInfo` of the depth frames (required with `depth`).
+    pub camera_info: Option<String>,
     /// Dynamic transforms (optional).
     pub tf: String,
     /// Static transforms (optional).
@@ -59,6 +70,8 @@ impl Default for Topics {
             odom: "/odom".into(),
             scan: Some("/scan".into()),
             detections: None,
+            depth: None,
+            camera_info: None,
             tf: "/tf".into(),
             tf_static: "/tf_static".into(),
         }
@@ -74,6 +87,12 @@ impl Topics {
         if let Some(d) = &self.detections {
             out.push((d, MessageType::Detections));
         }
+        if let Some(d) = &self.depth {
+            out.push((d, MessageType::Image));
+        }
+        if let Some(c) = &self.camera_info {
+            out.push((c, MessageType::CameraInfo));
+        }
         out
     }
 
@@ -85,6 +104,8 @@ impl Topics {
             || topic == self.tf_static
             || self.scan.as_deref() == Some(topic)
             || self.detections.as_deref() == Some(topic)
+            || self.depth.as_deref() == Some(topic)
+            || self.camera_info.as_deref() == Some(topic)
     }
 }
 
@@ -216,6 +237,8 @@ pub struct Summary {
     pub scans: usize,
     /// Detection arrays weighed.
     pub detections: usize,
+    /// Depth frames perceived and weighed.
+    pub depth_frames: usize,
     /// Transform messages read.
     pub transforms: usize,
     /// Skipped inputs, by reason.
@@ -262,6 +285,8 @@ pub fn planar_yaw(q: [f64; 4]) -> f64 {
 #[derive(Debug, Default)]
 pub struct FrameTree {
     parent: HashMap<String, (String, Se2, f64)>,
+    /// The same transforms in full (roll and pitch kept), for cameras.
+    full: HashMap<String, Isometry3<f64>>,
 }
 
 impl FrameTree {
@@ -269,6 +294,14 @@ impl FrameTree {
     pub fn add(&mut self, transforms: &[Transform]) {
         for t in transforms {
             let pose = Se2::new(t.translation[0], t.translation[1], planar_yaw(t.rotation));
+            let [x, y, z, w] = t.rotation;
+            self.full.insert(
+                t.child_frame_id.trim_start_matches('/').to_string(),
+                Isometry3::from_parts(
+                    Translation3::new(t.translation[0], t.translation[1], t.translation[2]),
+                    UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)),
+                ),
+            );
             self.parent.insert(
                 t.child_frame_id.trim_start_matches('/').to_string(),
                 (
@@ -293,6 +326,23 @@ impl FrameTree {
             let (parent, t, tz) = self.parent.get(f)?;
             pose = *t * pose;
             z += tz;
+            f = parent;
+        }
+        None
+    }
+
+    /// `frame` in `base` in full 3D (a camera's optical frame, tilted and rolled), following
+    /// parents; `None` when no chain links them.
+    #[must_use]
+    pub fn lookup_3d(&self, base: &str, frame: &str) -> Option<Isometry3<f64>> {
+        let (base, mut f) = (base.trim_start_matches('/'), frame.trim_start_matches('/'));
+        let mut pose = Isometry3::identity();
+        for _ in 0..64 {
+            if f == base {
+                return Some(pose);
+            }
+            let (parent, _, _) = self.parent.get(f)?;
+            pose = self.full[f] * pose;
             f = parent;
         }
         None
@@ -361,6 +411,75 @@ pub fn detections(m: &Detection3DArray, robot_from_frame: (Se2, f64)) -> Vec<Det
         .collect()
 }
 
+/// A `sensor_msgs/Image` depth frame in metres (0 = no data): `16UC1` in millimetres (as
+/// OpenNI and RealSense drivers publish it), `32FC1` in metres (NaN and ∞ become 0), either
+/// byte order, rows `step` bytes apart.
+///
+/// # Errors
+/// Another encoding, or fewer bytes than the size and step say, as what is wrong.
+pub fn depth_image(m: &Image) -> Result<DepthImage, String> {
+    let bytes = match m.encoding.as_str() {
+        "16UC1" | "mono16" => 2,
+        "32FC1" => 4,
+        other => {
+            return Err(format!(
+                "depth encoding `{other}`, expected 16UC1 (millimetres) or 32FC1 (metres)"
+            ));
+        }
+    };
+    let (w, h) = (m.width as usize, m.height as usize);
+    let step = m.step as usize;
+    if w == 0 || h == 0 || step < w * bytes || m.data.len() < step * (h - 1) + w * bytes {
+        return Err(format!(
+            "{}×{} pixels of {bytes} bytes with a {step}-byte step need {} bytes, the message has {}",
+            m.width,
+            m.height,
+            step * h.saturating_sub(1) + w * bytes,
+            m.data.len()
+        ));
+    }
+    let big = m.is_bigendian != 0;
+    let mut out = DepthImage::new(m.width, m.height);
+    for v in 0..h {
+        let row = &m.data[v * step..v * step + w * bytes];
+        for (u, px) in row.chunks_exact(bytes).enumerate() {
+            let d = if bytes == 2 {
+                let raw = [px[0], px[1]];
+                let mm = if big {
+                    u16::from_be_bytes(raw)
+                } else {
+                    u16::from_le_bytes(raw)
+                };
+                // Rounded once, from the exact millimetres: the f32 nearest mm / 1000.
+                (f64::from(mm) / 1000.0) as f32
+            } else {
+                let raw = [px[0], px[1], px[2], px[3]];
+                let m = if big {
+                    f32::from_be_bytes(raw)
+                } else {
+                    f32::from_le_bytes(raw)
+                };
+                if m.is_finite() && m > 0.0 { m } else { 0.0 }
+            };
+            out.data[v * w + u] = d;
+        }
+    }
+    Ok(out)
+}
+
+/// The pinhole intrinsics of a `sensor_msgs/CameraInfo` (its `K`), for its image size.
+#[must_use]
+pub fn camera_intrinsics(m: &CameraInfo) -> CameraIntrinsics {
+    CameraIntrinsics {
+        width: m.width,
+        height: m.height,
+        fx: m.k[0],
+        fy: m.k[4],
+        cx: m.k[2],
+        cy: m.k[5],
+    }
+}
+
 /// Feeds `events` (in stamp order, see [`order`]) to `localizer`, calling `each` after every
 /// sensor step; an `Err` from it stops the run.
 pub fn drive(
@@ -379,6 +498,7 @@ pub fn drive(
         }
     }
     let mut odom: Option<(String, String, Se2)> = None;
+    let mut intrinsics: Option<CameraIntrinsics> = None;
     let skip = |summary: &mut Summary, why: String| *summary.skipped.entry(why).or_default() += 1;
     for e in events {
         let stamp = e.stamp();
@@ -431,6 +551,44 @@ pub fn drive(
                 (
                     localizer.scan(s, &planar_scan(m, extrinsic)),
                     &mut summary.scans,
+                )
+            }
+            Message::CameraInfo(m) if topics.camera_info.as_deref() == Some(e.topic.as_str()) => {
+                intrinsics = Some(camera_intrinsics(m));
+                continue;
+            }
+            Message::Image(m) if topics.depth.as_deref() == Some(e.topic.as_str()) => {
+                let Some(k) = intrinsics else {
+                    skip(
+                        &mut summary,
+                        format!("{}: before the first camera info", e.topic),
+                    );
+                    continue;
+                };
+                let base = base_frame(options, odom.as_ref());
+                let frame = &m.header.frame_id;
+                let Some(robot_from_camera) = tree.lookup_3d(&base, frame) else {
+                    return Err(tree.missing(&e.topic, s, frame, base));
+                };
+                let unusable = |what: String| BagError::Unusable {
+                    topic: e.topic.clone(),
+                    stamp: s,
+                    what,
+                };
+                let depth = depth_image(m).map_err(unusable)?;
+                if (depth.width, depth.height) != (k.width, k.height) {
+                    return Err(unusable(format!(
+                        "a {}×{} image, but the camera info is for {}×{}",
+                        depth.width, depth.height, k.width, k.height
+                    )));
+                }
+                let camera = FrameCamera {
+                    intrinsics: k,
+                    robot_from_camera,
+                };
+                (
+                    localizer.depth(s, &depth, &camera),
+                    &mut summary.depth_frames,
                 )
             }
             Message::Detections(m) if topics.detections.as_deref() == Some(e.topic.as_str()) => {

@@ -254,7 +254,9 @@ impl MessageType {
             MessageType::Odometry => "odometry (motion)",
             MessageType::Tf => "transforms (sensor extrinsics)",
             MessageType::LaserScan => "scan evidence (needs --grid)",
-            MessageType::Image => "depth frames (16UC1 mm, 32FC1 m) — read, not yet localized",
+            MessageType::Image => {
+                "depth frames (16UC1 mm, 32FC1 m): objects and their planar scan, with --depth-topic"
+            }
             MessageType::CameraInfo => "camera intrinsics for depth frames",
             MessageType::Detections => "object detections (needs an object map)",
         }

@@ -28,6 +28,14 @@ pub struct RecordingArgs {
     /// Bag: a `vision_msgs/Detection3DArray` topic, weighed against the object map.
     #[arg(long)]
     pub detections_topic: Option<String>,
+    /// Bag: a `sensor_msgs/Image` depth topic (`16UC1` mm or `32FC1` m), perceived as a depth
+    /// camera's frames: objects segmented and described (with `--models`), and its planar scan
+    /// weighed against `--grid`.
+    #[arg(long)]
+    pub depth_topic: Option<String>,
+    /// Bag: the depth frames' `sensor_msgs/CameraInfo` (with `--depth-topic`).
+    #[arg(long, default_value = "/camera/depth/camera_info")]
+    pub camera_info_topic: String,
     /// Bag: the dynamic transforms.
     #[arg(long, default_value = "/tf")]
     pub tf_topic: String,
@@ -74,13 +82,17 @@ pub fn localize(a: &Args) -> anyhow::Result<()> {
         odom: r.odom_topic.clone(),
         scan: (r.scan_topic != "none").then(|| r.scan_topic.clone()),
         detections: r.detections_topic.clone(),
+        depth: r.depth_topic.clone(),
+        camera_info: r.depth_topic.as_ref().map(|_| r.camera_info_topic.clone()),
         tf: r.tf_topic.clone(),
         tf_static: r.tf_static_topic.clone(),
     };
     let read_start = Instant::now();
     let (events, ordering, ground_truth, adjusted) = if let Some(log) = &a.carmen {
-        if a.recording.detections_topic.is_some() {
-            anyhow::bail!("--detections-topic is for --bag; a CARMEN log has scans only");
+        if a.recording.detections_topic.is_some() || a.recording.depth_topic.is_some() {
+            anyhow::bail!(
+                "--detections-topic and --depth-topic are for --bag; a CARMEN log has scans only"
+            );
         }
         let log = read_carmen(log, &CarmenOptions::default())?;
         let rec = carmen_events(&log);
@@ -169,10 +181,11 @@ pub fn localize(a: &Args) -> anyhow::Result<()> {
         w.finish()?;
     }
     outln!(
-        "{} steps ({} scans, {} detection arrays) from {} odometry messages, {} transform messages; {:.1} s of recording",
+        "{} steps ({} scans, {} detection arrays, {} depth frames) from {} odometry messages, {} transform messages; {:.1} s of recording",
         estimates.len(),
         summary.scans,
         summary.detections,
+        summary.depth_frames,
         summary.odometry,
         summary.transforms,
         summary.span.map_or(0.0, |(a, b)| b - a)
