@@ -629,17 +629,9 @@ fn dashed(points: &[(f64, f64)], color: RGBColor) -> Vec<PathElement<(f64, f64)>
 #[cfg(test)]
 mod tests {
     use super::super::map_canvas::{LEGEND_WIDTH, canvas_size};
+    use super::super::tests::decode;
     use super::*;
     use objloc_hybrid::experiment::{HybridExperimentConfig, run_experiment};
-
-    fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
-        let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-        let mut reader = dec.read_info().unwrap();
-        let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-        let info = reader.next_frame(&mut buf).unwrap();
-        buf.truncate(info.buffer_size());
-        (info.width, info.height, buf)
-    }
 
     fn has(px: &[u8], c: RGBColor) -> bool {
         px.chunks(3).any(|p| p == [c.0, c.1, c.2])

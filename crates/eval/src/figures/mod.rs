@@ -132,11 +132,13 @@ mod tests {
     use objloc_core::object_map::{Bounds, MAP_VERSION, MapObject, ObjectMap};
     use objloc_pf::Particles;
 
-    fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
+    /// A written PNG's width, height and pixels, for the figure tests of every module.
+    pub(super) fn decode(path: &Path) -> (u32, u32, Vec<u8>) {
         let dec = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
         let mut reader = dec.read_info().unwrap();
         let mut buf = vec![0; reader.output_buffer_size().unwrap()];
         let info = reader.next_frame(&mut buf).unwrap();
+        buf.truncate(info.buffer_size());
         (info.width, info.height, buf)
     }
 
