@@ -296,6 +296,8 @@ class Localizer:
         odom_topic: str = "/odom",
         scan_topic: Optional[str] = "/scan",
         detections_topic: Optional[str] = None,
+        depth_topic: Optional[str] = None,
+        camera_info_topic: str = "/camera/depth/camera_info",
         tf_topic: str = "/tf",
         tf_static_topic: str = "/tf_static",
         base_frame: Optional[str] = None,

@@ -541,12 +541,14 @@ impl Localizer {
     /// Localizes from a robot recording, as `objloc localize --bag` does: a ROS 2 bag (MCAP) or
     /// a ROS 1 bag, its messages in stamp order through the one driver — odometry
     /// (`nav_msgs/Odometry`), scans (`sensor_msgs/LaserScan`, placed on the robot by `/tf_static`
-    /// or `/tf`), detections (`vision_msgs/Detection3DArray`, when `detections_topic` is given).
+    /// or `/tf`), detections (`vision_msgs/Detection3DArray`, when `detections_topic` is given),
+    /// depth frames (`sensor_msgs/Image` 16UC1 or 32FC1 with the `sensor_msgs/CameraInfo` of
+    /// `camera_info_topic`, when `depth_topic` is given: perceived as `depth` perceives them).
     /// `scan_topic=None` reads no scan. Returns `(estimates, summary)`: one `Estimate` per sensor
     /// step, and a dict of what was used and skipped (`odometry`, `scans`, `detections`,
-    /// `transforms`, `skipped`, `gaps`, `span`). Raises `objloc.FormatError` for a damaged
+    /// `depth_frames`, `transforms`, `skipped`, `gaps`, `span`). Raises `objloc.FormatError` for a damaged
     /// file, `objloc.RecordingError` for a missing topic or transform.
-    #[pyo3(signature = (path, *, odom_topic="/odom".to_string(), scan_topic=Some("/scan".to_string()), detections_topic=None, tf_topic="/tf".to_string(), tf_static_topic="/tf_static".to_string(), base_frame=None, laser_at_base=false, max_gap=5.0, particles=false))]
+    #[pyo3(signature = (path, *, odom_topic="/odom".to_string(), scan_topic=Some("/scan".to_string()), detections_topic=None, depth_topic=None, camera_info_topic="/camera/depth/camera_info".to_string(), tf_topic="/tf".to_string(), tf_static_topic="/tf_static".to_string(), base_frame=None, laser_at_base=false, max_gap=5.0, particles=false))]
     #[allow(clippy::too_many_arguments)]
     fn replay_bag(
         &mut self,
@@ -555,6 +557,8 @@ impl Localizer {
         odom_topic: String,
         scan_topic: Option<String>,
         detections_topic: Option<String>,
+        depth_topic: Option<String>,
+        camera_info_topic: String,
         tf_topic: String,
         tf_static_topic: String,
         base_frame: Option<String>,
@@ -566,6 +570,8 @@ impl Localizer {
             odom: odom_topic,
             scan: scan_topic,
             detections: detections_topic,
+            camera_info: depth_topic.as_ref().map(|_| camera_info_topic),
+            depth: depth_topic,
             tf: tf_topic,
             tf_static: tf_static_topic,
         };

@@ -115,6 +115,8 @@ pub struct TopicArgs {
     pub odom: String,
     pub scan: Option<String>,
     pub detections: Option<String>,
+    pub depth: Option<String>,
+    pub camera_info: Option<String>,
     pub tf: String,
     pub tf_static: String,
 }
@@ -125,8 +127,8 @@ impl TopicArgs {
             odom: self.odom,
             scan: self.scan,
             detections: self.detections,
-            depth: None,
-            camera_info: None,
+            depth: self.depth,
+            camera_info: self.camera_info,
             tf: self.tf,
             tf_static: self.tf_static,
         }

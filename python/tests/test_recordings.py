@@ -59,6 +59,9 @@ def test_bag_errors_are_typed(fixtures, tmp_path):
     loc = objloc.Localizer(None, config="scan", grid=grid, seed=1)
     with pytest.raises(objloc.RecordingError, match="/no_such_scan"):
         loc.replay_bag(fixtures / "tiny.mcap", scan_topic="/no_such_scan")
+    # Depth frames are asked for by topic, with their camera info: a bag without either says so.
+    with pytest.raises(objloc.RecordingError, match="/camera/depth/image_raw"):
+        loc.replay_bag(fixtures / "tiny.mcap", depth_topic="/camera/depth/image_raw")
     bad = tmp_path / "not-a-bag.mcap"
     bad.write_bytes(b"hello, world")
     with pytest.raises(objloc.FormatError, match="not-a-bag.mcap"):
