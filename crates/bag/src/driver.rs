@@ -284,9 +284,9 @@ pub fn planar_yaw(q: [f64; 4]) -> f64 {
 /// Planar transforms between frames, from TF messages.
 #[derive(Debug, Default)]
 pub struct FrameTree {
-    parent: HashMap<String, (String, Se2, f64)>,
-    /// The same transforms in full (roll and pitch kept), for cameras.
-    full: HashMap<String, Isometry3<f64>>,
+    /// Per child frame: its parent, its planar pose and height there, and the same transform
+    /// in full (roll and pitch kept, for cameras).
+    parent: HashMap<String, (String, Se2, f64, Isometry3<f64>)>,
 }
 
 impl FrameTree {
@@ -295,19 +295,16 @@ impl FrameTree {
         for t in transforms {
             let pose = Se2::new(t.translation[0], t.translation[1], planar_yaw(t.rotation));
             let [x, y, z, w] = t.rotation;
-            self.full.insert(
-                t.child_frame_id.trim_start_matches('/').to_string(),
-                Isometry3::from_parts(
-                    Translation3::new(t.translation[0], t.translation[1], t.translation[2]),
-                    UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)),
-                ),
-            );
             self.parent.insert(
                 t.child_frame_id.trim_start_matches('/').to_string(),
                 (
                     t.header.frame_id.trim_start_matches('/').to_string(),
                     pose,
                     t.translation[2],
+                    Isometry3::from_parts(
+                        Translation3::new(t.translation[0], t.translation[1], t.translation[2]),
+                        UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z)),
+                    ),
                 ),
             );
         }
@@ -323,7 +320,7 @@ impl FrameTree {
             if f == base {
                 return Some((pose, z));
             }
-            let (parent, t, tz) = self.parent.get(f)?;
+            let (parent, t, tz, _) = self.parent.get(f)?;
             pose = *t * pose;
             z += tz;
             f = parent;
@@ -341,8 +338,8 @@ impl FrameTree {
             if f == base {
                 return Some(pose);
             }
-            let (parent, _, _) = self.parent.get(f)?;
-            pose = self.full[f] * pose;
+            let (parent, _, _, full) = self.parent.get(f)?;
+            pose = full * pose;
             f = parent;
         }
         None
