@@ -28,6 +28,7 @@ use objloc_core::dataset::Dataset;
 use objloc_core::occupancy_grid::OccupancyGrid;
 use objloc_core::progress::Progress;
 use objloc_core::tum::StampedPose;
+use objloc_eval::summary::stats;
 use objloc_eval::trajectory_error::{SuccessBounds, trajectory_errors};
 use objloc_glsor3d::DepthSimConfig;
 use objloc_glsor3d::frame_observations::write_frames_dataset;
@@ -513,19 +514,6 @@ fn draw_world(
     .map_err(|e| run_err(&w.name, e))
 }
 
-fn median(mut v: Vec<f64>) -> Option<f64> {
-    if v.is_empty() {
-        return None;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    Some(if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    })
-}
-
 /// The table: per world kind (in the order first run) and mode.
 fn rows(runs: &[WorldRun], modes: &[Mode]) -> Vec<WorldsRow> {
     let mut kinds: Vec<&str> = Vec::new();
@@ -544,20 +532,23 @@ fn rows(runs: &[WorldRun], modes: &[Mode]) -> Vec<WorldsRow> {
             if sel.is_empty() {
                 continue;
             }
+            let position: Vec<f64> = sel.iter().map(|r| r.final_position_m).collect();
+            let heading: Vec<f64> = sel.iter().map(|r| r.final_heading_deg).collect();
             out.push(WorldsRow {
                 kind: kind.to_string(),
                 mode,
                 runs: sel.len(),
                 success_rate: sel.iter().filter(|r| r.success).count() as f64 / sel.len() as f64,
-                median_steps_to_converge: median(
-                    sel.iter()
+                median_steps_to_converge: {
+                    let converged: Vec<f64> = sel
+                        .iter()
                         .filter_map(|r| r.steps_to_converge.map(|s| s as f64))
-                        .collect(),
-                ),
-                median_final_position_m: median(sel.iter().map(|r| r.final_position_m).collect())
-                    .unwrap_or(f64::NAN),
-                median_final_heading_deg: median(sel.iter().map(|r| r.final_heading_deg).collect())
-                    .unwrap_or(f64::NAN),
+                        .collect();
+                    let s = stats(&converged);
+                    (s.count > 0).then_some(s.median)
+                },
+                median_final_position_m: stats(&position).median,
+                median_final_heading_deg: stats(&heading).median,
             });
         }
     }
