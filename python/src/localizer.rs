@@ -524,6 +524,7 @@ impl Localizer {
                     descriptor,
                     partial_view: None,
                     covariance: None,
+                    ground_points: Vec::new(),
                     truth: None,
                 })
                 .collect();

@@ -134,6 +134,11 @@ pub struct ObjectObservation {
     /// widens Eq. 4 (`objloc_pf::detection_covariance`). `None`: Eq. 4's σ_T alone.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub covariance: Option<[f64; 4]>,
+    /// A few of the view's points projected on the floor (robot frame, metres, spread over
+    /// the view), which Eq. 4 weighs against the object's footprint
+    /// (`objloc_pf::footprint_likelihood`); empty when the view gave none.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ground_points: Vec<[f64; 2]>,
     /// Ground truth, for evaluation only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub truth: Option<ObservationTruth>,
@@ -538,6 +543,7 @@ mod tests {
                     descriptor: None,
                     partial_view: None,
                     covariance: None,
+                    ground_points: Vec::new(),
                     truth: Some(ObservationTruth {
                         object_id: Some(3),
                         view_angle: None,

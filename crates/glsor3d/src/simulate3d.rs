@@ -250,6 +250,7 @@ fn observe(
         descriptor: describe_view(v, cfg.describe_border_views, &cfg.pvhk),
         partial_view: None,
         covariance: None,
+        ground_points: v.ground_points.clone(),
         truth: Some(ObservationTruth {
             object_id: object.map(|o| o.id),
             view_angle,

@@ -1,7 +1,9 @@
 //! Do the models' surface offsets predict where perception puts `T̃`? For every segmented view
 //! of a frames dataset that its label PNG ties to a map object, the distance of `T̃` from the
 //! object's centre and from the centre plus the model's offset for the true view angle, per
-//! class, for complete views and for views cut by the image border.
+//! class, for complete views and for views cut by the image border; and how far the view's
+//! floor points lie outside the footprint of the object's mesh (`objloc_pf::footprint_likelihood`):
+//! the mean distance outside and the share of points inside.
 //!
 //! ```sh
 //! objloc simulate --depth-camera --frames --seed 1 --out ds && objloc model build --out models
@@ -17,6 +19,10 @@ use objloc_perception::segmentation::segment_frame;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
+/// Views, Σ|T̃ − centre|, Σ|T̃ − centre − offset|, Σ mean distance outside the footprint,
+/// Σ share of points inside it.
+type Sums = (usize, f64, f64, f64, f64);
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let dir = PathBuf::from(args.next().ok_or("usage: offsets_in_situ DATASET MODELS")?);
@@ -26,8 +32,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let camera = frame_camera(&frames.camera);
     let truth = ds.true_poses().ok_or("no ground truth")?;
     let mut seg = LocalizerConfig::default().perception.segmentation;
-    // (class, cut) → (views, Σ|T̃ − centre|, Σ|T̃ − centre − offset|)
-    let mut stats: BTreeMap<(String, bool), (usize, f64, f64)> = BTreeMap::new();
+    // (class, cut) → (views, Σ|T̃ − centre|, Σ|T̃ − centre − offset|, Σ mean outside, Σ inside share)
+    let mut stats: BTreeMap<(String, bool), Sums> = BTreeMap::new();
     for (t, files) in frames.files.iter().enumerate() {
         let depth = read_depth_png(&dir.join(&files.depth))?;
         let Some(l) = &files.labels else { continue };
@@ -64,22 +70,58 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
                 None => e0,
             };
+            let (out, inside) = match lib.surface_offsets(&o.class) {
+                Some(so) if !v.ground_points.is_empty() => {
+                    let f = objloc_pf::footprint_likelihood::Footprint {
+                        center: so.footprint_center,
+                        half_extents: so.footprint_half_extents,
+                    };
+                    let l = objloc_pf::landmark_index::Landmark {
+                        x: o.x,
+                        y: o.y,
+                        theta: o.theta,
+                        class: 0,
+                        radius: 0.0,
+                    };
+                    let d: Vec<f64> = v
+                        .ground_points
+                        .iter()
+                        .map(|g| {
+                            f.distance2_outside(
+                                pose.transform_point(*g),
+                                &l,
+                                (o.theta.cos(), o.theta.sin()),
+                            )
+                            .sqrt()
+                        })
+                        .collect();
+                    let n = d.len() as f64;
+                    (
+                        d.iter().sum::<f64>() / n,
+                        d.iter().filter(|x| **x == 0.0).count() as f64 / n,
+                    )
+                }
+                _ => (f64::NAN, f64::NAN),
+            };
             let e = stats
                 .entry((o.class.clone(), v.touches_border))
                 .or_default();
-            *e = (e.0 + 1, e.1 + e0, e.2 + e1);
+            *e = (e.0 + 1, e.1 + e0, e.2 + e1, e.3 + out, e.4 + inside);
         }
     }
     println!(
-        "{:<14} {:>5} {:>6} {:>12} {:>12}",
-        "class", "cut", "views", "|T̃−o| m", "|T̃−o−δ| m"
+        "{:<14} {:>5} {:>6} {:>12} {:>12} {:>12} {:>8}",
+        "class", "cut", "views", "|T̃−o| m", "|T̃−o−δ| m", "outside m", "inside"
     );
-    for ((class, cut), (n, a, b)) in &stats {
+    for ((class, cut), (n, a, b, c, d)) in &stats {
+        let n = *n as f64;
         println!(
-            "{class:<14} {:>5} {n:>6} {:>12.3} {:>12.3}",
+            "{class:<14} {:>5} {n:>6} {:>12.3} {:>12.3} {:>12.3} {:>8.2}",
             cut,
-            a / *n as f64,
-            b / *n as f64
+            a / n,
+            b / n,
+            c / n,
+            d / n
         );
     }
     Ok(())

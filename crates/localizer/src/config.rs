@@ -108,6 +108,13 @@ pub struct ObjectEvidenceConfig {
     /// offset of its visible surface's centroid that its model measured
     /// (`objloc_pf::object_update::log_position_term_with`). Takes effect with a model library.
     pub size_aware: bool,
+    /// Eq. 4 against each object's footprint for a depth frame's views: the view's floor
+    /// points are compared with the rectangle of the object's mesh
+    /// (`objloc_pf::footprint_likelihood`), so that a sofa's or a bed's partial view, whose
+    /// centroid lies up to a metre from the object's centre, is weighed by where its points
+    /// are. Takes effect with a model library (which measures each class's footprint); views
+    /// without points and objects without a footprint keep Eq. 4.
+    pub footprints: bool,
 }
 
 impl Default for ObjectEvidenceConfig {
@@ -123,6 +130,7 @@ impl Default for ObjectEvidenceConfig {
             surface_offsets: false,
             precise: OBJLOC_PRECISE,
             size_aware: false,
+            footprints: false,
         }
     }
 }
@@ -366,6 +374,7 @@ impl LocalizerConfig {
                         ..OBJLOC_PRECISE
                     },
                     size_aware: false,
+                    footprints: false,
                 },
                 ..base
             },

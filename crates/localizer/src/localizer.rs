@@ -25,7 +25,7 @@ use crate::error::LocalizerError;
 use crate::inputs::{DetectedClass, Detection, PlanarScan, robot_frame_beams};
 use crate::map_bundle::MapBundle;
 use crate::scan_refinement::{ScanMap, refine_hypotheses};
-use crate::surface_offsets::library_offsets;
+use crate::surface_offsets::{library_footprints, library_offsets};
 use objloc_core::Se2;
 use objloc_core::dataset::ObjectObservation;
 use objloc_mesh::DepthImage;
@@ -35,7 +35,9 @@ use objloc_perception::partial_view::FrameCamera;
 use objloc_pf::detection_covariance::{NO_COVARIANCE, is_valid_covariance};
 use objloc_pf::free_space::FreeSpace;
 use objloc_pf::hypotheses::{Hypotheses, cluster_particles};
+use objloc_pf::object_update::Observed;
 use objloc_pf::scan_beams::BeamScan;
+use objloc_pf::scan_distance_field::DistanceField;
 use objloc_pf::{
     Appearance, FilterConfig, Health, ParticleFilter, Particles, StepReport, UpdateModel,
 };
@@ -109,6 +111,9 @@ pub struct Localizer {
     /// For each map class (the filter's order), its model's index.
     class_models: Option<Vec<usize>>,
     scan_map: Option<ScanMap>,
+    /// The grid's walls, which explain views that are pieces of the building (with footprints;
+    /// `objloc_pf::footprint_likelihood`, "Views of the walls").
+    walls: Option<DistanceField>,
     gate_open: bool,
     odometry: Option<(f64, Se2)>,
     last_input: Option<(&'static str, f64)>,
@@ -175,6 +180,24 @@ impl Localizer {
             // Where the offsets are not applied, the objects' sizes widen Eq. 4 instead.
             filter.set_extent_variances(Some(table.second_moments()));
         }
+        if cfg.objects.footprints
+            && let Some(footprints) = map
+                .models
+                .as_ref()
+                .and_then(|lib| library_footprints(lib, &map.objects))
+            && !filter.set_footprints(Some(footprints))
+        {
+            return Err(LocalizerError::Map(
+                "the model library holds a footprint that is not finite".into(),
+            ));
+        }
+        let walls = match &map.grid {
+            Some(grid) if cfg.objects.footprints => Some(DistanceField::from_occupancy(
+                grid,
+                filter_cfg.update.gate_radius(),
+            )?),
+            _ => None,
+        };
         let scan_map = match (&map.grid, evidence) {
             (Some(grid), Evidence::Scan | Evidence::Fused) => Some(ScanMap::new(
                 grid,
@@ -191,6 +214,7 @@ impl Localizer {
             evidence,
             class_models,
             scan_map,
+            walls,
             odometry: None,
             last_input: None,
             last_of_kind: [None; 3],
@@ -380,6 +404,7 @@ impl Localizer {
     ) -> Result<LocalizerEstimate, LocalizerError> {
         self.admit(DEPTH, stamp)?;
         check_positions(KIND_NAMES[DEPTH], stamp, objects.iter().map(|o| o.position))?;
+        check_ground_points(KIND_NAMES[DEPTH], stamp, objects)?;
         check_covariances(
             KIND_NAMES[DEPTH],
             stamp,
@@ -422,6 +447,7 @@ impl Localizer {
     ) -> Result<LocalizerEstimate, LocalizerError> {
         self.admit(DEPTH, stamp)?;
         check_positions(KIND_NAMES[DEPTH], stamp, objects.iter().map(|o| o.position))?;
+        check_ground_points(KIND_NAMES[DEPTH], stamp, objects)?;
         check_covariances(
             KIND_NAMES[DEPTH],
             stamp,
@@ -500,6 +526,7 @@ impl Localizer {
                 descriptor: d.descriptor.clone(),
                 partial_view: None,
                 covariance: d.covariance,
+                ground_points: Vec::new(),
                 truth: None,
             })
             .collect();
@@ -693,14 +720,23 @@ impl Localizer {
                     beams.spread(map.beam.config().beams, true).len(),
                 ),
             })
-        } else if objects.is_some() {
-            self.filter.step_with_covariances(
-                odometry,
-                &positions,
-                &covariances,
-                &appearance,
-                |p| weigh_scan(p, &mut scan_used),
-            )
+        } else if let Some(obs) = objects {
+            // Each view's floor points, where any has them, for the footprint term.
+            let ground_points: Vec<Vec<[f64; 2]>> =
+                if obs.iter().any(|o| !o.ground_points.is_empty()) {
+                    obs.iter().map(|o| o.ground_points.clone()).collect()
+                } else {
+                    Vec::new()
+                };
+            let observed = Observed {
+                positions: &positions,
+                covariances: &covariances,
+                ground_points: &ground_points,
+                appearance: &appearance,
+                walls: self.walls.as_ref(),
+            };
+            self.filter
+                .step_observed(odometry, observed, |p| weigh_scan(p, &mut scan_used))
         } else {
             self.filter
                 .step_other_sensor(odometry, |p| weigh_scan(p, &mut scan_used))
@@ -745,6 +781,40 @@ fn check_stamp(input: &'static str, stamp: f64) -> Result<(), LocalizerError> {
         Err(bad(input, stamp, "stamp", "is not a finite number"))
     }
 }
+
+/// Every floor point of every observation finite, and no more than the footprint term reads.
+fn check_ground_points(
+    input: &'static str,
+    stamp: f64,
+    objects: &[ObjectObservation],
+) -> Result<(), LocalizerError> {
+    for (n, o) in objects.iter().enumerate() {
+        if o.ground_points.len() > MAX_GROUND_POINTS {
+            return Err(bad(
+                input,
+                stamp,
+                &format!("[{n}].ground_points"),
+                &format!(
+                    "holds {} points, expected at most {MAX_GROUND_POINTS}",
+                    o.ground_points.len()
+                ),
+            ));
+        }
+        if o.ground_points.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(bad(
+                input,
+                stamp,
+                &format!("[{n}].ground_points"),
+                "holds a point that is not finite",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The most floor points one observation may carry (each is weighed against every candidate
+/// object by every particle).
+const MAX_GROUND_POINTS: usize = 256;
 
 fn check_positions(
     input: &'static str,

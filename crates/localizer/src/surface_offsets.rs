@@ -5,9 +5,13 @@
 //! A partial view's `T̃` is the floor-projected centroid of the visible surface, not the
 //! object's centre; with the table Eq. 4 compares `s ⊕ T̃_n` with `o_k + R(θ_k)·δ_{c_k}(v)`
 //! for each particle's own view angle `v` (Eq. 6), `δ_c` the class's offset in its frame.
+//!
+//! The same measurement gives each class's footprint, the `xy` bounding box of its mesh, for
+//! Eq. 4 against the footprint ([`library_footprints`], `objloc_pf::footprint_likelihood`).
 
 use objloc_core::object_map::ObjectMap;
 use objloc_pf::ObservationOffsets;
+use objloc_pf::footprint_likelihood::Footprint;
 use objloc_pf::landmark_index::LandmarkIndex;
 use objloc_recognition::BandedLibrary;
 use objloc_recognition::surface_offsets::SURFACE_OFFSET_BINS;
@@ -35,4 +39,25 @@ pub fn library_offsets(library: &BandedLibrary, map: &ObjectMap) -> Option<Obser
         }
     }
     Some(ObservationOffsets { bins, offsets })
+}
+
+/// The footprint of each of `map`'s classes (filter class order) that `library`'s model
+/// measured (`None` for a class whose model carries no surface offsets, e.g. one built from a
+/// depth folder); `None` when no class has one.
+#[must_use]
+pub fn library_footprints(
+    library: &BandedLibrary,
+    map: &ObjectMap,
+) -> Option<Vec<Option<Footprint>>> {
+    let classes = LandmarkIndex::new(map, 1.0).classes;
+    let footprints: Vec<Option<Footprint>> = classes
+        .iter()
+        .map(|c| {
+            library.surface_offsets(c).map(|t| Footprint {
+                center: t.footprint_center,
+                half_extents: t.footprint_half_extents,
+            })
+        })
+        .collect();
+    footprints.iter().any(Option::is_some).then_some(footprints)
 }

@@ -170,10 +170,25 @@ fn a_detection_covariance_that_is_not_one_is_refused_with_the_field_named() {
         descriptor: None,
         partial_view: None,
         covariance: Some([0.1, 0.2, 0.0, 0.1]),
+        ground_points: Vec::new(),
         truth: None,
     };
-    let e = loc.observations(1.0, &[o]).unwrap_err();
+    let e = loc.observations(1.0, std::slice::from_ref(&o)).unwrap_err();
     assert!(e.to_string().contains("[0].covariance"), "{e}");
+    // So are a view's floor points.
+    let o = objloc_core::dataset::ObjectObservation {
+        covariance: None,
+        ground_points: vec![[1.0, 0.5], [f64::NAN, 0.5]],
+        ..o
+    };
+    let e = loc.observations(1.0, std::slice::from_ref(&o)).unwrap_err();
+    assert!(e.to_string().contains("[0].ground_points"), "{e}");
+    let o = objloc_core::dataset::ObjectObservation {
+        ground_points: vec![[1.0, 0.5]; 257],
+        ..o
+    };
+    let e = loc.observations(1.0, &[o]).unwrap_err();
+    assert!(e.to_string().contains("at most 256"), "{e}");
 }
 
 /// A detector that places objects well across its ray and badly along it (a box fitted to a

@@ -76,6 +76,7 @@ pub fn perceive_frame(
                 .and_then(|p| describe_view(v, cfg.describe_border_views, p)),
             partial_view: None,
             covariance: None,
+            ground_points: v.ground_points.clone(),
             truth: None,
         })
         .collect())

@@ -90,6 +90,10 @@ pub struct PartialView {
     pub centroid: [f64; 2],
     /// The view's width across the ray through its centroid (metres).
     pub lateral_extent: f64,
+    /// Up to [`GROUND_POINTS`] of the view's points projected on the floor (robot frame,
+    /// metres), spread over the view ([`ground_points`]): what Eq. 4 against an object's
+    /// footprint weighs (`objloc_pf::footprint_likelihood`).
+    pub ground_points: Vec<[f64; 2]>,
     /// Range from the robot to `T̃` (metres).
     pub range: f64,
     /// The view's depth with every other pixel zeroed, in the frame's resolution.
@@ -139,6 +143,65 @@ pub fn robot_points(depth: &DepthImage, camera: &FrameCamera) -> Vec<Option<[f64
         .collect()
 }
 
+/// At most this many floor points per view ([`ground_points`]).
+pub const GROUND_POINTS: usize = 12;
+
+/// Side of the floor cells a view's points are pooled in (metres).
+const GROUND_CELL: f64 = 0.1;
+
+/// A cell holds at least this share of a view's points to count (stray pixels do not).
+const GROUND_CELL_SHARE: f64 = 0.005;
+
+/// Up to [`GROUND_POINTS`] floor points that cover a view: its points pooled in
+/// [`GROUND_CELL`] cells (each cell's mean), cells with fewer than 2 points or
+/// [`GROUND_CELL_SHARE`] of the view dropped (flying pixels, a stray neighbour's edge), then
+/// chosen by farthest-point sampling from the cell nearest `centroid`, so that they span the
+/// view's extent at any resolution. Deterministic: cells are visited in coordinate order.
+#[must_use]
+pub fn ground_points(points: &[[f64; 2]], centroid: [f64; 2]) -> Vec<[f64; 2]> {
+    let mut cells: std::collections::BTreeMap<(i64, i64), ([f64; 2], usize)> =
+        std::collections::BTreeMap::new();
+    for p in points {
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            continue;
+        }
+        let key = (
+            (p[0] / GROUND_CELL).floor() as i64,
+            (p[1] / GROUND_CELL).floor() as i64,
+        );
+        let e = cells.entry(key).or_insert(([0.0; 2], 0));
+        e.0[0] += p[0];
+        e.0[1] += p[1];
+        e.1 += 1;
+    }
+    let min_count = ((points.len() as f64 * GROUND_CELL_SHARE).ceil() as usize).max(2);
+    let means: Vec<[f64; 2]> = cells
+        .values()
+        .filter(|(_, n)| *n >= min_count)
+        .map(|(s, n)| [s[0] / *n as f64, s[1] / *n as f64])
+        .collect();
+    let d2 = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
+    let Some(first) =
+        (0..means.len()).min_by(|&a, &b| d2(means[a], centroid).total_cmp(&d2(means[b], centroid)))
+    else {
+        return Vec::new();
+    };
+    let mut chosen = vec![means[first]];
+    let mut nearest: Vec<f64> = means.iter().map(|&m| d2(m, means[first])).collect();
+    while chosen.len() < GROUND_POINTS.min(means.len()) {
+        let (far, _) =
+            nearest.iter().enumerate().fold(
+                (0, -1.0),
+                |best, (i, &d)| if d > best.1 { (i, d) } else { best },
+            );
+        chosen.push(means[far]);
+        for (d, &m) in nearest.iter_mut().zip(&means) {
+            *d = d.min(d2(m, means[far]));
+        }
+    }
+    chosen
+}
+
 /// The partial view made of `pixels` (indices into the frame, each with a point in `points`).
 #[must_use]
 pub fn view_from_pixels(
@@ -174,6 +237,11 @@ pub fn view_from_pixels(
         });
     let lateral_extent = if n > 0 { hi - lo } else { 0.0 };
     let position = estimator.apply(centroid, lateral_extent);
+    let floor: Vec<[f64; 2]> = pixels
+        .iter()
+        .filter_map(|&i| points[i])
+        .map(|p| [p[0], p[1]])
+        .collect();
     PartialView {
         instance,
         pixels: n,
@@ -181,6 +249,7 @@ pub fn view_from_pixels(
         position,
         centroid,
         lateral_extent,
+        ground_points: ground_points(&floor, centroid),
         range: position[0].hypot(position[1]),
         depth: DepthImage::from_data(depth.width, depth.height, data)
             .expect("same size as the frame"),
@@ -215,6 +284,38 @@ pub fn partial_views(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn ground_points_span_the_view_and_skip_stray_pixels() {
+        // A 2 m × 0.4 m patch of 4 000 points (a sofa's front and seat) and three stray ones.
+        let mut pts: Vec<[f64; 2]> = (0..4000)
+            .map(|i| {
+                let (a, b) = (f64::from(i % 200) / 200.0, f64::from(i / 200) / 20.0);
+                [2.0 + 0.4 * b, -1.0 + 2.0 * a]
+            })
+            .collect();
+        pts.extend([[5.0, 5.0], [5.01, 5.0], [-3.0, 0.0]]);
+        let g = ground_points(&pts, [2.2, 0.0]);
+        assert_eq!(g.len(), GROUND_POINTS);
+        // Within the patch (cell means), and reaching both of its ends.
+        assert!(
+            g.iter()
+                .all(|p| (1.99..=2.41).contains(&p[0]) && p[1].abs() <= 1.0),
+            "{g:?}"
+        );
+        let (lo, hi) = g
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p[1]), b.max(p[1]))
+            });
+        assert!(lo < -0.9 && hi > 0.9, "{lo} {hi}");
+        // The same input gives the same points; a tiny view gives what it has.
+        assert_eq!(g, ground_points(&pts, [2.2, 0.0]));
+        let few = ground_points(&pts[..40], [2.0, -1.0]);
+        assert!(!few.is_empty() && few.len() <= GROUND_POINTS);
+        assert!(ground_points(&[], [0.0, 0.0]).is_empty());
+        assert!(ground_points(&[[f64::NAN, 1.0]], [0.0, 0.0]).is_empty());
+    }
 
     #[test]
     fn offsets_push_along_the_ray() {

@@ -10,7 +10,7 @@ use crate::health::{Health, HealthConfig, HealthMonitor};
 use crate::kld_sampling::{KldConfig, grow_for_injections, resample_kld};
 use crate::landmark_index::LandmarkIndex;
 use crate::landmark_likelihood::Appearance;
-use crate::object_update::{ObjectUpdateConfig, UpdateOutcome, update_weights_with_covariances};
+use crate::object_update::{ObjectUpdateConfig, Observed, UpdateOutcome, update_weights_observed};
 use crate::observation_seeding::seed_from_observations;
 use crate::particles::Particles;
 use crate::prediction::predict;
@@ -22,6 +22,15 @@ use objloc_core::odometry::OdometryNoise;
 use objloc_core::rng::{label, stream};
 use rand::RngExt;
 use serde::{Deserialize, Serialize};
+
+/// A step with no object observations (another sensor's).
+const NOTHING_OBSERVED: Observed<'static> = Observed {
+    positions: &[],
+    covariances: &[],
+    ground_points: &[],
+    appearance: &Appearance::None,
+    walls: None,
+};
 
 /// Every setting of the filter, with the paper's values as defaults.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -246,7 +255,37 @@ impl ParticleFilter {
         appearance: &Appearance,
         extra: impl FnOnce(&mut Particles),
     ) -> StepReport {
-        self.step_inner(odometry, positions, covariances, appearance, extra, true)
+        let observed = Observed {
+            positions,
+            covariances,
+            ground_points: &[],
+            appearance,
+            walls: None,
+        };
+        self.step_inner(odometry, observed, extra, true)
+    }
+
+    /// [`Self::step_with`] for observations with all they carry ([`Observed`]): covariances,
+    /// and the views' floor points weighed against the objects' footprints
+    /// ([`Self::set_footprints`], [`crate::footprint_likelihood`]).
+    pub fn step_observed(
+        &mut self,
+        odometry: Se2,
+        observed: Observed<'_>,
+        extra: impl FnOnce(&mut Particles),
+    ) -> StepReport {
+        self.step_inner(odometry, observed, extra, true)
+    }
+
+    /// Gives each class its footprint (one per class in `index().classes` order, `None` where
+    /// a class has none) for Eq. 4 against the footprint ([`crate::footprint_likelihood`]);
+    /// `None` goes back to Eq. 4 for every view. Returns false (and changes nothing) for a
+    /// table of the wrong length or with a footprint that is not finite.
+    pub fn set_footprints(
+        &mut self,
+        footprints: Option<Vec<Option<crate::footprint_likelihood::Footprint>>>,
+    ) -> bool {
+        self.index.set_footprints(footprints)
     }
 
     /// A step on another sensor than the object sensor (a planar scan, say): predict, weigh by
@@ -257,7 +296,7 @@ impl ParticleFilter {
         odometry: Se2,
         update: impl FnOnce(&mut Particles),
     ) -> StepReport {
-        self.step_inner(odometry, &[], &[], &Appearance::None, update, false)
+        self.step_inner(odometry, NOTHING_OBSERVED, update, false)
     }
 
     /// A step on a planar scan: [`Self::step_other_sensor`] with `weigh` as the update, and
@@ -277,9 +316,7 @@ impl ParticleFilter {
         let mut outcome = None;
         let mut report = self.step_inner(
             odometry,
-            &[],
-            &[],
-            &Appearance::None,
+            NOTHING_OBSERVED,
             |p| outcome = Some(weigh(p)),
             false,
         );
@@ -299,12 +336,15 @@ impl ParticleFilter {
     fn step_inner(
         &mut self,
         odometry: Se2,
-        positions: &[[f64; 2]],
-        covariances: &[PositionCovariance],
-        appearance: &Appearance,
+        observed: Observed<'_>,
         extra: impl FnOnce(&mut Particles),
         objects_sensed: bool,
     ) -> StepReport {
+        let Observed {
+            positions,
+            appearance,
+            ..
+        } = observed;
         let t = self.step as u64;
         if let Some(prev) = self.last_odometry {
             predict(
@@ -317,14 +357,8 @@ impl ParticleFilter {
             );
         }
         self.last_odometry = Some(odometry);
-        let update = update_weights_with_covariances(
-            &mut self.particles,
-            &self.index,
-            positions,
-            covariances,
-            appearance,
-            &self.cfg.update,
-        );
+        let update =
+            update_weights_observed(&mut self.particles, &self.index, observed, &self.cfg.update);
         extra(&mut self.particles);
         let effective_sample_size = self.particles.effective_sample_size();
         let estimate = estimate_pose(&self.particles, &self.cfg.estimate, self.seed, t)

@@ -77,6 +77,7 @@ pub mod objects {
     pub(crate) mod block_likelihood;
     pub(crate) mod block_plan;
     pub mod detection_covariance;
+    pub mod footprint_likelihood;
     pub mod landmark_index;
     pub mod landmark_likelihood;
     pub mod linear_update;
@@ -114,8 +115,8 @@ pub use estimate::{anchor_estimate, hypotheses};
 pub use initialization::{free_space, global_initialization};
 pub use motion::prediction;
 pub use objects::{
-    assignment_permanent, detection_covariance, landmark_index, landmark_likelihood, linear_update,
-    object_update, observation_offset,
+    assignment_permanent, detection_covariance, footprint_likelihood, landmark_index,
+    landmark_likelihood, linear_update, object_update, observation_offset,
 };
 use objects::{block_gating, block_lanes, block_plan};
 pub use recovery::{augmented_mcl, observation_seeding};

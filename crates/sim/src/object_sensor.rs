@@ -49,6 +49,7 @@ pub fn observe<R: Rng + ?Sized>(
             descriptor: None,
             partial_view: None,
             covariance: None,
+            ground_points: Vec::new(),
             truth: Some(ObservationTruth {
                 object_id: Some(o.id),
                 view_angle: Some(view),
@@ -67,6 +68,7 @@ pub fn observe<R: Rng + ?Sized>(
             descriptor: None,
             partial_view: None,
             covariance: None,
+            ground_points: Vec::new(),
             truth: Some(ObservationTruth {
                 object_id: None,
                 view_angle: None,

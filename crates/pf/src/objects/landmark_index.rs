@@ -2,6 +2,7 @@
 //! particle's predicted observation: its cost grows with the local object density, not with
 //! the size of the map.
 
+use crate::footprint_likelihood::Footprint;
 use crate::observation_offset::{ObservationOffsets, OffsetError};
 use objloc_core::object_map::ObjectMap;
 
@@ -35,6 +36,9 @@ pub struct LandmarkIndex {
     extents: Option<(Vec<f64>, f64)>,
     /// `(cos θ_k, sin θ_k)` per object, for [`Self::predicted_position`].
     heading: Vec<(f64, f64)>,
+    /// Per class, its footprint ([`crate::footprint_likelihood`]), and the farthest any
+    /// reaches from its object's origin.
+    footprints: Option<(Vec<Option<Footprint>>, f64)>,
 }
 
 #[derive(Debug, Clone)]
@@ -77,7 +81,55 @@ impl LandmarkIndex {
             offsets: None,
             extents: None,
             heading,
+            footprints: None,
         }
+    }
+
+    /// Gives each class its footprint (one entry per class, `None` for a class without one),
+    /// so that views with floor points are weighed against it
+    /// ([`crate::footprint_likelihood`]). `None` goes back to Eq. 4 for every view. A table of
+    /// the wrong length or with a footprint that is not finite is refused (`false`).
+    pub fn set_footprints(&mut self, footprints: Option<Vec<Option<Footprint>>>) -> bool {
+        if let Some(f) = &footprints
+            && (f.len() != self.classes.len() || f.iter().flatten().any(|f| !f.is_valid()))
+        {
+            return false;
+        }
+        self.footprints = footprints.map(|f| {
+            let reach = f.iter().flatten().map(Footprint::reach).fold(0.0, f64::max);
+            (f, reach)
+        });
+        true
+    }
+
+    /// Object `k`'s footprint, if its class has one.
+    #[inline]
+    #[must_use]
+    pub fn footprint(&self, k: usize) -> Option<&Footprint> {
+        self.footprints
+            .as_ref()
+            .and_then(|(f, _)| f[self.landmarks[k].class].as_ref())
+    }
+
+    /// True when some class has a footprint.
+    #[must_use]
+    pub fn has_footprints(&self) -> bool {
+        self.footprints
+            .as_ref()
+            .is_some_and(|(f, _)| f.iter().any(Option::is_some))
+    }
+
+    /// The farthest any footprint reaches from its object's origin (0 without footprints).
+    #[must_use]
+    pub fn footprint_reach(&self) -> f64 {
+        self.footprints.as_ref().map_or(0.0, |(_, r)| *r)
+    }
+
+    /// `(cos θ_k, sin θ_k)` of object `k`.
+    #[inline]
+    #[must_use]
+    pub fn heading(&self, k: usize) -> (f64, f64) {
+        self.heading[k]
     }
 
     /// Makes the position term expect each object at `o_k + R(θ_k)·δ_{c_k}(v)`

@@ -382,7 +382,9 @@ mod tests {
                                 Observed {
                                     positions: &f.positions,
                                     covariances: &[],
+                                    ground_points: &[],
                                     appearance: app,
+                                    walls: None,
                                 },
                                 &cfg,
                                 &mut r,

@@ -6,11 +6,13 @@ use crate::block_gating::{BLOCK, BlockGate};
 use crate::detection_covariance::{
     NO_COVARIANCE, PositionCovariance, gate_reach, log_position_term_cov,
 };
+use crate::footprint_likelihood::{FootprintTerm, ViewInMap};
 use crate::global_initialization::CHUNK;
 use crate::landmark_index::LandmarkIndex;
 use crate::landmark_likelihood::{Appearance, log_position_likelihood, view_angle};
 use crate::linear_update::{FrameTables, Scratch as LinearScratch};
 use crate::particles::Particles;
+use crate::scan_distance_field::DistanceField;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -42,6 +44,14 @@ pub struct ObjectUpdateConfig {
     pub clutter: Option<Clutter>,
     /// Optional sharper component of Eq. 4 ([`PrecisePosition`]); `None` is Eq. 4 as printed.
     pub precise: Option<PrecisePosition>,
+    /// `ε` of the footprint term ([`crate::footprint_likelihood`]): the share of a view's floor
+    /// points that may lie off its object (used only for views with points, against objects
+    /// with a footprint).
+    pub footprint_outlier: f64,
+    /// `ρ_w` (per m²): how densely the walls explain a view whose floor points lie on them
+    /// ([`crate::footprint_likelihood`], "Views of the walls"); used only for views with points
+    /// when the update is given walls.
+    pub structure_density: f64,
 }
 
 /// Eq. 4 as a two-component mixture, `w·N(d; 0, σ_p² I) + (1 − w)·N(d; 0, σ_T² I)`, for the
@@ -71,6 +81,8 @@ impl Default for ObjectUpdateConfig {
             association: Association::Auto,
             clutter: None,
             precise: None,
+            footprint_outlier: 0.2,
+            structure_density: 1.3,
         }
     }
 }
@@ -120,6 +132,16 @@ impl ObjectUpdateConfig {
     pub fn gate_radius(&self) -> f64 {
         self.sigma_position * self.gate_sigmas
     }
+
+    /// The footprint term's settings ([`crate::footprint_likelihood`]).
+    #[must_use]
+    pub fn footprint_term(&self) -> FootprintTerm {
+        FootprintTerm {
+            sigma: self.sigma_position,
+            gate_sigmas: self.gate_sigmas,
+            outlier: self.footprint_outlier,
+        }
+    }
 }
 
 /// What an update did.
@@ -153,6 +175,36 @@ pub fn update_weights_with_covariances(
     appearance: &Appearance,
     cfg: &ObjectUpdateConfig,
 ) -> UpdateOutcome {
+    update_weights_observed(
+        particles,
+        index,
+        Observed {
+            positions,
+            covariances,
+            ground_points: &[],
+            appearance,
+            walls: None,
+        },
+        cfg,
+    )
+}
+
+/// The update for a frame's observations with all they carry ([`Observed`]): positions,
+/// covariances and the views' floor points, weighed against the footprints of the objects
+/// that have one ([`crate::footprint_likelihood`]).
+pub fn update_weights_observed(
+    particles: &mut Particles,
+    index: &LandmarkIndex,
+    observed: Observed<'_>,
+    cfg: &ObjectUpdateConfig,
+) -> UpdateOutcome {
+    let Observed {
+        positions,
+        covariances,
+        ground_points,
+        appearance,
+        walls,
+    } = observed;
     if positions.is_empty() || particles.is_empty() {
         return UpdateOutcome {
             log_evidence: 0.0,
@@ -163,18 +215,36 @@ pub fn update_weights_with_covariances(
         covariances.is_empty() || covariances.len() == positions.len(),
         "one covariance per observation, or none"
     );
+    assert!(
+        ground_points.is_empty() || ground_points.len() == positions.len(),
+        "one set of floor points per observation, or none"
+    );
     let covariances = if covariances.iter().all(|c| *c == NO_COVARIANCE) {
         &[]
     } else {
         covariances
     };
-    // The tables hold one σ for every observation; covariances take the log-domain path.
+    let ground_points = if index.has_footprints() && ground_points.iter().any(|g| !g.is_empty()) {
+        ground_points
+    } else {
+        &[]
+    };
+    // The tables hold one σ for every observation; covariances and footprints take the
+    // log-domain path.
     if covariances.is_empty()
+        && ground_points.is_empty()
         && let Some(tables) = FrameTables::new(positions, appearance, cfg, index)
         && let Some(outcome) = update_linear(particles, index, &tables)
     {
         return outcome;
     }
+    let observed = Observed {
+        positions,
+        covariances,
+        ground_points,
+        appearance,
+        walls: walls.filter(|_| !ground_points.is_empty()),
+    };
     let mut log_l = vec![0.0; particles.len()];
     log_l
         .par_chunks_mut(CHUNK)
@@ -188,11 +258,7 @@ pub fn update_weights_with_covariances(
                     particles.y[j],
                     particles.theta[j],
                     index,
-                    Observed {
-                        positions,
-                        covariances,
-                        appearance,
-                    },
+                    observed,
                     cfg,
                     &mut scratch,
                 );
@@ -308,15 +374,28 @@ pub(crate) struct Scratch {
     log_a: Vec<f64>,
     perm: Vec<f64>,
     predicted: Vec<[f64; 2]>,
+    /// Every view's floor points in the map frame, view `n`'s at
+    /// `point_starts[n]..point_starts[n + 1]`.
+    points: Vec<[f64; 2]>,
+    point_starts: Vec<usize>,
 }
 
-/// A frame's observations: positions `T̃_n`, their covariances (empty, or one each) and
-/// appearance evidence.
+/// A frame's observations as the update weighs them.
 #[derive(Clone, Copy)]
-pub(crate) struct Observed<'a> {
-    pub(crate) positions: &'a [[f64; 2]],
-    pub(crate) covariances: &'a [PositionCovariance],
-    pub(crate) appearance: &'a Appearance,
+pub struct Observed<'a> {
+    /// `T̃_n` (robot frame, metres).
+    pub positions: &'a [[f64; 2]],
+    /// Their covariances ([`crate::detection_covariance`]): empty, or one each.
+    pub covariances: &'a [PositionCovariance],
+    /// Each view's floor points `g_{n,j}` (robot frame; [`crate::footprint_likelihood`]):
+    /// empty, or one set each (an empty set where a view has none).
+    pub ground_points: &'a [Vec<[f64; 2]>],
+    /// Appearance evidence (Eq. 5 or Eq. 6–7).
+    pub appearance: &'a Appearance,
+    /// The map's walls, which may explain a view with floor points instead of an object
+    /// ([`crate::footprint_likelihood`], "Views of the walls"); `None`: only objects (and
+    /// clutter) do.
+    pub walls: Option<&'a DistanceField>,
 }
 
 /// `log p(Z | s, m)` for one particle `s = (x, y, θ)`.
@@ -332,9 +411,12 @@ pub(crate) fn log_likelihood(
     let Observed {
         positions,
         covariances,
+        ground_points,
         appearance,
+        walls,
     } = observed;
     let (sn, cs) = theta.sin_cos();
+    let to_map = |t: &[f64; 2]| [x + cs * t[0] - sn * t[1], y + sn * t[0] + cs * t[1]];
     let gate2 = cfg.gate_radius() * cfg.gate_radius();
     let offsets = index.observation_offsets().is_some();
     let offset_reach = index
@@ -342,15 +424,24 @@ pub(crate) fn log_likelihood(
         .map_or(0.0, crate::observation_offset::ObservationOffsets::max_norm);
     s.candidates.clear();
     s.predicted.clear();
+    s.points.clear();
+    s.point_starts.clear();
     for (n, t) in positions.iter().enumerate() {
         // Step 1 of Sec. III-A: the observation in global coordinates, (x_s, y_s) + R_s T̃.
-        let p = [x + cs * t[0] - sn * t[1], y + sn * t[0] + cs * t[1]];
+        let p = to_map(t);
         s.predicted.push(p);
+        s.point_starts.push(s.points.len());
         let mut add = |k| {
             if !s.candidates.contains(&k) {
                 s.candidates.push(k);
             }
         };
+        if let Some(g) = ground_points.get(n).filter(|g| !g.is_empty()) {
+            // The view's floor points reach objects whose footprint comes within the gate.
+            s.points.extend(g.iter().map(to_map));
+            let reach = cfg.gate_radius() + index.footprint_reach();
+            index.for_each_within(p[0], p[1], reach, &mut add);
+        }
         match covariances.get(n) {
             // A wide covariance reaches farther than the index's radius.
             Some(c) if *c != NO_COVARIANCE => {
@@ -362,7 +453,11 @@ pub(crate) fn log_likelihood(
         }
     }
     let n_obs = positions.len();
-    let clutter_cols = if cfg.clutter.is_some() { n_obs } else { 0 };
+    let clutter_cols = if cfg.clutter.is_some() || walls.is_some() {
+        n_obs
+    } else {
+        0
+    };
     let cols = s.candidates.len() + clutter_cols;
     if cols == 0 {
         return f64::NEG_INFINITY;
@@ -370,13 +465,32 @@ pub(crate) fn log_likelihood(
     s.log_a.clear();
     s.log_a.resize(n_obs * cols, f64::NEG_INFINITY);
     let log_detect = cfg.clutter.map_or(0.0, |c| c.detection_probability.ln());
+    s.point_starts.push(s.points.len());
+    let footprint_term = cfg.footprint_term();
     for (n, p) in s.predicted.iter().enumerate() {
         let row = &mut s.log_a[n * cols..(n + 1) * cols];
         let described = cfg.precise.is_some() && appearance.is_described(n);
         let covariance = covariances.get(n).filter(|c| **c != NO_COVARIANCE);
+        let points = &s.points[s.point_starts[n]..s.point_starts[n + 1]];
         for (col, &k) in s.candidates.iter().enumerate() {
             let o = &index.landmarks[k];
             let view = || view_angle(x, y, o.x, o.y, o.theta);
+            if !points.is_empty()
+                && let Some(footprint) = index.footprint(k)
+            {
+                // Eq. 4 for an object of any size: the view's points against its footprint.
+                let in_map = ViewInMap {
+                    position: *p,
+                    points,
+                };
+                if let Some(pos) =
+                    footprint_term.log_likelihood(in_map, o, index.heading(k), footprint)
+                {
+                    let app = appearance.log_likelihood(n, o.class, view);
+                    row[col] = pos + app + log_detect;
+                }
+                continue;
+            }
             // Eq. 4 against the object's centre, or where its visible surface is expected.
             let q = if offsets {
                 index.predicted_position(k, view())
@@ -407,9 +521,18 @@ pub(crate) fn log_likelihood(
                 row[col] = log_position_term(d2, cfg, described) + app + log_detect;
             }
         }
-        if let Some(c) = cfg.clutter {
-            row[s.candidates.len() + n] = (c.density * (1.0 - c.detection_probability)).ln()
-                + appearance.clutter_log_likelihood(n);
+        if clutter_cols > 0 {
+            // Clutter, or the walls ("Views of the walls" in `crate::footprint_likelihood`).
+            let missed = cfg.clutter.map_or(1.0, |c| 1.0 - c.detection_probability);
+            let uniform = cfg.clutter.map_or(0.0, |c| c.density);
+            let on_walls = match walls {
+                Some(w) if !points.is_empty() => {
+                    cfg.structure_density * footprint_term.log_wall_fit(points, w).exp()
+                }
+                _ => 0.0,
+            };
+            row[s.candidates.len() + n] =
+                (missed * (uniform + on_walls)).ln() + appearance.clutter_log_likelihood(n);
         }
     }
     log_joint_likelihood(&s.log_a, n_obs, cols, cfg.association, &mut s.perm)
