@@ -261,7 +261,13 @@ pub fn run_worlds(
 }
 
 fn needs_models(cfg: &WorldsConfig) -> bool {
-    cfg.modes.iter().any(|m| m.needs_models())
+    cfg.modes.iter().any(|&m| mode_needs_models(cfg, m))
+}
+
+/// The object updates that compare appearance need the models; with footprints
+/// (`objects.footprints`) every mode that weighs objects needs their measured footprints too.
+fn mode_needs_models(cfg: &WorldsConfig, mode: Mode) -> bool {
+    mode.needs_models() || (cfg.base.objects.footprints && mode.evidence() != Evidence::Scan)
 }
 
 /// The furniture classes (mesh file stems) of a mesh folder, as the generator furnishes from.
@@ -402,7 +408,7 @@ fn run_world(
     let mut fused_estimate = None;
     for &mode in &cfg.modes {
         progress.advance(1);
-        let models = match (&w.models, mode.needs_models()) {
+        let models = match (&w.models, mode_needs_models(cfg, mode)) {
             (Ok(m), true) => Some(m),
             (Err(reason), true) => {
                 report.skipped.push(SkippedRun {

@@ -54,7 +54,9 @@
 //! `w_j` the distance from `s ⊕ g_j` to the nearest occupied cell and `ρ_w` a density per m²
 //! ([`crate::object_update::ObjectUpdateConfig::structure_density`]): a view on a wall lies
 //! within σ_T across it and anywhere along its visible length `L`, `ρ_w ≈ 1/(√(2π) σ_T L)`,
-//! 1.3 m⁻² for `L` = 2 m. With a clutter term both add: `(1 − P_D)(ρ_c + ρ_w · fit)`.
+//! 1.3 m⁻² for `L` = 2 m. The walls are part of the map, seen like its objects with the
+//! detection probability `P_D`; with a clutter term of density `ρ_c` the column is
+//! `(1 − P_D) ρ_c + P_D ρ_w · fit`.
 
 use crate::scan_distance_field::DistanceField;
 

@@ -523,16 +523,21 @@ pub(crate) fn log_likelihood(
         }
         if clutter_cols > 0 {
             // Clutter, or the walls ("Views of the walls" in `crate::footprint_likelihood`).
-            let missed = cfg.clutter.map_or(1.0, |c| 1.0 - c.detection_probability);
-            let uniform = cfg.clutter.map_or(0.0, |c| c.density);
+            // The walls are part of the map: seen, like its objects, with P_D.
+            let (uniform, detect) = cfg.clutter.map_or((0.0, 1.0), |c| {
+                (
+                    c.density * (1.0 - c.detection_probability),
+                    c.detection_probability,
+                )
+            });
             let on_walls = match walls {
                 Some(w) if !points.is_empty() => {
-                    cfg.structure_density * footprint_term.log_wall_fit(points, w).exp()
+                    detect * cfg.structure_density * footprint_term.log_wall_fit(points, w).exp()
                 }
                 _ => 0.0,
             };
             row[s.candidates.len() + n] =
-                (missed * (uniform + on_walls)).ln() + appearance.clutter_log_likelihood(n);
+                (uniform + on_walls).ln() + appearance.clutter_log_likelihood(n);
         }
     }
     log_joint_likelihood(&s.log_a, n_obs, cols, cfg.association, &mut s.perm)
