@@ -10,7 +10,7 @@
 //! | a planar scan from a depth frame (`pointcloud_to_laserscan`) | [`depth_scan`] | |
 //! | the loop: perceive, weigh, estimate | [`localizer`] | GLSOR-3D Sec. II-B, III; Eq. 3–7 |
 //! | a recorded dataset, replayed | [`replay`] | |
-//! | the models' surface offsets | [`surface_offsets`] | Eq. 4 with the visible surface |
+//! | the models' surface offsets and footprints | [`surface_offsets`] | Eq. 4 with the visible surface, against the footprint |
 //! | the scan's fine stage | [`scan_refinement`] | hybrid maps Sec. 4.3 |
 //! | why an input was refused | [`error`] | |
 //!

@@ -252,6 +252,13 @@ impl Localizer {
         self.filter.index().observation_offsets().is_some()
     }
 
+    /// True when views with floor points are weighed against the objects' footprints
+    /// (`objects.footprints` with a model library that measured them).
+    #[must_use]
+    pub fn uses_footprints(&self) -> bool {
+        self.filter.index().has_footprints()
+    }
+
     /// The particles (x, y, θ, weight).
     #[must_use]
     pub fn particles(&self) -> &Particles {

@@ -1,10 +1,11 @@
 //! End to end from depth PNGs: `objloc simulate --depth-camera --frames` writes a frames
 //! dataset of the default world, `objloc localize --update glsor3d` segments each frame,
-//! describes the views by PVHK and localizes from a uniform start.
+//! describes the views by PVHK and localizes from a uniform start; once with Eq. 4 at the
+//! views' centroids, once against the footprints the models measured (`objects.footprints`).
 
 use objloc_core::dataset::Dataset;
 use objloc_core::tum::read_tum;
-use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library};
+use objloc_recognition::{ModelBuildConfig, ObjectSource, build_library, save_library};
 use std::path::Path;
 use std::process::Command;
 
@@ -25,8 +26,10 @@ fn objloc(args: &[&str]) {
     );
 }
 
-/// Object models of the default world's classes at the test's resolution, every 15°.
-fn build_models(path: &Path) {
+/// Object models of the default world's classes at the test's resolution, every 15°: the
+/// band's library as one file at `path`, and the whole library (with each class's surface
+/// offsets and footprint) in the folder `dir`.
+fn build_models(path: &Path, dir: &Path) {
     let classes = [
         "sofa",
         "chair_a",
@@ -50,6 +53,19 @@ fn build_models(path: &Path) {
     cfg.sensor.resolution_scale = 0.25;
     let built = build_library(&sources, &cfg, &objloc_core::progress::Silent).unwrap();
     built.library.bands()[0].library.save(path).unwrap();
+    save_library(&built.library, dir).unwrap();
+}
+
+/// The final position (m) and heading (°) error of `est` against the dataset's truth.
+fn final_error(est: &Path, ds: &Dataset) -> (f64, f64) {
+    let est = read_tum(est).unwrap();
+    let gt = ds.ground_truth.as_ref().unwrap();
+    assert_eq!(est.len(), gt.len());
+    let (e, g) = (est.last().unwrap().pose, gt.last().unwrap().pose);
+    let head = objloc_core::angle::angle_diff(e.theta, g.theta)
+        .abs()
+        .to_degrees();
+    ((e.x - g.x).hypot(e.y - g.y), head)
 }
 
 #[test]
@@ -90,7 +106,8 @@ fn localizes_from_depth_pngs_on_the_default_world() {
     assert_eq!(frames.files.len(), ds.len());
     assert!(ds.frames.iter().all(|f| f.objects.is_empty()));
     assert!(data.join(&frames.files[0].depth).is_file());
-    build_models(&models_s);
+    let library = dir_path.join("models");
+    build_models(&models_s, &library);
     objloc(&[
         "localize",
         "--dataset",
@@ -106,16 +123,35 @@ fn localizes_from_depth_pngs_on_the_default_world() {
         "--out",
         est_s.to_str().unwrap(),
     ]);
-    let est = read_tum(&est_s).unwrap();
-    let gt = ds.ground_truth.unwrap();
-    assert_eq!(est.len(), gt.len());
-    let (e, g) = (est.last().unwrap().pose, gt.last().unwrap().pose);
-    let pos = (e.x - g.x).hypot(e.y - g.y);
-    let head = objloc_core::angle::angle_diff(e.theta, g.theta)
-        .abs()
-        .to_degrees();
+    let (pos, head) = final_error(&est_s, &ds);
     assert!(
         pos < 0.3 && head < 10.0,
         "final error {pos:.3} m, {head:.1}°"
+    );
+    // Against the footprints the models measured.
+    let config = dir_path.join("footprints.toml");
+    std::fs::write(&config, "version = 1\n[objects]\nfootprints = true\n").unwrap();
+    let est_fp = dir_path.join("est-footprints.tum");
+    objloc(&[
+        "localize",
+        "--dataset",
+        &data_s,
+        "--config",
+        config.to_str().unwrap(),
+        "--update",
+        "glsor3d",
+        "--models",
+        library.to_str().unwrap(),
+        "--particles",
+        "2000",
+        "--seed",
+        "1",
+        "--out",
+        est_fp.to_str().unwrap(),
+    ]);
+    let (pos, head) = final_error(&est_fp, &ds);
+    assert!(
+        pos < 0.3 && head < 10.0,
+        "with footprints: final error {pos:.3} m, {head:.1}°"
     );
 }

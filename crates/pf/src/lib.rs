@@ -6,6 +6,7 @@
 //! | prediction | [`prediction`] | odometry motion model (Probabilistic Robotics, Table 5.6) |
 //! | `p(z_n | s, o_k)` | [`landmark_likelihood`] | Eq. 4, Eq. 5, Eq. 6, Eq. 7 |
 //! | where `T̃` is expected | [`observation_offset`] | Eq. 4 with the visible-surface offset |
+//! | objects of any size; views of the walls | [`footprint_likelihood`] | Eq. 4 against the footprint |
 //! | Σ_γ Π_n over assignments | [`assignment_permanent`] | Eq. 5 (DESIGN.md reading 1) |
 //! | update | [`object_update`], fast path [`linear_update`] (weighed by blocks of particles) | Eq. 3 |
 //! | resampling | [`resampling`] | systematic, ESS-gated |

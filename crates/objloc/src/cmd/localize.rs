@@ -273,6 +273,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         bundle.models = Some(load_models(m)?);
     }
     let mut localizer = Localizer::new(bundle, cfg, a.seed)?;
+    warn_unused_footprints(&localizer);
     let steps = match a.snapshot_every {
         Some(n) => {
             let mut s: Vec<usize> = (0..ds.len()).step_by(usize::try_from(n)?).collect();
@@ -352,5 +353,16 @@ mod tests {
             let e = parse_probability(bad).unwrap_err();
             assert!(e.contains("[0, 1]"), "{bad}: {e}");
         }
+    }
+}
+
+/// One line on standard error when `objects.footprints` is set but cannot be applied: the
+/// model library measured no footprint (a plain band library, or models from depth folders).
+pub(crate) fn warn_unused_footprints(localizer: &Localizer) {
+    if localizer.config().objects.footprints && !localizer.uses_footprints() {
+        eprintln!(
+            "warning: objects.footprints is set, but no model library with footprints was given \
+             (--models from `objloc model build` on meshes); views are weighed by Eq. 4"
+        );
     }
 }
