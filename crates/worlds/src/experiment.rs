@@ -410,6 +410,8 @@ fn run_world(
         progress.advance(1);
         let models = match (&w.models, mode_needs_models(cfg, mode)) {
             (Ok(m), true) => Some(m),
+            // Footprints only: the mode runs without them (Eq. 4 at the views' centroids).
+            (Err(_), true) if !mode.needs_models() => None,
             (Err(reason), true) => {
                 report.skipped.push(SkippedRun {
                     world: w.name.clone(),
