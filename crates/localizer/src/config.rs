@@ -455,6 +455,15 @@ impl LocalizerConfig {
         if !(f.update.gate_sigmas.is_finite() && f.update.gate_sigmas > 0.0) {
             return bad("filter.update.gate_sigmas", "must be positive");
         }
+        if !(0.0..1.0).contains(&f.update.footprint_outlier) {
+            return bad("filter.update.footprint_outlier", "must lie in [0, 1)");
+        }
+        if !(f.update.structure_density.is_finite() && f.update.structure_density >= 0.0) {
+            return bad(
+                "filter.update.structure_density",
+                "must be a non-negative density (per m²)",
+            );
+        }
         if !(0.0..=1.0).contains(&f.resample_threshold) {
             return bad("filter.resample_threshold", "must lie in [0, 1]");
         }
@@ -605,6 +614,14 @@ mod tests {
             (
                 "version = 1\n[objects.precise]\nsigma = -1.0\nweight = 0.2\n",
                 "objects.precise.sigma",
+            ),
+            (
+                "version = 1\n[filter.update]\nfootprint_outlier = 1.0\n",
+                "filter.update.footprint_outlier",
+            ),
+            (
+                "version = 1\n[filter.update]\nstructure_density = -1.0\n",
+                "filter.update.structure_density",
             ),
         ] {
             let e = LocalizerConfig::from_toml(text).unwrap_err().to_string();
