@@ -12,6 +12,18 @@
 //! two sides, and a one-pixel-wide leg along its length, so all stay (a leg's tip goes).
 //! Left unremoved, chains of flying pixels bridge an object to the wall or the object behind
 //! it and region growing merges them.
+//!
+//! That 4-neighbour test misses a flying pixel joined to a neighbouring flying pixel: two of
+//! them side by side across an edge (the sensor makes them on both sides of a disparity jump)
+//! are each joined on two sides and survive, and the chain *surface – flying – flying –
+//! surface* joins the two surfaces. The sensor's model says what such a pixel is: its inverse
+//! depth lies between a nearer and a farther surface it borders. So a pixel is also dropped
+//! when, within the region-growing window (the pixels it could be joined to), it jumps to a
+//! nearer pixel **and** to a farther one, a jump between pixels `k` apart allowing `k`
+//! steepest-surface steps (the same test, scaled by the distance). A real edge pixel jumps only
+//! one way (a foreground edge to the farther background, a background edge to the nearer
+//! foreground), a thin leg only to the farther side, a steep surface not at all; only a pixel
+//! that sits between two surfaces, on neither, goes.
 
 use objloc_mesh::DepthImage;
 use objloc_render::NoiseModel;
@@ -53,30 +65,43 @@ impl FlyingPixelConfig {
 }
 
 /// `depth` without its flying pixels (focal length `fx` pixels), and how many were dropped.
+/// `window` is the neighbourhood half-size (pixels) of the region growing that follows
+/// ([`crate::segmentation::SegmentationConfig::window`]); 0 turns the window test off.
 #[must_use]
 pub fn remove_flying_pixels(
     depth: &DepthImage,
     fx: f64,
     noise: &NoiseModel,
     cfg: &FlyingPixelConfig,
+    window: usize,
 ) -> (DepthImage, usize) {
     let (w, h) = (depth.width as usize, depth.height as usize);
     let slope = noise.max_incidence_deg.clamp(0.0, 85.0).to_radians().tan() / fx;
-    let z = |i: usize| f64::from(depth.data[i]);
-    let joined = |i: usize, j: usize| {
-        let (a, b) = (z(i), z(j));
-        if !(b > 0.0 && b.is_finite()) {
-            return false;
-        }
-        let (sa, sb) = (noise.spread(a), noise.spread(b));
-        (a - b).abs() <= slope * a.max(b) + cfg.sigmas * (sa * sa + sb * sb).sqrt()
+    let z: Vec<f64> = depth.data.iter().map(|&d| f64::from(d)).collect();
+    let valid = |i: usize| z[i] > 0.0 && z[i].is_finite();
+    let spread2: Vec<f64> = z
+        .iter()
+        .map(|&d| {
+            if d > 0.0 && d.is_finite() {
+                noise.spread(d).powi(2)
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    // Pixels `k` apart (Chebyshev) on one surface differ by at most `k` steepest steps and the
+    // noise; a larger difference is a jump between surfaces.
+    let jump = |i: usize, j: usize, k: f64| {
+        (z[i] - z[j]).abs()
+            > slope * k * z[i].max(z[j]) + cfg.sigmas * (spread2[i] + spread2[j]).sqrt()
     };
+    let win = window as i64;
     let mut out = depth.clone();
     let mut dropped = 0;
     for v in 0..h {
         for u in 0..w {
             let i = v * w + u;
-            if !(z(i) > 0.0 && z(i).is_finite()) {
+            if !valid(i) {
                 continue;
             }
             let sides = [
@@ -87,16 +112,17 @@ pub fn remove_flying_pixels(
             ];
             let (mut smooth, mut jumps) = (0, 0);
             for j in sides.into_iter().flatten() {
-                if z(j) > 0.0 && z(j).is_finite() {
-                    if joined(i, j) {
-                        smooth += 1;
-                    } else {
+                if valid(j) {
+                    if jump(i, j, 1.0) {
                         jumps += 1;
+                    } else {
+                        smooth += 1;
                     }
                 }
             }
-            let flying =
-                smooth < cfg.min_joined || (jumps >= cfg.min_jumps && smooth <= cfg.min_joined);
+            let flying = smooth < cfg.min_joined
+                || (jumps >= cfg.min_jumps && smooth <= cfg.min_joined)
+                || (win > 0 && between(u, v, w, h, win, &z, &valid, &jump));
             if flying {
                 out.data[i] = 0.0;
                 dropped += 1;
@@ -104,6 +130,47 @@ pub fn remove_flying_pixels(
         }
     }
     (out, dropped)
+}
+
+/// Whether pixel `(u, v)` jumps both to a nearer and to a farther pixel within `win` of it.
+#[allow(clippy::too_many_arguments)]
+fn between(
+    u: usize,
+    v: usize,
+    w: usize,
+    h: usize,
+    win: i64,
+    z: &[f64],
+    valid: &impl Fn(usize) -> bool,
+    jump: &impl Fn(usize, usize, f64) -> bool,
+) -> bool {
+    let i = v * w + u;
+    let (mut nearer, mut farther) = (false, false);
+    for dv in -win..=win {
+        let y = v as i64 + dv;
+        if y < 0 || y >= h as i64 {
+            continue;
+        }
+        for du in -win..=win {
+            let x = u as i64 + du;
+            if x < 0 || x >= w as i64 {
+                continue;
+            }
+            let j = y as usize * w + x as usize;
+            if j == i || !valid(j) || !jump(i, j, du.abs().max(dv.abs()) as f64) {
+                continue;
+            }
+            if z[j] < z[i] {
+                nearer = true;
+            } else {
+                farther = true;
+            }
+            if nearer && farther {
+                return true;
+            }
+        }
+    }
+    false
 }
 
 #[cfg(test)]
@@ -121,7 +188,7 @@ mod tests {
         }
         d.data[2 * 7 + 4] = 2.2;
         let noise = NoiseModel::default();
-        let (out, n) = remove_flying_pixels(&d, 262.5, &noise, &FlyingPixelConfig::default());
+        let (out, n) = remove_flying_pixels(&d, 262.5, &noise, &FlyingPixelConfig::default(), 2);
         // The flying pixel and the leg's two ends (cut by the image border: a tip) go.
         assert_eq!(n, 3);
         assert_eq!(out.data[2 * 7 + 4], 0.0);
@@ -132,14 +199,14 @@ mod tests {
         let mut lone = DepthImage::new(7, 5);
         lone.data[2 * 7 + 3] = 2.0;
         assert_eq!(
-            remove_flying_pixels(&lone, 262.5, &noise, &FlyingPixelConfig::default()).1,
+            remove_flying_pixels(&lone, 262.5, &noise, &FlyingPixelConfig::default(), 2).1,
             1
         );
         // A flat frame loses nothing.
         let mut flat = DepthImage::new(7, 5);
         flat.data.fill(2.0);
         assert_eq!(
-            remove_flying_pixels(&flat, 262.5, &noise, &FlyingPixelConfig::default()).1,
+            remove_flying_pixels(&flat, 262.5, &noise, &FlyingPixelConfig::default(), 2).1,
             0
         );
     }

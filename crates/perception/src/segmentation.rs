@@ -116,7 +116,7 @@ pub fn segment_frame(
     }
     let filtered;
     let depth = if cfg.flying_pixels.applies(&cfg.noise) {
-        filtered = remove_flying_pixels(depth, k.fx, &cfg.noise, &cfg.flying_pixels).0;
+        filtered = remove_flying_pixels(depth, k.fx, &cfg.noise, &cfg.flying_pixels, cfg.window).0;
         &filtered
     } else {
         depth
@@ -287,4 +287,75 @@ fn footprint_diameter(points: &[Option<[f64; 3]>], pixels: &[usize]) -> f64 {
             hi - lo
         })
         .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use objloc_render::{DepthCamera, SensorPreset};
+
+    /// A 320 × 240 frame from the level camera: a box face at 2.6 m (columns 100–131) in front
+    /// of another at 3.0 m (columns 132–180), rows 90–149, no floor or wall. Across their edge
+    /// a chain of flying pixels, each within the Kinect's join distance of the next:
+    /// 2.6 → 2.69 (box side) → 2.79 (back side) → 2.89 (one row down) → 3.0.
+    fn bridged_frame() -> (DepthImage, FrameCamera) {
+        let fc = FrameCamera::from_depth_camera(&DepthCamera::default(), 320);
+        let (w, h) = (fc.intrinsics.width as usize, fc.intrinsics.height as usize);
+        let mut d = DepthImage::new(w as u32, h as u32);
+        for v in 90..150 {
+            for u in 100..=180 {
+                d.data[v * w + u] = if u <= 131 { 2.6 } else { 3.0 };
+            }
+        }
+        let r0 = 120;
+        d.data[r0 * w + 131] = 2.69;
+        d.data[r0 * w + 132] = 2.79;
+        d.data[(r0 + 1) * w + 132] = 2.89;
+        (d, fc)
+    }
+
+    #[test]
+    fn a_flying_pixel_chain_does_not_merge_an_object_with_the_one_behind_it() {
+        let (depth, fc) = bridged_frame();
+        let mut cfg = SegmentationConfig {
+            noise: SensorPreset::KinectV1.noise_model(),
+            ..SegmentationConfig::default()
+        };
+        // Without the filter the chain joins the two faces into one segment.
+        cfg.flying_pixels.enabled = Some(false);
+        let merged = segment_frame(&depth, &fc, &cfg).expect("sizes match");
+        assert_eq!(
+            merged.views.len(),
+            1,
+            "the chain bridges: {}",
+            merged.views.len()
+        );
+        // The filter drops the chain's middle pixel, which jumps from both faces (nearer and
+        // farther) within the region-growing window, though it is joined to two of its
+        // 4-neighbours; the faces come out apart.
+        cfg.flying_pixels.enabled = None;
+        let seg = segment_frame(&depth, &fc, &cfg).expect("sizes match");
+        assert_eq!(seg.views.len(), 2, "{} segments", seg.views.len());
+        let w = fc.intrinsics.width as usize;
+        let (front, back) = (
+            seg.segments.data[120 * w + 110],
+            seg.segments.data[120 * w + 170],
+        );
+        assert!(front != 0 && back != 0 && front != back);
+        assert_eq!(
+            seg.segments.data[120 * w + 132],
+            0,
+            "the middle pixel is dropped"
+        );
+    }
+
+    #[test]
+    fn a_frame_of_the_wrong_size_is_an_error() {
+        let (depth, _) = bridged_frame();
+        let fc = FrameCamera::from_depth_camera(&DepthCamera::default(), 640);
+        assert!(matches!(
+            segment_frame(&depth, &fc, &SegmentationConfig::default()),
+            Err(SegmentationError::SizeMismatch { .. })
+        ));
+    }
 }
