@@ -11,7 +11,7 @@
 //! along the ray through it: by a fixed distance, or by a multiple of the view's half width
 //! across the ray (the width one sees is a proxy for the depth one does not). The bias of
 //! each, on rendered frames of the default world, is measured by
-//! [`crate::segmentation_eval`] (`objloc segment --evaluate`).
+//! `objloc_glsor3d::segmentation_eval` (`objloc segment --evaluate`), a crate above this one.
 
 use nalgebra::{Isometry3, Point3};
 use objloc_mesh::{CameraIntrinsics, DepthImage, LabelImage};

@@ -266,7 +266,10 @@ pub fn assemble_library(
             &offsets,
             m.symmetry_order,
             SURFACE_OFFSET_BINS,
-            &group[0].source.mesh,
+            &group
+                .iter()
+                .map(|i| i.source.mesh.as_ref())
+                .collect::<Vec<_>>(),
         );
         library.set_surface_offsets(class, table)?;
     }

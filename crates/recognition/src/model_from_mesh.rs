@@ -157,7 +157,7 @@ pub fn build_model_from_mesh_with_report(
         &view_offsets,
         object.symmetry_order,
         SURFACE_OFFSET_BINS,
-        &object.mesh,
+        &[&object.mesh],
     );
     if views.is_empty() {
         let b = object.mesh.bounding_box();

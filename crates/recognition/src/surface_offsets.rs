@@ -41,7 +41,9 @@
 //! The footprint of the mesh, for objects large enough that one offset per view angle does not
 //! say where their parts are: `footprint_center ± footprint_half_extents` is the `xy` bounding
 //! box of the mesh in the object frame, `footprint_radius` the radius of the smallest circle
-//! about the object's vertical axis (the map's centre) that holds every vertex.
+//! about the object's vertical axis (the map's centre) that holds every vertex. A category
+//! model built from several meshes (three chairs) has the footprint of all of them: the box
+//! that holds every instance's box, since the map does not say which instance stands there.
 
 use crate::RecognitionError;
 use nalgebra::{Isometry3, Point3};
@@ -88,13 +90,14 @@ pub struct SurfaceOffsets {
 impl SurfaceOffsets {
     /// The table of `views` (rendered over one symmetry period of an object of order
     /// `symmetry_order`, see the module documentation) in `bins` bins, with the footprint of
-    /// `mesh`. `None` without a view or a bin, or when a view's offset is not finite.
+    /// `meshes` (the class's instances, in the object frame). `None` without a view or a bin,
+    /// or when a view's offset is not finite.
     #[must_use]
     pub fn from_views(
         views: &[ViewOffset],
         symmetry_order: u32,
         bins: usize,
-        mesh: &TriMesh,
+        meshes: &[&TriMesh],
     ) -> Option<Self> {
         let finite = |v: &ViewOffset| {
             v.view_angle.is_finite() && v.offset[0].is_finite() && v.offset[1].is_finite()
@@ -128,7 +131,7 @@ impl SurfaceOffsets {
                 (v.offset[0] - m[0]).powi(2) + (v.offset[1] - m[1]).powi(2)
             })
             .sum();
-        let (footprint_center, footprint_half_extents, footprint_radius) = footprint(mesh);
+        let (footprint_center, footprint_half_extents, footprint_radius) = footprint(meshes);
         Some(Self {
             bins,
             offsets,
@@ -271,19 +274,23 @@ fn fill_bins(sum: &[[f64; 3]]) -> Vec<[f64; 2]> {
 }
 
 /// `(centre, half-extents, radius)` of the mesh's `xy` footprint (see [`SurfaceOffsets`]).
-fn footprint(mesh: &TriMesh) -> ([f64; 2], [f64; 2], f64) {
-    if mesh.vertices.is_empty() {
+fn footprint(meshes: &[&TriMesh]) -> ([f64; 2], [f64; 2], f64) {
+    let mut lo = [f64::INFINITY; 2];
+    let mut hi = [f64::NEG_INFINITY; 2];
+    let mut radius = 0.0f64;
+    for v in meshes.iter().flat_map(|m| &m.vertices) {
+        for a in 0..2 {
+            lo[a] = lo[a].min(v[a]);
+            hi[a] = hi[a].max(v[a]);
+        }
+        radius = radius.max(v[0].hypot(v[1]));
+    }
+    if lo[0] > hi[0] {
         return ([0.0; 2], [0.0; 2], 0.0);
     }
-    let b = mesh.bounding_box();
-    let radius = mesh
-        .vertices
-        .iter()
-        .map(|v| v[0].hypot(v[1]))
-        .fold(0.0, f64::max);
     (
-        [0.5 * (b.min[0] + b.max[0]), 0.5 * (b.min[1] + b.max[1])],
-        [0.5 * (b.max[0] - b.min[0]), 0.5 * (b.max[1] - b.min[1])],
+        [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])],
+        [0.5 * (hi[0] - lo[0]), 0.5 * (hi[1] - lo[1])],
         radius,
     )
 }
@@ -313,7 +320,7 @@ mod tests {
             (30.0, [0.0, 0.3]),
             (335.0, [0.2, -0.4]),
         ]);
-        let t = SurfaceOffsets::from_views(&v, 1, 36, &mesh).unwrap();
+        let t = SurfaceOffsets::from_views(&v, 1, 36, &[&mesh]).unwrap();
         assert_eq!((t.bins, t.offsets.len(), t.views), (36, 36, 4));
         assert_eq!(t.offsets[0], [0.5, 0.1]);
         assert_eq!(t.offsets[3], [0.0, 0.3]);
@@ -353,7 +360,7 @@ mod tests {
     fn a_symmetric_object_fills_the_other_periods_with_turned_copies() {
         let mesh = block(0.0, 0.0, 0.0, [1.0, 0.4, 0.5]);
         let v = views(&[(0.0, [0.5, 0.0]), (90.0, [0.0, 0.2])]);
-        let t = SurfaceOffsets::from_views(&v, 2, 36, &mesh).unwrap();
+        let t = SurfaceOffsets::from_views(&v, 2, 36, &[&mesh]).unwrap();
         let close = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() + (a[1] - b[1]).abs() < 1e-12;
         assert!(close(t.offsets[18], [-0.5, 0.0]), "{:?}", t.offsets[18]);
         assert!(close(t.offsets[27], [0.0, -0.2]), "{:?}", t.offsets[27]);
@@ -362,9 +369,29 @@ mod tests {
     }
 
     #[test]
+    fn a_category_footprint_holds_every_instance() {
+        // A long low bench and a short deep one: the class's box spans both.
+        let bench = block(0.0, 0.0, 0.0, [1.6, 0.4, 0.5]);
+        let deep = block(0.0, 0.1, 0.0, [0.6, 0.8, 0.5]);
+        let one = views(&[(0.0, [0.5, 0.0])]);
+        let t = SurfaceOffsets::from_views(&one, 1, 36, &[&bench, &deep]).unwrap();
+        assert!((t.footprint_half_extents[0] - 0.8).abs() < 1e-12);
+        // y spans the deep one's 0.1 ± 0.4, which holds the bench's ±0.2.
+        assert!(
+            (t.footprint_center[1] - 0.1).abs() < 1e-12,
+            "{:?}",
+            t.footprint_center
+        );
+        assert!((t.footprint_half_extents[1] - 0.4).abs() < 1e-12);
+        assert!((t.footprint_radius - 0.8f64.hypot(0.2)).abs() < 1e-12);
+        let alone = SurfaceOffsets::from_views(&one, 1, 36, &[&bench]).unwrap();
+        assert!((alone.footprint_half_extents[1] - 0.2).abs() < 1e-12);
+    }
+
+    #[test]
     fn the_footprint_is_the_meshs_xy_box_and_circle_about_the_axis() {
         let mesh = block(0.1, 0.0, 0.0, [1.0, 0.4, 0.5]);
-        let t = SurfaceOffsets::from_views(&views(&[(0.0, [0.5, 0.0])]), 1, 36, &mesh).unwrap();
+        let t = SurfaceOffsets::from_views(&views(&[(0.0, [0.5, 0.0])]), 1, 36, &[&mesh]).unwrap();
         assert!((t.footprint_center[0] - 0.1).abs() < 1e-12);
         assert!((t.footprint_half_extents[0] - 0.5).abs() < 1e-12);
         assert!((t.footprint_half_extents[1] - 0.2).abs() < 1e-12);
@@ -376,10 +403,11 @@ mod tests {
     #[test]
     fn no_view_or_a_non_finite_view_gives_no_table() {
         let mesh = block(0.0, 0.0, 0.0, [1.0, 0.4, 0.5]);
-        assert!(SurfaceOffsets::from_views(&[], 1, 36, &mesh).is_none());
+        assert!(SurfaceOffsets::from_views(&[], 1, 36, &[&mesh]).is_none());
         let nan = views(&[(0.0, [f64::NAN, 0.0])]);
-        assert!(SurfaceOffsets::from_views(&nan, 1, 36, &mesh).is_none());
-        let mut t = SurfaceOffsets::from_views(&views(&[(0.0, [0.5, 0.0])]), 1, 36, &mesh).unwrap();
+        assert!(SurfaceOffsets::from_views(&nan, 1, 36, &[&mesh]).is_none());
+        let mut t =
+            SurfaceOffsets::from_views(&views(&[(0.0, [0.5, 0.0])]), 1, 36, &[&mesh]).unwrap();
         t.offsets[4][1] = f64::INFINITY;
         assert!(t.validate().is_err());
     }
