@@ -340,9 +340,7 @@ fn bridges(
                 };
                 let z = f64::from(frame.depth.data[i].max(frame.depth.data[j]));
                 let step = du.abs().max(dv.abs()) as f64;
-                let join = cfg.join_distance
-                    + cfg.join_sigmas * cfg.noise.spread(z)
-                    + cfg.join_spacing * step * z / fx;
+                let join = cfg.join_threshold(z, step, fx);
                 if dist(p, q) <= join {
                     joined += 1;
                     zs.push(z);
@@ -412,9 +410,7 @@ fn bridges(
                     };
                     let z = f64::from(frame.depth.data[i].max(frame.depth.data[j]));
                     let step = du.abs().max(dv.abs()) as f64;
-                    let join = cfg.join_distance
-                        + cfg.join_sigmas * cfg.noise.spread(z)
-                        + cfg.join_spacing * step * z / fx;
+                    let join = cfg.join_threshold(z, step, fx);
                     if dist(p, q) <= join {
                         prev[j] = i;
                         queue.push_back(j);

@@ -73,6 +73,18 @@ impl Default for SegmentationConfig {
     }
 }
 
+impl SegmentationConfig {
+    /// The largest distance at which two points join one cluster, for neighbours `step` pixels
+    /// apart at depth `z` (the farther of the two) with focal length `fx` (pixels):
+    /// `join_distance + join_sigmas·σ(z) + join_spacing·step·z/fx`.
+    #[must_use]
+    pub fn join_threshold(&self, z: f64, step: f64, fx: f64) -> f64 {
+        self.join_distance
+            + self.join_sigmas * self.noise.spread(z)
+            + self.join_spacing * step * z / fx
+    }
+}
+
 /// Why a frame could not be segmented.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum SegmentationError {
@@ -212,9 +224,7 @@ fn grow_regions(
                 let q = points[j].expect("candidates have points");
                 let z = depths[i].max(depths[j]);
                 let step = du.abs().max(dv) as f64;
-                let join = cfg.join_distance
-                    + cfg.join_sigmas * cfg.noise.spread(z)
-                    + cfg.join_spacing * step * z / fx;
+                let join = cfg.join_threshold(z, step, fx);
                 let d2 = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2);
                 if d2 <= join * join {
                     union(&mut parent, i, j);

@@ -340,6 +340,17 @@ pub fn load_models(path: &Path) -> anyhow::Result<BandedLibrary> {
     }
 }
 
+/// One line on standard error when `objects.footprints` is set but cannot be applied: the
+/// model library measured no footprint (a plain band library, or models from depth folders).
+pub(crate) fn warn_unused_footprints(localizer: &Localizer) {
+    if localizer.config().objects.footprints && !localizer.uses_footprints() {
+        eprintln!(
+            "warning: objects.footprints is set, but no model library with footprints was given \
+             (--models from `objloc model build` on meshes); views are weighed by Eq. 4"
+        );
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::parse_probability;
@@ -353,16 +364,5 @@ mod tests {
             let e = parse_probability(bad).unwrap_err();
             assert!(e.contains("[0, 1]"), "{bad}: {e}");
         }
-    }
-}
-
-/// One line on standard error when `objects.footprints` is set but cannot be applied: the
-/// model library measured no footprint (a plain band library, or models from depth folders).
-pub(crate) fn warn_unused_footprints(localizer: &Localizer) {
-    if localizer.config().objects.footprints && !localizer.uses_footprints() {
-        eprintln!(
-            "warning: objects.footprints is set, but no model library with footprints was given \
-             (--models from `objloc model build` on meshes); views are weighed by Eq. 4"
-        );
     }
 }
