@@ -45,11 +45,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             None => None,
         };
         // The label most of each segment's pixels carry (0: walls, floor, unmapped).
-        let mut seg = LocalizerConfig::default().perception.segmentation;
-        let pixels = f64::from(depth.width) * f64::from(depth.height);
-        seg.min_points = ((150.0 * pixels / objloc_localizer::config::REFERENCE_PIXELS).round()
-            as usize)
-            .max(objloc_localizer::config::MIN_SEGMENT_PIXELS);
+        let seg = LocalizerConfig::default()
+            .perception
+            .segmentation_for(depth.width, depth.height);
         let segs = objloc_perception::segmentation::segment_frame(&depth, &camera, &seg)?;
         let ids: Vec<(i64, [f64; 2])> = segs
             .views

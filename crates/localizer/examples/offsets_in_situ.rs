@@ -12,7 +12,6 @@
 
 use objloc_core::dataset::Dataset;
 use objloc_localizer::LocalizerConfig;
-use objloc_localizer::config::{MIN_SEGMENT_PIXELS, REFERENCE_PIXELS};
 use objloc_mesh::png16::{read_depth_png, read_label_png};
 use objloc_perception::frame_perception::{frame_camera, in_sensor_range};
 use objloc_perception::segmentation::segment_frame;
@@ -31,16 +30,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let frames = frames.ok_or("not a frames dataset")?;
     let camera = frame_camera(&frames.camera);
     let truth = ds.true_poses().ok_or("no ground truth")?;
-    let mut seg = LocalizerConfig::default().perception.segmentation;
+    let perception = LocalizerConfig::default().perception;
     // (class, cut) → (views, Σ|T̃ − centre|, Σ|T̃ − centre − offset|, Σ mean outside, Σ inside share)
     let mut stats: BTreeMap<(String, bool), Sums> = BTreeMap::new();
     for (t, files) in frames.files.iter().enumerate() {
         let depth = read_depth_png(&dir.join(&files.depth))?;
         let Some(l) = &files.labels else { continue };
         let labels = read_label_png(&dir.join(l))?;
-        let pixels = f64::from(depth.width) * f64::from(depth.height);
-        seg.min_points =
-            ((150.0 * pixels / REFERENCE_PIXELS).round() as usize).max(MIN_SEGMENT_PIXELS);
+        let seg = perception.segmentation_for(depth.width, depth.height);
         let pose = truth[t];
         for v in segment_frame(&depth, &camera, &seg)?.views {
             if !in_sensor_range(&ds.meta.sensor, &v) {

@@ -150,6 +150,20 @@ pub struct PerceptionConfig {
     pub depth_scan: DepthScanConfig,
 }
 
+impl PerceptionConfig {
+    /// The segmentation for a `width × height` frame: `min_points` scaled from 320 × 240 to
+    /// its pixel count, at least [`MIN_SEGMENT_PIXELS`].
+    #[must_use]
+    pub fn segmentation_for(&self, width: u32, height: u32) -> SegmentationConfig {
+        let pixels = f64::from(width) * f64::from(height);
+        let mut segmentation = self.segmentation.clone();
+        segmentation.min_points =
+            ((self.segmentation.min_points as f64 * pixels / REFERENCE_PIXELS).round() as usize)
+                .max(MIN_SEGMENT_PIXELS);
+        segmentation
+    }
+}
+
 /// The fewest pixels a segment keeps at any resolution.
 pub const MIN_SEGMENT_PIXELS: usize = 10;
 

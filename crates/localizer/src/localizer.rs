@@ -17,10 +17,7 @@
 //! 5. with fused evidence, each hypothesis is refined by ICP against the walls
 //!    ([`crate::scan_refinement`]); the answer is the heaviest.
 
-use crate::config::{
-    Evidence, LocalizerConfig, MIN_SEGMENT_PIXELS, ObjectUpdate, REFERENCE_PIXELS, ScanGate,
-    ScanModel,
-};
+use crate::config::{Evidence, LocalizerConfig, ObjectUpdate, ScanGate, ScanModel};
 use crate::error::LocalizerError;
 use crate::inputs::{DetectedClass, Detection, PlanarScan, robot_frame_beams};
 use crate::map_bundle::MapBundle;
@@ -384,11 +381,7 @@ impl Localizer {
             ));
         }
         let p = &self.cfg.perception;
-        let mut segmentation = p.segmentation.clone();
-        let pixels = f64::from(depth.width) * f64::from(depth.height);
-        segmentation.min_points = ((p.segmentation.min_points as f64 * pixels / REFERENCE_PIXELS)
-            .round() as usize)
-            .max(MIN_SEGMENT_PIXELS);
+        let segmentation = p.segmentation_for(depth.width, depth.height);
         let pvhk = match (self.object_update(), &self.map.models) {
             (UpdateModel::Position, _) | (_, None) => None,
             (_, Some(lib)) => lib.models().first().map(|m| m.pvhk.clone()),
@@ -728,13 +721,15 @@ impl Localizer {
                 ),
             })
         } else if let Some(obs) = objects {
-            // Each view's floor points, where any has them, for the footprint term.
-            let ground_points: Vec<Vec<[f64; 2]>> =
-                if obs.iter().any(|o| !o.ground_points.is_empty()) {
-                    obs.iter().map(|o| o.ground_points.clone()).collect()
-                } else {
-                    Vec::new()
-                };
+            // Each view's floor points, where any has them, for the footprint term (the
+            // filter reads them only against footprints).
+            let ground_points: Vec<Vec<[f64; 2]>> = if self.filter.index().has_footprints()
+                && obs.iter().any(|o| !o.ground_points.is_empty())
+            {
+                obs.iter().map(|o| o.ground_points.clone()).collect()
+            } else {
+                Vec::new()
+            };
             let observed = Observed {
                 positions: &positions,
                 covariances: &covariances,
