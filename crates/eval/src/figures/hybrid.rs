@@ -16,10 +16,10 @@ use super::map_canvas::{
 use super::{FigureError, PALETTE, fail, register, series_legend, write_rgb_png};
 use crate::paper_comparison::{HYBRID_HOME, HYBRID_OFFICE, PrintedErrors};
 use objloc_core::Se2;
-use objloc_hybrid::environments::{Environment, HybridWorld};
-use objloc_hybrid::experiment::{ExperimentArtifacts, ExperimentResult, traced_trial};
 use objloc_hybrid::localize::HybridResult;
 use objloc_hybrid::topological_map::HybridMap;
+use objloc_hybrid_sim::environments::{Environment, HybridWorld};
+use objloc_hybrid_sim::experiment::{ExperimentArtifacts, ExperimentResult, traced_trial};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -630,7 +630,7 @@ mod tests {
     use super::super::map_canvas::{LEGEND_WIDTH, canvas_size};
     use super::super::tests::decode;
     use super::*;
-    use objloc_hybrid::experiment::{HybridExperimentConfig, run_experiment};
+    use objloc_hybrid_sim::experiment::{HybridExperimentConfig, run_experiment};
 
     fn has(px: &[u8], c: RGBColor) -> bool {
         px.chunks(3).any(|p| p == [c.0, c.1, c.2])

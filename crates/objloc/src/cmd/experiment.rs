@@ -236,17 +236,17 @@ fn glsor3d(a: &Glsor3dArgs) -> anyhow::Result<()> {
 
 fn hybrid(a: &HybridArgs) -> anyhow::Result<()> {
     let env = match a.env.as_str() {
-        "home" => objloc_hybrid::Environment::Home,
-        "office" => objloc_hybrid::Environment::Office,
+        "home" => objloc_hybrid_sim::Environment::Home,
+        "office" => objloc_hybrid_sim::Environment::Office,
         other => anyhow::bail!("--env is `{other}`, expected home or office"),
     };
-    let mut cfg = objloc_hybrid::HybridExperimentConfig::new(env, a.dynamic, a.quick, a.seed);
+    let mut cfg = objloc_hybrid_sim::HybridExperimentConfig::new(env, a.dynamic, a.quick, a.seed);
     cfg.ssm = a.ssm;
     if let Some(n) = a.positions {
         cfg.positions = n as usize;
     }
     let (result, artifacts) =
-        objloc_hybrid::experiment::run_experiment(&cfg, &super::progress::Bar::new());
+        objloc_hybrid_sim::experiment::run_experiment(&cfg, &super::progress::Bar::new());
     let dir = a.out.join(format!(
         "{}-{}",
         a.env,
@@ -311,8 +311,8 @@ struct HybridRun<'a> {
 /// each position through `objloc hybrid localize`.
 fn write_hybrid_runs(
     dir: &Path,
-    result: &objloc_hybrid::ExperimentResult,
-    art: &objloc_hybrid::ExperimentArtifacts,
+    result: &objloc_hybrid_sim::ExperimentResult,
+    art: &objloc_hybrid_sim::ExperimentArtifacts,
     ssm: objloc_hybrid::SsmPreset,
 ) -> anyhow::Result<()> {
     art.map.save(&dir.join("map.json"))?;

@@ -4,12 +4,10 @@
 use super::render::parse_pose;
 use super::simulate::load_world;
 use objloc_core::Se2;
-use objloc_hybrid::environments::{self, Environment};
-use objloc_hybrid::features::{FeatureConfig, sample_feature_objects};
-use objloc_hybrid::{
-    BuildConfig, HybridMap, LocalizeConfig, Observation, SensorConfig, SsmPreset, build_hybrid_map,
-    localize, observe,
-};
+use objloc_hybrid::{HybridMap, LocalizeConfig, Observation, SsmPreset, localize};
+use objloc_hybrid_sim::environments::{self, Environment};
+use objloc_hybrid_sim::features::{FeatureConfig, sample_feature_objects};
+use objloc_hybrid_sim::{BuildConfig, SensorConfig, build_hybrid_map, observe};
 use objloc_render::Scene;
 use std::path::PathBuf;
 

@@ -13,11 +13,11 @@ use crate::environments::{Environment, HybridWorld, world};
 use crate::experiment_trials::trial_observation;
 use crate::experiment_trials::{TrialInput, TrialRecord, run_trials};
 use crate::features::{FeatureConfig, FeatureObject, sample_feature_objects, wall_clutter};
-use crate::localize::{HybridResult, localize};
-use crate::localize::{LocalizeConfig, SsmPreset};
 use crate::map_builder::{BuildConfig, build_hybrid_map};
-use crate::topological_map::HybridMap;
 use objloc_core::Se2;
+use objloc_hybrid::localize::{HybridResult, localize};
+use objloc_hybrid::localize::{LocalizeConfig, SsmPreset};
+use objloc_hybrid::topological_map::HybridMap;
 use serde::Serialize;
 
 /// Everything an experiment run depends on.

@@ -6,11 +6,11 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use objloc_core::Se2;
 use objloc_core::rng::stream;
-use objloc_hybrid::environments::home;
-use objloc_hybrid::features::{FeatureConfig, sample_feature_objects, wall_clutter};
 use objloc_hybrid::localize::{LocalizeConfig, SsmPreset, localize};
-use objloc_hybrid::map_builder::{BuildConfig, build_hybrid_map};
-use objloc_hybrid::observe;
+use objloc_hybrid_sim::environments::home;
+use objloc_hybrid_sim::features::{FeatureConfig, sample_feature_objects, wall_clutter};
+use objloc_hybrid_sim::map_builder::{BuildConfig, build_hybrid_map};
+use objloc_hybrid_sim::observe;
 use objloc_scanmatch::{DepthMap360, StochasticScanMatching};
 use std::hint::black_box;
 

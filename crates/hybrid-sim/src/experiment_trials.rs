@@ -5,13 +5,14 @@
 use crate::environments::HybridWorld;
 use crate::experiment::HybridExperimentConfig;
 use crate::features::FeatureObject;
-use crate::localize::{LocalizeConfig, localize};
 use crate::map_builder::BuildConfig;
-use crate::observation::{Observation, observe};
-use crate::topological_map::HybridMap;
+use crate::observe::observe;
 use nalgebra::Point3;
 use objloc_core::Se2;
 use objloc_core::rng::{Rng, label, splitmix64, stream};
+use objloc_hybrid::localize::{LocalizeConfig, localize};
+use objloc_hybrid::observation::Observation;
+use objloc_hybrid::topological_map::HybridMap;
 use objloc_mesh::furniture::primitives;
 use objloc_render::{Scene, SceneObject};
 use rand::RngExt;

@@ -3,7 +3,8 @@
 
 use objloc_core::Se2;
 use objloc_core::rng::stream;
-use objloc_hybrid::stereo::{StereoConfig, horizontal_depth_map};
+use objloc_hybrid::stereo::StereoConfig;
+use objloc_hybrid_sim::stereo_depth_map::horizontal_depth_map;
 use objloc_render::Scene;
 use objloc_scanmatch::stochastic_scan_matching::{SsmConfig, StochasticScanMatching};
 

@@ -4,9 +4,9 @@
 //!
 //! The figures (Fig. 13, 16, 20) are `objloc experiment hybrid --out DIR`'s.
 
-use objloc_hybrid::environments::Environment;
-use objloc_hybrid::experiment::{HybridExperimentConfig, run_experiment};
 use objloc_hybrid::localize::SsmPreset;
+use objloc_hybrid_sim::environments::Environment;
+use objloc_hybrid_sim::experiment::{HybridExperimentConfig, run_experiment};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();

@@ -1,9 +1,10 @@
 //! End-to-end: build a hybrid map of a furnished room in simulation and localize in it.
 
 use objloc_core::Se2;
-use objloc_hybrid::features::{FeatureConfig, sample_feature_objects, wall_clutter};
-use objloc_hybrid::map_builder::{BuildConfig, build_hybrid_map};
-use objloc_hybrid::{LocalizeConfig, localize, observe};
+use objloc_hybrid::{LocalizeConfig, localize};
+use objloc_hybrid_sim::features::{FeatureConfig, sample_feature_objects, wall_clutter};
+use objloc_hybrid_sim::map_builder::{BuildConfig, build_hybrid_map};
+use objloc_hybrid_sim::observe;
 use objloc_render::world::builtin_room;
 
 #[test]

@@ -8,14 +8,14 @@
 //! each other that see each other's centre (the condition of Fig. 5).
 
 use crate::features::{DESCRIPTOR_DIM, FeatureObject};
-use crate::localize::SsmPreset;
-use crate::node::{ModelFeature, Node, NodeObject, mean_point};
-use crate::node_alignment::{NodeOdometryNoise, align_nodes};
-use crate::observation::{SensorConfig, observe};
-use crate::stereo::horizontal_depth_map;
-use crate::topological_map::{HybridMap, MAP_FORMAT_VERSION, MapArc};
+use crate::observe::{SensorConfig, observe};
+use crate::stereo_depth_map::horizontal_depth_map;
 use objloc_core::Se2;
 use objloc_core::rng::{label, splitmix64, stream};
+use objloc_hybrid::localize::SsmPreset;
+use objloc_hybrid::node::{ModelFeature, Node, NodeObject, mean_point};
+use objloc_hybrid::node_alignment::{NodeOdometryNoise, align_nodes};
+use objloc_hybrid::topological_map::{HybridMap, MAP_FORMAT_VERSION, MapArc};
 use objloc_render::Scene;
 use objloc_scanmatch::stochastic_scan_matching::SsmConfig;
 use std::collections::BTreeMap;
@@ -104,7 +104,7 @@ fn build_node(
 
 /// The automatic arcs: node pairs within one radius that see each other's centre.
 fn automatic_arcs(scene: &Scene, poses: &[Se2], cfg: &BuildConfig) -> Vec<(usize, usize)> {
-    let exact = crate::stereo::StereoConfig {
+    let exact = objloc_hybrid::stereo::StereoConfig {
         max_range_m: f64::INFINITY,
         min_range_m: 0.0,
         ..cfg.sensor.stereo.noiseless()
