@@ -8,7 +8,7 @@ use objloc_hybrid::localize::SsmPreset;
 use objloc_hybrid_sim::environments::Environment;
 use objloc_hybrid_sim::experiment::{HybridExperimentConfig, run_experiment};
 
-fn main() {
+fn main() -> Result<(), objloc_localizer::LocalizerError> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let has = |s: &str| args.iter().any(|a| a == s);
     let env = if has("office") {
@@ -31,7 +31,7 @@ fn main() {
         cfg.min_inlier_share = x.parse().expect("share=<fraction>");
     }
     let t = std::time::Instant::now();
-    let (mut result, _) = run_experiment(&cfg, &objloc_core::progress::Silent);
+    let (mut result, _) = run_experiment(&cfg, &objloc_core::progress::Silent)?;
     let per_trial = std::mem::take(&mut result.per_trial);
     println!(
         "{}",
@@ -43,4 +43,5 @@ fn main() {
         }
     }
     eprintln!("total {:.1} s", t.elapsed().as_secs_f64());
+    Ok(())
 }

@@ -18,6 +18,7 @@ use objloc_core::Se2;
 use objloc_hybrid::localize::{HybridResult, localize};
 use objloc_hybrid::localize::{LocalizeConfig, SsmPreset};
 use objloc_hybrid::topological_map::HybridMap;
+use objloc_localizer::{LocalizerConfig, LocalizerError};
 use serde::Serialize;
 
 /// Everything an experiment run depends on.
@@ -44,6 +45,16 @@ pub struct HybridExperimentConfig {
 }
 
 impl HybridExperimentConfig {
+    /// The Localizer's configuration each test position runs with: the `objloc` preset with
+    /// this experiment's fine-pose settings in `[place]`.
+    #[must_use]
+    pub fn localizer_config(&self) -> LocalizerConfig {
+        let mut loc = LocalizerConfig::default();
+        loc.place.ssm = self.ssm;
+        loc.place.min_inlier_share = self.min_inlier_share;
+        loc
+    }
+
     /// The defaults for `env`; `quick` uses 30 positions instead of the paper's count.
     #[must_use]
     pub fn new(env: Environment, dynamic: bool, quick: bool, seed: u64) -> Self {
@@ -150,11 +161,13 @@ fn median(v: &[f64]) -> f64 {
 /// Builds the map of `cfg.env` and localizes from `cfg.positions` random test positions
 /// ([`HybridExperimentConfig::new`] gives the paper's protocol). Tells `progress` as each test position
 /// is localized.
-#[must_use]
+///
+/// # Errors
+/// [`LocalizerError`] when the Localizer refuses the map or an observation.
 pub fn run_experiment(
     cfg: &HybridExperimentConfig,
     progress: &dyn objloc_core::progress::Progress,
-) -> (ExperimentResult, ExperimentArtifacts) {
+) -> Result<(ExperimentResult, ExperimentArtifacts), LocalizerError> {
     let w = world(cfg.env);
     let mut objects =
         sample_feature_objects(&w.scene, &w.landmarks, &FeatureConfig::default(), cfg.seed);
@@ -181,13 +194,17 @@ pub fn run_experiment(
             }
         })
         .collect();
-    let loc = LocalizeConfig {
-        min_inlier_share: cfg.min_inlier_share,
-        ..LocalizeConfig::with_preset(cfg.ssm)
-    };
-    let (records, inputs) = run_trials(&w, &map, &objects, &loc, &build, cfg, progress);
+    let (records, inputs) = run_trials(
+        &w,
+        &map,
+        &objects,
+        &cfg.localizer_config(),
+        &build,
+        cfg,
+        progress,
+    )?;
     let result = summarize(cfg, records, alignment);
-    (
+    Ok((
         result,
         ExperimentArtifacts {
             world: w,
@@ -196,7 +213,7 @@ pub fn run_experiment(
             build,
             inputs,
         },
-    )
+    ))
 }
 
 fn summarize(

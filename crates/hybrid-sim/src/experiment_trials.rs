@@ -10,9 +10,9 @@ use crate::observe::observe;
 use nalgebra::Point3;
 use objloc_core::Se2;
 use objloc_core::rng::{Rng, label, splitmix64, stream};
-use objloc_hybrid::localize::{LocalizeConfig, localize};
 use objloc_hybrid::observation::Observation;
 use objloc_hybrid::topological_map::HybridMap;
+use objloc_localizer::{Localizer, LocalizerConfig, LocalizerError, MapBundle};
 use objloc_mesh::furniture::primitives;
 use objloc_render::{Scene, SceneObject};
 use rand::RngExt;
@@ -182,25 +182,34 @@ pub struct TrialInput {
 }
 
 /// Runs every test position of `cfg` (sequentially, so that the timings are not disturbed),
-/// returning each one's record and what it localized from.
+/// each a robot switched on there: a [`Localizer`] over the hybrid map, seeded with the
+/// position's seed, given odometry at rest and the observation ([`Localizer::place`]).
+/// Returns each one's record and what it localized from.
+///
+/// # Errors
+/// [`LocalizerError`] when the Localizer refuses the map or an observation (a bug in the
+/// simulation: its observations are valid).
 ///
 /// Tells `progress` as each test position is done.
-#[must_use]
 pub fn run_trials(
     w: &HybridWorld,
     map: &HybridMap,
     objects: &[FeatureObject],
-    loc: &LocalizeConfig,
+    loc: &LocalizerConfig,
     build: &BuildConfig,
     cfg: &HybridExperimentConfig,
     progress: &dyn objloc_core::progress::Progress,
-) -> (Vec<TrialRecord>, Vec<TrialInput>) {
+) -> Result<(Vec<TrialRecord>, Vec<TrialInput>), LocalizerError> {
     progress.start(cfg.positions, "test positions");
+    let bundle = MapBundle::hybrid(map.clone());
     (0..cfg.positions)
         .map(|t| {
             let (truth, obs, trial_seed) = trial_observation(w, objects, build, cfg, t);
+            // A robot switched on at the test position: odometry at rest, one place observation.
+            let mut robot = Localizer::new(bundle.clone(), loc.clone(), trial_seed)?;
+            robot.odometry(0.0, Se2::IDENTITY)?;
             let t0 = Instant::now();
-            let out = localize(map, &obs, loc, trial_seed);
+            let out = robot.place(0.0, &obs)?.fix;
             let ms = t0.elapsed().as_secs_f64() * 1e3;
             progress.advance(1);
             let input = TrialInput {
@@ -248,7 +257,8 @@ pub fn run_trials(
                     iterations: 0,
                 },
             };
-            (record, input)
+            Ok((record, input))
         })
-        .unzip()
+        .collect::<Result<Vec<_>, LocalizerError>>()
+        .map(|pairs| pairs.into_iter().unzip())
 }

@@ -10,6 +10,7 @@ use crate::depth_scan::DepthScanConfig;
 use crate::error::LocalizerError;
 use crate::scan_refinement::RefineConfig;
 use objloc_core::FormatError;
+use objloc_hybrid::{LocalizeConfig, SsmPreset};
 use objloc_perception::appearance::Calibration;
 use objloc_perception::segmentation::SegmentationConfig;
 use objloc_pf::hypotheses::HypothesisConfig;
@@ -245,6 +246,49 @@ impl Default for ScanEvidenceConfig {
     }
 }
 
+/// How a place observation ([`crate::Localizer::place`]: the hybrid map's, Park et al. 2009
+/// Sec. 4) is localized and what its fix does to the filter.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlaceConfig {
+    /// The SSM settings of the fine pose (Sec. 4.3): `tuned`, `paper` or `fast`
+    /// ([`objloc_hybrid::SsmPreset`]).
+    pub ssm: SsmPreset,
+    /// Candidates whose coarse pose has fewer inliers than this share of the best candidate's
+    /// do not enter the fine pose ([`objloc_hybrid::LocalizeConfig::min_inlier_share`]).
+    pub min_inlier_share: f64,
+    /// A fix replaces the filter's belief by `N(fix, diag(σ², σ², σ_θ²))`
+    /// ([`objloc_pf::ParticleFilter::reset_around`]): σ in metres. The hybrid fine pose is
+    /// good to millimetres in the paper's worlds; 5 cm leaves the filter room for odometry
+    /// and a map a little off.
+    pub reset_std_m: f64,
+    /// σ_θ of the reset (degrees).
+    pub reset_std_deg: f64,
+}
+
+impl Default for PlaceConfig {
+    fn default() -> Self {
+        let hybrid = LocalizeConfig::default();
+        PlaceConfig {
+            ssm: SsmPreset::Tuned,
+            min_inlier_share: hybrid.min_inlier_share,
+            reset_std_m: 0.05,
+            reset_std_deg: 2.0,
+        }
+    }
+}
+
+impl PlaceConfig {
+    /// The hybrid localizer's parameters.
+    #[must_use]
+    pub fn localize_config(&self) -> LocalizeConfig {
+        LocalizeConfig {
+            min_inlier_share: self.min_inlier_share,
+            ..LocalizeConfig::with_preset(self.ssm)
+        }
+    }
+}
+
 /// Every setting of the [`crate::Localizer`].
 ///
 /// ```
@@ -282,6 +326,9 @@ pub struct LocalizerConfig {
     /// The clustering of the particles into hypotheses.
     #[serde(default)]
     pub hypotheses: HypothesisConfig,
+    /// Place observations against a hybrid map.
+    #[serde(default)]
+    pub place: PlaceConfig,
 }
 
 /// The named starting points of a configuration.
@@ -374,6 +421,7 @@ impl LocalizerConfig {
             perception: PerceptionConfig::default(),
             scan: ScanEvidenceConfig::default(),
             hypotheses: HypothesisConfig::default(),
+            place: PlaceConfig::default(),
         };
         match preset {
             Preset::Objloc => base,
@@ -512,6 +560,16 @@ impl LocalizerConfig {
                 "scan.fused_clutter.detection_probability",
                 "must lie in (0, 1]",
             );
+        }
+        let pl = &self.place;
+        if !(0.0..=1.0).contains(&pl.min_inlier_share) {
+            return bad("place.min_inlier_share", "must lie in [0, 1]");
+        }
+        if !(pl.reset_std_m.is_finite() && pl.reset_std_m >= 0.0) {
+            return bad("place.reset_std_m", "must be a non-negative distance");
+        }
+        if !(pl.reset_std_deg.is_finite() && pl.reset_std_deg >= 0.0) {
+            return bad("place.reset_std_deg", "must be a non-negative angle");
         }
         if let ScanGate::Narrowed { min_clustered, .. } = self.scan.gate
             && !(0.0..=1.0).contains(&min_clustered)

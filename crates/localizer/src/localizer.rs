@@ -25,6 +25,7 @@ use crate::scan_refinement::{ScanMap, refine_hypotheses};
 use crate::surface_offsets::{library_footprints, library_offsets};
 use objloc_core::Se2;
 use objloc_core::dataset::ObjectObservation;
+use objloc_hybrid::{HybridResult, LocalizeError, Observation};
 use objloc_mesh::DepthImage;
 use objloc_perception::appearance::{class_models, frame_appearance_banded};
 use objloc_perception::frame_perception::{FramePerceptionConfig, perceive_frame};
@@ -114,13 +115,29 @@ pub struct Localizer {
     gate_open: bool,
     odometry: Option<(f64, Se2)>,
     last_input: Option<(&'static str, f64)>,
-    last_of_kind: [Option<f64>; 3],
+    last_of_kind: [Option<f64>; 4],
+    seed: u64,
+    /// Place observations localized so far (the next one's seed is `seed + places`).
+    places: u64,
 }
 
 const DEPTH: usize = 0;
 const SCAN: usize = 1;
 const DETECTIONS: usize = 2;
-const KIND_NAMES: [&str; 3] = ["depth frame", "scan", "detections"];
+const PLACE: usize = 3;
+const KIND_NAMES: [&str; 4] = ["depth frame", "scan", "detections", "place observation"];
+
+/// What a place observation gave ([`Localizer::place`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlaceEstimate {
+    /// The localizer's answer: with a fix, its pose, and the filter's belief reset around it;
+    /// without one, the filter's prediction (as after a sensor that saw nothing).
+    pub estimate: LocalizerEstimate,
+    /// The hybrid map's answer (Sec. 4: node, pose in node and in the map, Eq. 28's
+    /// confidence, whether it fell back to the coarse pose, candidates, stage times), or why
+    /// it gave none.
+    pub fix: Result<HybridResult, LocalizeError>,
+}
 
 impl Localizer {
     /// A localizer over `map` with particles spread uniformly over its free space (the
@@ -214,7 +231,9 @@ impl Localizer {
             walls,
             odometry: None,
             last_input: None,
-            last_of_kind: [None; 3],
+            last_of_kind: [None; 4],
+            seed,
+            places: 0,
         })
     }
 
@@ -532,6 +551,102 @@ impl Localizer {
             .collect();
         let appearance = self.detection_appearance(detections, &objects)?;
         self.step(DETECTIONS, stamp, Some(&objects), Some(appearance), None)
+    }
+
+    /// A place observation against the map bundle's hybrid map (Park et al. 2009 Sec. 4):
+    /// the features the robot perceived with their 3D points in the robot frame, and the
+    /// 360-bin horizontal depth map (`objloc_hybrid::Observation`; a robot's own is read by
+    /// `Observation::load`). Recognition, candidate nodes, the RANSAC SVD coarse pose and the
+    /// SSM fine pose over all candidates ([`objloc_hybrid::localize`], `[place]` settings) give
+    /// a global fix; the filter's belief is then replaced by particles around it
+    /// ([`objloc_pf::ParticleFilter::reset_around`]), so that odometry, scans and objects track
+    /// from there. When the map gives no fix (nothing recognized), the filter predicts and
+    /// carries on.
+    ///
+    /// The first place observation is localized with the localizer's seed, the k-th (from 0)
+    /// with seed + k: a localizer seeded S answers its first place observation exactly as
+    /// `objloc hybrid localize --seed S` does.
+    pub fn place(
+        &mut self,
+        stamp: f64,
+        observation: &Observation,
+    ) -> Result<PlaceEstimate, LocalizerError> {
+        self.admit(PLACE, stamp)?;
+        if let Some((field, what)) = observation.invalid_field() {
+            return Err(bad(KIND_NAMES[PLACE], stamp, &field, &what));
+        }
+        let Some(map) = self.map.hybrid.as_ref() else {
+            return Err(LocalizerError::Unusable {
+                input: KIND_NAMES[PLACE],
+                stamp,
+                what: "the map bundle has no hybrid map to localize it in".into(),
+            });
+        };
+        if let Some(f) = observation.features.first()
+            && f.descriptor.len() != map.descriptor_dim
+        {
+            return Err(bad(
+                KIND_NAMES[PLACE],
+                stamp,
+                "features[0].descriptor",
+                &format!(
+                    "has {} values but the hybrid map's descriptors have {}",
+                    f.descriptor.len(),
+                    map.descriptor_dim
+                ),
+            ));
+        }
+        let fix = objloc_hybrid::localize(
+            map,
+            observation,
+            &self.cfg.place.localize_config(),
+            self.seed.wrapping_add(self.places),
+        );
+        self.places += 1;
+        self.last_of_kind[PLACE] = Some(stamp);
+        self.last_input = Some((KIND_NAMES[PLACE], stamp));
+        let odometry = self.odometry.map(|(_, p)| p).expect("admit checked it");
+        let estimate = match &fix {
+            Ok(r) => {
+                let pl = &self.cfg.place;
+                let std = [
+                    pl.reset_std_m,
+                    pl.reset_std_m,
+                    pl.reset_std_deg.to_radians(),
+                ];
+                let report = self
+                    .filter
+                    .reset_around(odometry, r.pose_in_world, std)
+                    .map_err(|e| bad(KIND_NAMES[PLACE], stamp, "fix", &e.to_string()))?;
+                self.answer(stamp, r.pose_in_world, report, 0, false)
+            }
+            Err(_) => {
+                let report = self.filter.step_other_sensor(odometry, |_| {});
+                self.answer(stamp, report.estimate.pose, report, 0, false)
+            }
+        };
+        Ok(PlaceEstimate { estimate, fix })
+    }
+
+    /// The answer after a step that did not refine its hypotheses.
+    fn answer(
+        &self,
+        stamp: f64,
+        pose: Se2,
+        report: StepReport,
+        objects_used: usize,
+        scan_used: bool,
+    ) -> LocalizerEstimate {
+        LocalizerEstimate {
+            stamp,
+            pose,
+            covariance: report.estimate.covariance,
+            hypotheses: cluster_particles(self.filter.particles(), &self.cfg.hypotheses),
+            health: report.health,
+            step: report,
+            objects_used,
+            scan_used,
+        }
     }
 
     /// Checks a sensor input's stamp against the inputs taken (recorded by [`Self::step`] once

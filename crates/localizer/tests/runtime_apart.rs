@@ -37,6 +37,7 @@ fn the_runtime_reaches_no_simulator_evaluation_or_plotting_crate() {
         "objloc-glsor3d",
         "objloc-fused",
         "objloc-worlds",
+        "objloc-hybrid-sim",
         "plotters",
     ];
     let mut seen = BTreeSet::new();

@@ -21,6 +21,7 @@ use objloc_core::object_map::ObjectMap;
 use objloc_core::odometry::OdometryNoise;
 use objloc_core::rng::{label, stream};
 use rand::RngExt;
+use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 
 /// A step with no object observations (another sensor's).
@@ -331,6 +332,89 @@ impl ParticleFilter {
             }
         }
         report
+    }
+
+    /// A pose prior replaces the belief — ROS AMCL's `initialpose`, or a global fix from
+    /// another method (the hybrid map's coarse-to-fine pose): the J particles are drawn from
+    /// `N(pose, diag(σ_x², σ_y², σ_θ²))` (random stream `(seed, INJECT, step, 3)`), with uniform
+    /// weights; recovery's averages and the failure flag's history start over, and the next step
+    /// predicts from `odometry`, the robot's odometry pose at the fix. Counts as a step.
+    ///
+    /// # Errors
+    /// [`InitError::BadPrior`] when a pose is not finite or a standard deviation is negative or
+    /// not finite (the belief is then unchanged).
+    pub fn reset_around(
+        &mut self,
+        odometry: Se2,
+        pose: Se2,
+        std: [f64; 3],
+    ) -> Result<StepReport, InitError> {
+        let finite = [
+            pose.x,
+            pose.y,
+            pose.theta,
+            odometry.x,
+            odometry.y,
+            odometry.theta,
+        ]
+        .iter()
+        .all(|v| v.is_finite());
+        if !finite {
+            return Err(InitError::BadPrior(
+                "the pose or the odometry is not finite",
+            ));
+        }
+        if !std.iter().all(|s| s.is_finite() && *s >= 0.0) {
+            return Err(InitError::BadPrior(
+                "a standard deviation is negative or not finite",
+            ));
+        }
+        let t = self.step as u64;
+        let mut rng = stream(self.seed, &[label::INJECT, t, 3]);
+        let mut particles = Particles::with_len(self.cfg.particles.max(1));
+        for j in 0..particles.len() {
+            let [a, b, c]: [f64; 3] = std::array::from_fn(|_| rng.sample(StandardNormal));
+            particles.set_pose(
+                j,
+                Se2::new(
+                    pose.x + std[0] * a,
+                    pose.y + std[1] * b,
+                    objloc_core::angle::wrap_pi(pose.theta + std[2] * c),
+                ),
+            );
+        }
+        particles.reset_weights();
+        self.particles = particles;
+        self.last_odometry = Some(odometry);
+        self.averages = LikelihoodAverages::default();
+        self.health = HealthMonitor::new(self.cfg.health);
+        self.seeded_initially = true;
+        let update = UpdateOutcome {
+            log_evidence: 0.0,
+            degenerate: false,
+        };
+        let effective_sample_size = self.particles.effective_sample_size();
+        let estimate = estimate_pose(&self.particles, &self.cfg.estimate, self.seed, t)
+            .expect("the filter always has particles");
+        let health = self.health.assess(
+            &estimate,
+            &update,
+            effective_sample_size,
+            self.particles.len(),
+            0,
+        );
+        let report = StepReport {
+            step: self.step,
+            estimate,
+            observations: 0,
+            update,
+            effective_sample_size,
+            resampled: false,
+            injected: self.particles.len(),
+            health,
+        };
+        self.step += 1;
+        Ok(report)
     }
 
     fn step_inner(

@@ -640,7 +640,7 @@ mod tests {
     fn the_three_figures_decode_with_their_sizes_and_colours() {
         let mut cfg = HybridExperimentConfig::new(Environment::Home, false, true, 1);
         cfg.positions = 4;
-        let (result, art) = run_experiment(&cfg, &objloc_core::progress::Silent);
+        let (result, art) = run_experiment(&cfg, &objloc_core::progress::Silent).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let files = hybrid_figures(&result, &art, dir.path()).unwrap();
         let names: Vec<String> = files

@@ -3,6 +3,7 @@
 //! horizontal depth map (Eq. 20). A robot's own observation is read by
 //! [`crate::observation_file`]; objloc-hybrid-sim simulates one (`observe`).
 
+use crate::map_file::MAX_DESCRIPTOR_DIM;
 use objloc_scanmatch::DepthMap360;
 use serde::{Deserialize, Serialize};
 
@@ -34,4 +35,44 @@ pub struct Observation {
         deserialize_with = "crate::node::read_depth"
     )]
     pub depth_map: DepthMap360,
+}
+
+impl Observation {
+    /// The first field that is not what localization needs, and what was expected: every
+    /// descriptor of 1–1024 values and as long as the first, finite descriptor values and point
+    /// coordinates, and ranges ≥ 0 (a [`DepthMap360`] holds only finite, positive ranges).
+    /// `None` when all is well.
+    #[must_use]
+    pub fn invalid_field(&self) -> Option<(String, String)> {
+        let dim = self.features.first().map_or(0, |f| f.descriptor.len());
+        for (i, f) in self.features.iter().enumerate() {
+            let at = format!("features[{i}]");
+            if f.descriptor.is_empty() || f.descriptor.len() > MAX_DESCRIPTOR_DIM {
+                return Some((
+                    format!("{at}.descriptor"),
+                    format!("expected 1–{MAX_DESCRIPTOR_DIM} values"),
+                ));
+            }
+            if f.descriptor.len() != dim {
+                return Some((
+                    format!("{at}.descriptor"),
+                    format!(
+                        "expected {dim} values as features[0] has, got {}",
+                        f.descriptor.len()
+                    ),
+                ));
+            }
+            let finite = f.descriptor.iter().all(|x| x.is_finite())
+                && f.point.iter().all(|x| x.is_finite())
+                && f.range_m.is_finite()
+                && f.range_m >= 0.0;
+            if !finite {
+                return Some((
+                    at,
+                    "expected finite descriptor values, point coordinates and a range ≥ 0".into(),
+                ));
+            }
+        }
+        None
+    }
 }

@@ -12,7 +12,7 @@
 //! Points are in the robot frame {R} (x forward, y left, z up, metres); ranges in metres;
 //! `depth_map[h]` is the range at h degrees counter-clockwise from x.
 
-use crate::map_file::{MAX_DESCRIPTOR_DIM, check_version};
+use crate::map_file::check_version;
 use crate::observation::Observation;
 use objloc_core::FormatError;
 use objloc_core::error::{from_json_str, read_text_limited, write_atomic};
@@ -43,37 +43,8 @@ impl Observation {
         check_version(&text, path, OBSERVATION_FORMAT_VERSION)?;
         let file: ObservationFile = from_json_str(&text, path)?;
         let obs = file.observation;
-        let dim = obs.features.first().map_or(0, |f| f.descriptor.len());
-        for (i, f) in obs.features.iter().enumerate() {
-            let at = format!("features[{i}]");
-            if f.descriptor.is_empty() || f.descriptor.len() > MAX_DESCRIPTOR_DIM {
-                return Err(FormatError::field(
-                    path,
-                    format!("{at}.descriptor"),
-                    "expected 1–1024 values",
-                ));
-            }
-            if f.descriptor.len() != dim {
-                return Err(FormatError::field(
-                    path,
-                    format!("{at}.descriptor"),
-                    format!(
-                        "expected {dim} values as features[0] has, got {}",
-                        f.descriptor.len()
-                    ),
-                ));
-            }
-            let finite = f.descriptor.iter().all(|x| x.is_finite())
-                && f.point.iter().all(|x| x.is_finite())
-                && f.range_m.is_finite()
-                && f.range_m >= 0.0;
-            if !finite {
-                return Err(FormatError::field(
-                    path,
-                    at,
-                    "expected finite descriptor values, point coordinates and a range ≥ 0",
-                ));
-            }
+        if let Some((field, what)) = obs.invalid_field() {
+            return Err(FormatError::field(path, field, what));
         }
         Ok(obs)
     }

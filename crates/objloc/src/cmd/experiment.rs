@@ -246,7 +246,7 @@ fn hybrid(a: &HybridArgs) -> anyhow::Result<()> {
         cfg.positions = n as usize;
     }
     let (result, artifacts) =
-        objloc_hybrid_sim::experiment::run_experiment(&cfg, &super::progress::Bar::new());
+        objloc_hybrid_sim::experiment::run_experiment(&cfg, &super::progress::Bar::new())?;
     let dir = a.out.join(format!(
         "{}-{}",
         a.env,

@@ -4,10 +4,11 @@
 use super::render::parse_pose;
 use super::simulate::load_world;
 use objloc_core::Se2;
-use objloc_hybrid::{HybridMap, LocalizeConfig, Observation, SsmPreset, localize};
+use objloc_hybrid::{HybridMap, LocalizeConfig, Observation, SsmPreset};
 use objloc_hybrid_sim::environments::{self, Environment};
 use objloc_hybrid_sim::features::{FeatureConfig, sample_feature_objects};
 use objloc_hybrid_sim::{BuildConfig, SensorConfig, build_hybrid_map, observe};
+use objloc_localizer::{Localizer, LocalizerConfig, MapBundle};
 use objloc_render::Scene;
 use std::path::PathBuf;
 
@@ -190,11 +191,14 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
                     l.min_inlier_share
                 );
             }
-            let cfg = LocalizeConfig {
-                min_inlier_share: l.min_inlier_share,
-                ..LocalizeConfig::with_preset(l.ssm)
-            };
-            let r = localize(&map, &obs, &cfg, l.scene.seed)?;
+            // The one Localizer: a robot switched on here, odometry at rest, one place
+            // observation (its first is localized with the Localizer's seed).
+            let mut cfg = LocalizerConfig::default();
+            cfg.place.ssm = l.ssm;
+            cfg.place.min_inlier_share = l.min_inlier_share;
+            let mut robot = Localizer::new(MapBundle::hybrid(map), cfg, l.scene.seed)?;
+            robot.odometry(0.0, Se2::IDENTITY)?;
+            let r = robot.place(0.0, &obs)?.fix?;
             if l.json {
                 return super::print_json(&r);
             }

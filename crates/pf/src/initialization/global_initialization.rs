@@ -24,6 +24,10 @@ pub enum InitError {
         /// Draws tried.
         tried: usize,
     },
+    /// A pose prior is not finite, or a standard deviation is negative or not finite
+    /// (`ParticleFilter::reset_around`).
+    #[error("pose prior: {0}")]
+    BadPrior(&'static str),
     /// Zero particles were asked for.
     #[error("the particle count must be at least 1")]
     NoParticles,
