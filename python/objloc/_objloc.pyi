@@ -243,6 +243,7 @@ class Localizer:
         seed: int = 0,
         *,
         options: Optional[Mapping[str, Any]] = None,
+        hybrid: Optional[_Path] = None,
     ) -> None: ...
     @staticmethod
     def for_dataset(
@@ -288,6 +289,13 @@ class Localizer:
         *,
         particles: bool = False,
     ) -> Estimate: ...
+    def place(
+        self,
+        stamp: float,
+        observation: Union[_Path, Mapping[str, _ArrayLike]],
+        *,
+        particles: bool = False,
+    ) -> Tuple[Estimate, Optional[Dict[str, Any]]]: ...
     def replay(self, dataset: Dataset, *, particles: bool = False) -> List[Estimate]: ...
     def replay_bag(
         self,

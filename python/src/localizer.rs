@@ -9,6 +9,7 @@ use numpy::{PyArray2, PyArrayMethods, PyUntypedArrayMethods};
 use objloc_bag::DriveOptions;
 use objloc_core::Se2;
 use objloc_core::dataset::{Dataset as RsDataset, ObjectObservation};
+use objloc_hybrid::{Observation, ObservedFeature};
 use objloc_localizer::replay::{FramesOnDisk, ReplayError, replay_dataset};
 use objloc_localizer::{
     DetectedClass, Detection, Localizer as RsLocalizer, LocalizerConfig, MapBundle, PlanarScan,
@@ -181,6 +182,76 @@ fn estimate(
     Estimate::new(py, &e, particles.then(|| loc.particles()))
 }
 
+/// A place observation: the path of an observation file, or a dict of arrays.
+fn place_observation(py: Python<'_>, obj: &Bound<'_, PyAny>) -> PyResult<Observation> {
+    let Ok(d) = obj.cast::<PyDict>() else {
+        let path: PathBuf = obj.extract().map_err(|_| {
+            PyTypeError::new_err(
+                "observation must be the path of an observation file or a dict of arrays",
+            )
+        })?;
+        return py.detach(|| Observation::load(&path)).map_err(format_error);
+    };
+    let item = |key: &str| -> PyResult<Bound<'_, PyAny>> {
+        d.get_item(key)?
+            .ok_or_else(|| PyValueError::new_err(format!("observation: `{key}` is missing")))
+    };
+    let descriptors = item("descriptors")?;
+    let descriptors = crate::arrays::as_float64(&descriptors)?
+        .cast_into::<numpy::PyArray2<f64>>()
+        .map_err(|_| PyValueError::new_err("observation: `descriptors` must be a (K, D) array"))?;
+    let descriptors = descriptors.readonly();
+    let descriptors = descriptors.as_array();
+    let points = array2(&item("points")?, "observation: `points`", &[3])?;
+    let points = points.as_array();
+    let k = points.nrows();
+    if descriptors.nrows() != k {
+        return Err(PyValueError::new_err(format!(
+            "observation: {} descriptors for {k} points",
+            descriptors.nrows()
+        )));
+    }
+    let ranges = match d.get_item("ranges")? {
+        Some(r) => {
+            let r = array1(&r, "observation: `ranges`")?.as_slice()?.to_vec();
+            if r.len() != k {
+                return Err(PyValueError::new_err(format!(
+                    "observation: {} ranges for {k} points",
+                    r.len()
+                )));
+            }
+            r
+        }
+        None => points
+            .rows()
+            .into_iter()
+            .map(|p| (p[0] * p[0] + p[1] * p[1] + p[2] * p[2]).sqrt())
+            .collect(),
+    };
+    let depth = array1(&item("depth_map")?, "observation: `depth_map`")?
+        .as_slice()?
+        .to_vec();
+    if depth.len() != 360 {
+        return Err(PyValueError::new_err(format!(
+            "observation: `depth_map` holds {} ranges, expected 360 (one per degree)",
+            depth.len()
+        )));
+    }
+    let features = (0..k)
+        .map(|i| ObservedFeature {
+            descriptor: descriptors.row(i).iter().map(|&v| v as f32).collect(),
+            point: [points[[i, 0]], points[[i, 1]], points[[i, 2]]],
+            range_m: ranges[i],
+            truth: (0, 0),
+        })
+        .collect();
+    let bins: Vec<Option<f64>> = depth.into_iter().map(Some).collect();
+    Ok(Observation {
+        features,
+        depth_map: objloc_scanmatch::DepthMap360::from_ranges(&bins),
+    })
+}
+
 /// `positions` (K×2 or K×3) as rows.
 fn rows(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<[f64; 3]>> {
     let a = array2(obj, what, &[2, 3])?;
@@ -325,7 +396,8 @@ fn depth_image(image: &Bound<'_, PyAny>) -> PyResult<DepthImage> {
 #[pymethods]
 impl Localizer {
     #[new]
-    #[pyo3(signature = (map, config=None, models=None, grid=None, seed=0, *, options=None))]
+    #[pyo3(signature = (map, config=None, models=None, grid=None, seed=0, *, options=None, hybrid=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         map: Option<&Bound<'_, PyAny>>,
@@ -334,21 +406,31 @@ impl Localizer {
         grid: Option<&Bound<'_, PyAny>>,
         seed: u64,
         options: Option<&Bound<'_, PyDict>>,
+        hybrid: Option<PathBuf>,
     ) -> PyResult<Self> {
         let (cfg, _) = base_config(config)?;
         let cfg = with_options(cfg, options)?;
-        let map = match map {
-            Some(map) => object_map(py, map)?,
-            None => match grid_of(py, grid)? {
+        let hybrid = match hybrid {
+            Some(path) => Some(
+                py.detach(|| objloc_hybrid::HybridMap::load(&path))
+                    .map_err(format_error)?,
+            ),
+            None => None,
+        };
+        let map = match (map, &hybrid) {
+            (Some(map), _) => object_map(py, map)?,
+            (None, Some(h)) if grid.is_none() => Arc::new(MapBundle::hybrid(h.clone()).objects),
+            (None, _) => match grid_of(py, grid)? {
                 Some(g) => Arc::new(objloc_core::object_map::ObjectMap::over_grid(&g)),
                 None => {
                     return Err(PyTypeError::new_err(
-                        "map may be None only with a grid (the map is then the grid's extent, with no objects)",
+                        "map may be None only with a grid (the map is then the grid's extent, with no objects) or a hybrid map (its nodes' extent)",
                     ));
                 }
             },
         };
-        let b = bundle(py, map, models, grid)?;
+        let mut b = bundle(py, map, models, grid)?;
+        b.hybrid = hybrid;
         let inner = py
             .detach(|| RsLocalizer::new(b, cfg, seed))
             .map_err(localizer_error)?;
@@ -488,6 +570,39 @@ impl Localizer {
         let loc = &mut self.inner;
         let e = py.detach(|| loc.detections(stamp, &dets));
         estimate(py, &self.inner, e, particles)
+    }
+
+    /// A place observation against the hybrid map given as `hybrid=` (Park et al. 2009
+    /// Sec. 4): the path of an observation file (`objloc experiment hybrid --out` writes them)
+    /// or a dict of `descriptors` (K, D), `points` (K, 3) in the robot frame (x forward, y left,
+    /// z up; metres), optional `ranges` (K,) and `depth_map` (360,) ranges in metres at 1° steps
+    /// counter-clockwise from x (NaN, 0 or inf = no depth). Returns `(estimate, fix)`: `fix` is
+    /// the hybrid map's answer as a dict (`node`, `pose_in_world`, `confidence`, `fell_back`,
+    /// `candidates`, …) and the filter's belief is reset around it, or None when nothing was
+    /// recognized.
+    #[pyo3(signature = (stamp, observation, *, particles=false))]
+    fn place<'py>(
+        &mut self,
+        py: Python<'py>,
+        stamp: f64,
+        observation: &Bound<'py, PyAny>,
+        particles: bool,
+    ) -> PyResult<(Estimate, Option<Bound<'py, PyAny>>)> {
+        let obs = place_observation(py, observation)?;
+        let loc = &mut self.inner;
+        let p = py
+            .detach(|| loc.place(stamp, &obs))
+            .map_err(localizer_error)?;
+        let e = Estimate::new(py, &p.estimate, particles.then(|| self.inner.particles()))?;
+        let fix = match &p.fix {
+            Ok(r) => {
+                let text =
+                    serde_json::to_string(r).map_err(|e| PyValueError::new_err(e.to_string()))?;
+                Some(py.import("json")?.call_method1("loads", (text,))?)
+            }
+            Err(_) => None,
+        };
+        Ok((e, fix))
     }
 
     /// Object observations perceived elsewhere, weighed as a depth frame's: an

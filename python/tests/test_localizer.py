@@ -1,4 +1,8 @@
+import json
 import math
+import os
+import pathlib
+import subprocess
 import threading
 
 import numpy as np
@@ -175,3 +179,71 @@ def test_scan_against_a_grid(tmp_path):
     e = loc.scan(0.0, ranges, -math.pi / 2, math.pi / 180, range_max=10.0)
     assert e.scan_used
     assert e.covariance.shape == (3, 3)
+
+
+def objloc_binary(repo):
+    """The objloc CLI `cargo test` built ($OBJLOC in CI, relative paths from the repository)."""
+    path = pathlib.Path(os.environ.get("OBJLOC", "target/debug/objloc"))
+    path = path if path.is_absolute() else repo / path
+    if not path.exists():
+        pytest.skip(f"no objloc binary at {path}: run `cargo build` or set OBJLOC")
+    return path
+
+
+@pytest.fixture(scope="module")
+def hybrid_run(repo, tmp_path_factory):
+    out = tmp_path_factory.mktemp("hybrid")
+    subprocess.run(
+        [objloc_binary(repo), "experiment", "hybrid", "--env", "home", "--quick",
+         "--out", out],
+        check=True, capture_output=True,
+    )
+    home = out / "home-static"
+    runs = json.loads((home / "runs.json").read_text())["runs"]
+    return home, runs
+
+
+def test_a_place_observation_gives_the_hybrid_experiments_fix(hybrid_run):
+    home, runs = hybrid_run
+    run = runs[3]
+    seed = int(run["command"].split("--seed ")[1].split()[0])
+    loc = objloc.Localizer(None, seed=seed, hybrid=home / "map.json")
+    loc.odometry(0.0, 0.0, 0.0, 0.0)
+    est, fix = loc.place(0.0, home / run["observation"], particles=True)
+    # The same pose as the experiment's, bit for bit: both are Localizer.place with this seed.
+    assert fix["pose_in_world"] == run["estimate"]
+    assert fix["node"] == run["node"]
+    assert (est.pose.x, est.pose.y, est.pose.theta) == (
+        run["estimate"]["x"], run["estimate"]["y"], run["estimate"]["theta"])
+    truth = run["truth"]
+    assert math.hypot(est.pose.x - truth["x"], est.pose.y - truth["y"]) < 0.1
+    # The belief is reset around the fix: 5 cm by default.
+    assert abs(np.std(est.particles[:, 0]) - 0.05) < 0.01
+    # The same observation as arrays gives the same fix from a fresh localizer.
+    obs = json.loads((home / run["observation"]).read_text())
+    arrays = {
+        "descriptors": np.array([f["descriptor"] for f in obs["features"]], dtype=np.float32),
+        "points": np.array([f["point"] for f in obs["features"]]),
+        "ranges": np.array([f["range_m"] for f in obs["features"]]),
+        "depth_map": np.array([np.nan if r is None else r for r in obs["depth_map"]]),
+    }
+    again = objloc.Localizer(None, seed=seed, hybrid=home / "map.json")
+    again.odometry(0.0, 0.0, 0.0, 0.0)
+    _, fix2 = again.place(0.0, arrays)
+    assert fix2["pose_in_world"] == fix["pose_in_world"]
+
+
+def test_place_observations_are_checked(hybrid_run, dataset):
+    home, runs = hybrid_run
+    obs = home / runs[0]["observation"]
+    loc = objloc.Localizer(None, hybrid=home / "map.json")
+    with pytest.raises(objloc.LocalizerError, match="no odometry"):
+        loc.place(0.0, obs)
+    loc.odometry(0.0, 0.0, 0.0, 0.0)
+    with pytest.raises(ValueError, match="360"):
+        loc.place(0.0, {"descriptors": np.zeros((1, 36)), "points": np.zeros((1, 3)),
+                        "depth_map": np.ones(10)})
+    plain = objloc.Localizer(dataset.map)
+    plain.odometry(0.0, 0.0, 0.0, 0.0)
+    with pytest.raises(objloc.LocalizerError, match="no hybrid map"):
+        plain.place(0.0, obs)
