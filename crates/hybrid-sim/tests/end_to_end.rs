@@ -2,22 +2,14 @@
 
 use objloc_core::Se2;
 use objloc_hybrid::{LocalizeConfig, localize};
-use objloc_hybrid_sim::features::{FeatureConfig, sample_feature_objects, wall_clutter};
-use objloc_hybrid_sim::map_builder::{BuildConfig, build_hybrid_map};
 use objloc_hybrid_sim::observe;
-use objloc_render::world::builtin_room;
+
+mod common;
 
 #[test]
 fn a_robot_in_a_small_home_lands_on_the_right_node_within_a_decimetre() {
-    let scene = builtin_room();
-    let mut objects = sample_feature_objects(&scene, &[], &FeatureConfig::default(), 3);
-    objects.push(wall_clutter(&scene, 80, 3));
-    let nodes = [Se2::new(-1.3, 0.6, 0.0), Se2::new(1.5, 0.6, 0.3)];
-    let cfg = BuildConfig {
-        arcs: Some(vec![(0, 1)]),
-        ..BuildConfig::default()
-    };
-    let map = build_hybrid_map(&scene, &nodes, &objects, &cfg, 3);
+    let (scene, objects, cfg, map) = common::room();
+    let nodes = common::nodes();
     assert_eq!(map.nodes.len(), 2);
     assert!(
         map.nodes.iter().all(|n| n.objects.len() >= 2),

@@ -1,30 +1,13 @@
 //! The one Localizer takes the hybrid method's place observations ([`Localizer::place`]): a
 //! global fix from the hybrid map, and the particle filter reset around it.
 
+use common::room;
 use objloc_core::Se2;
-use objloc_hybrid::{HybridMap, LocalizeError, Observation, localize};
-use objloc_hybrid_sim::features::{
-    FeatureConfig, FeatureObject, sample_feature_objects, wall_clutter,
-};
-use objloc_hybrid_sim::map_builder::{BuildConfig, build_hybrid_map};
+use objloc_hybrid::{LocalizeError, Observation, localize};
 use objloc_hybrid_sim::observe;
 use objloc_localizer::{Localizer, LocalizerConfig, LocalizerError, MapBundle};
-use objloc_render::Scene;
-use objloc_render::world::builtin_room;
 
-/// A furnished room, its feature objects, the sensor and a two-node hybrid map of it.
-fn room() -> (Scene, Vec<FeatureObject>, BuildConfig, HybridMap) {
-    let scene = builtin_room();
-    let mut objects = sample_feature_objects(&scene, &[], &FeatureConfig::default(), 3);
-    objects.push(wall_clutter(&scene, 80, 3));
-    let nodes = [Se2::new(-1.3, 0.6, 0.0), Se2::new(1.5, 0.6, 0.3)];
-    let cfg = BuildConfig {
-        arcs: Some(vec![(0, 1)]),
-        ..BuildConfig::default()
-    };
-    let map = build_hybrid_map(&scene, &nodes, &objects, &cfg, 3);
-    (scene, objects, cfg, map)
-}
+mod common;
 
 #[test]
 fn a_place_fix_is_the_hybrid_pose_and_the_filter_tracks_from_it() {

@@ -2,29 +2,18 @@
 //! `initialpose`, or a global fix from another method.
 
 use objloc_core::Se2;
-use objloc_core::object_map::{Bounds, ObjectMap};
 use objloc_pf::global_initialization::InitError;
 use objloc_pf::{FilterConfig, ParticleFilter};
 
-/// A 20 × 10 m empty room.
-fn room() -> ObjectMap {
-    ObjectMap {
-        version: 1,
-        bounds: Bounds {
-            min: [0.0, 0.0],
-            max: [20.0, 10.0],
-        },
-        free_space: None,
-        objects: Vec::new(),
-    }
-}
+#[allow(dead_code)] // each test uses some of the shared scenes
+mod common;
 
 fn filter(seed: u64) -> ParticleFilter {
     let cfg = FilterConfig {
         particles: 4000,
         ..FilterConfig::default()
     };
-    ParticleFilter::new(&room(), cfg, seed).unwrap()
+    ParticleFilter::new(&common::map(&[], 20.0, 10.0), cfg, seed).unwrap()
 }
 
 #[test]
