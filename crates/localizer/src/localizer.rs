@@ -106,8 +106,9 @@ pub struct Localizer {
     map: MapBundle,
     filter: ParticleFilter,
     evidence: Evidence,
-    /// For each map class (the filter's order), its model's index.
-    class_models: Option<Vec<usize>>,
+    /// For each map class (the filter's order), its model's index (`None`: a class the
+    /// library has no model of, whose appearance is neutral).
+    class_models: Option<Vec<Option<usize>>>,
     scan_map: Option<ScanMap>,
     /// The grid's walls, which explain views that are pieces of the building (with footprints;
     /// `objloc_pf::footprint_likelihood`, "Views of the walls").
@@ -235,6 +236,23 @@ impl Localizer {
             seed,
             places: 0,
         })
+    }
+
+    /// The map classes the model library has no model of (their appearance is neutral:
+    /// `objloc_perception::appearance::neutral_log`); empty without a library.
+    #[must_use]
+    pub fn unmodelled_classes(&self) -> Vec<&str> {
+        let Some(models) = &self.class_models else {
+            return Vec::new();
+        };
+        self.filter
+            .index()
+            .classes
+            .iter()
+            .zip(models)
+            .filter(|(_, m)| m.is_none())
+            .map(|(c, _)| c.as_str())
+            .collect()
     }
 
     /// The configuration.

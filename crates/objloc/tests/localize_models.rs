@@ -3,7 +3,7 @@
 //! depth-camera dataset of that world, which must end within GLSOR-3D's success bounds
 //! (0.3 m, 10°). Checked by hand that the bound can fail: the same library with its classes
 //! permuted (sofa → chair_a → trash_square → sofa) ends 3.35 m and 127° off, and a library of
-//! other classes is refused ("map class `chair_a` has no object model in the library").
+//! other classes is refused ("no map class has an object model in the library").
 
 #[allow(dead_code)] // Only objloc_ok() is used here.
 mod common;
@@ -76,5 +76,76 @@ fn localize_with_models_from_model_build_converges() {
     assert!(
         position.is_finite() && heading.is_finite() && position < 0.3 && heading < 10.0,
         "final error {position:.3} m, {heading:.1}°"
+    );
+}
+
+/// `objloc localize` on `dir/ds` with `models`: exit status and standard error.
+fn localize_stderr(dir: &Path, models: &str) -> (bool, String) {
+    let p = |s: &str| dir.join(s).display().to_string();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_objloc"))
+        .args([
+            "localize",
+            "--dataset",
+            &p("ds"),
+            "--update",
+            "glsor3d",
+            "--models",
+            models,
+            "--particles",
+            "500",
+            "--out",
+            &p("est.tum"),
+            "--quiet",
+        ])
+        .output()
+        .expect("the objloc binary runs");
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn a_map_class_without_a_model_is_neutral_and_said_and_no_modelled_class_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |s: &str| dir.path().join(s).display().to_string();
+    let world = small_world::write_world(dir.path()).display().to_string();
+    common::objloc_ok(&[
+        "simulate",
+        "--world",
+        &world,
+        "--depth-camera",
+        "--seed",
+        "3",
+        "--out",
+        &p("ds"),
+        "--quiet",
+    ]);
+    for (out, classes) in [("two", "sofa,chair_a"), ("other", "table")] {
+        common::objloc_ok(&[
+            "model",
+            "build",
+            "--builtin",
+            classes,
+            "--step",
+            "60",
+            "--out",
+            &p(out),
+            "--quiet",
+        ]);
+    }
+    // Two of the map's three classes: localizes, and says which class weighs by position alone.
+    let (ok, err) = localize_stderr(dir.path(), &p("two"));
+    assert!(ok, "{err}");
+    assert!(
+        err.contains("no model of map class trash_square") && err.contains("neutral"),
+        "{err}"
+    );
+    // None of them: refused, naming the map's classes and the library's.
+    let (ok, err) = localize_stderr(dir.path(), &p("other"));
+    assert!(!ok);
+    assert!(
+        err.contains("no map class has an object model") && err.contains("table"),
+        "{err}"
     );
 }

@@ -21,39 +21,56 @@ pub const VIEW_BINS: usize = 360;
 /// Why appearance evidence could not be computed.
 #[derive(Debug, thiserror::Error)]
 pub enum AppearanceError {
-    /// A map class has no object model.
-    #[error("map class `{0}` has no object model in the library (classes: {1})")]
-    MissingModel(String, String),
+    /// No map class has an object model: the library is of other objects.
+    #[error("no map class has an object model in the library (map classes: {0}; library: {1})")]
+    NoClassModelled(String, String),
     /// A descriptor could not be compared.
     #[error("{0}")]
     Pvhk(#[from] PvhkError),
 }
 
-/// For each map class (in the order of the filter's `LandmarkIndex::classes`), its model's index.
+/// For each map class (in the order of the filter's `LandmarkIndex::classes`), its model's
+/// index, or `None` for a class the library has no model of (an object PVHK cannot describe,
+/// such as an 18 m warehouse rack): such a class's appearance is neutral ([`neutral_log`]).
+///
+/// # Errors
+/// [`AppearanceError::NoClassModelled`] when no map class has a model.
 pub fn class_models(
     library: &ModelLibrary,
     map_classes: &[String],
-) -> Result<Vec<usize>, AppearanceError> {
-    map_classes
+) -> Result<Vec<Option<usize>>, AppearanceError> {
+    let models: Vec<Option<usize>> = map_classes
         .iter()
-        .map(|c| {
-            library
-                .models()
-                .iter()
-                .position(|m| &m.class == c)
-                .ok_or_else(|| {
-                    let have: Vec<&str> =
-                        library.models().iter().map(|m| m.class.as_str()).collect();
-                    AppearanceError::MissingModel(c.clone(), have.join(", "))
-                })
-        })
-        .collect()
+        .map(|c| library.models().iter().position(|m| &m.class == c))
+        .collect();
+    if !map_classes.is_empty() && models.iter().all(Option::is_none) {
+        let have: Vec<&str> = library.models().iter().map(|m| m.class.as_str()).collect();
+        return Err(AppearanceError::NoClassModelled(
+            map_classes.join(", "),
+            have.join(", "),
+        ));
+    }
+    Ok(models)
+}
+
+/// The log-likelihood a class without a model gets: `log mean exp(l)` over `values`, the
+/// modelled classes' log-likelihoods of the same observation (all view bins for Eq. 7), so
+/// that the class is as likely as the modelled classes are on average — neither chosen nor
+/// ruled out by the view. 0 when nothing is modelled.
+#[must_use]
+pub fn neutral_log(values: impl Iterator<Item = f64>) -> f64 {
+    let v: Vec<f64> = values.collect();
+    let m = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    if !m.is_finite() {
+        return if v.is_empty() { 0.0 } else { m };
+    }
+    m + (v.iter().map(|l| (l - m).exp()).sum::<f64>() / v.len() as f64).ln()
 }
 
 /// The appearance tables of one frame for `update`.
 pub fn frame_appearance(
     library: &ModelLibrary,
-    models: &[usize],
+    models: &[Option<usize>],
     descriptors: &[Option<&Pvhk>],
     update: UpdateModel,
 ) -> Result<Appearance, AppearanceError> {
@@ -67,36 +84,48 @@ pub fn frame_appearance(
 /// The appearance tables of one frame from each observation's Eq. 7 table (`None`: no
 /// descriptor, a flat row).
 fn appearance_from_tables(
-    models: &[usize],
+    models: &[Option<usize>],
     tables: &[Option<LikelihoodTable>],
     update: UpdateModel,
 ) -> Appearance {
     let classes = models.len();
+    let modelled = || models.iter().flatten().copied();
     match update {
         UpdateModel::Position => Appearance::None,
         UpdateModel::Class => {
             let mut log_p = vec![0.0; tables.len() * classes];
             for (n, table) in tables.iter().enumerate() {
                 if let Some(table) = table {
-                    for (c, &k) in models.iter().enumerate() {
-                        log_p[n * classes + c] = table.best_log_likelihood(k);
+                    let neutral = neutral_log(modelled().map(|k| table.best_log_likelihood(k)));
+                    for (c, k) in models.iter().enumerate() {
+                        log_p[n * classes + c] =
+                            k.map_or(neutral, |k| table.best_log_likelihood(k));
                     }
                 }
             }
             Appearance::Class { classes, log_p }
         }
         UpdateModel::Glsor3d => {
+            let bin_angle = |b: usize| b as f64 * std::f64::consts::TAU / VIEW_BINS as f64;
             let mut log_p = vec![0.0; tables.len() * classes * VIEW_BINS];
             for (n, table) in tables.iter().enumerate() {
                 if let Some(table) = table {
-                    for (c, &k) in models.iter().enumerate() {
+                    let neutral = || {
+                        neutral_log(modelled().flat_map(|k| {
+                            (0..VIEW_BINS).map(move |b| table.log_likelihood(k, bin_angle(b)))
+                        }))
+                    };
+                    let mut unmodelled = None;
+                    for (c, k) in models.iter().enumerate() {
                         let row = &mut log_p
                             [(n * classes + c) * VIEW_BINS..(n * classes + c + 1) * VIEW_BINS];
-                        for (b, v) in row.iter_mut().enumerate() {
-                            *v = table.log_likelihood(
-                                k,
-                                b as f64 * std::f64::consts::TAU / VIEW_BINS as f64,
-                            );
+                        match k {
+                            Some(k) => {
+                                for (b, v) in row.iter_mut().enumerate() {
+                                    *v = table.log_likelihood(*k, bin_angle(b));
+                                }
+                            }
+                            None => row.fill(*unmodelled.get_or_insert_with(neutral)),
                         }
                     }
                 }
@@ -216,7 +245,7 @@ fn dataset_appearance_by_range(
 /// outlier mixture ([`robustify`]).
 pub fn frame_appearance_banded(
     library: &BandedLibrary,
-    models: &[usize],
+    models: &[Option<usize>],
     objects: &[objloc_core::dataset::ObjectObservation],
     update: UpdateModel,
     cal: &Calibration,
@@ -231,7 +260,7 @@ pub fn frame_appearance_banded(
 
 fn frame_appearance_by_range(
     bands: &[(f64, &ModelLibrary)],
-    models: &[usize],
+    models: &[Option<usize>],
     objects: &[objloc_core::dataset::ObjectObservation],
     update: UpdateModel,
     cal: &Calibration,
@@ -323,6 +352,68 @@ pub fn blur_views(app: &mut Appearance, sigma_deg: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A table of two models whose ρ per stored view (four views, 90° apart) is `rho[k]`.
+    fn table(rho: [[f64; 4]; 2]) -> LikelihoodTable {
+        let row = |class: &str, rho: [f64; 4]| objloc_pvhk::soft_classifier::ClassLikelihoods {
+            class: class.into(),
+            symmetry_order: 1,
+            lambda: 0.5,
+            view_angles: (0..4)
+                .map(|v| f64::from(v) * std::f64::consts::FRAC_PI_2)
+                .collect(),
+            rho: rho.to_vec(),
+            instances: Vec::new(),
+            temperature: 1.0,
+            outlier_share: 0.0,
+        };
+        LikelihoodTable {
+            classes: vec![row("chair", rho[0]), row("table", rho[1])],
+        }
+    }
+
+    #[test]
+    fn a_class_without_a_model_is_as_likely_as_the_modelled_ones_on_average() {
+        let t = table([[0.1, 0.4, 0.8, 0.4], [1.0, 1.2, 1.4, 1.2]]);
+        // Map classes: chair (model 0), a rack (no model), table (model 1).
+        let models = [Some(0), None, Some(1)];
+        let Appearance::Class { classes, log_p } =
+            appearance_from_tables(&models, &[Some(t.clone())], UpdateModel::Class)
+        else {
+            unreachable!()
+        };
+        assert_eq!(classes, 3);
+        let (chair, table) = (t.best_log_likelihood(0), t.best_log_likelihood(1));
+        assert_eq!((log_p[0], log_p[2]), (chair, table));
+        let mean = ((chair.exp() + table.exp()) / 2.0).ln();
+        assert!((log_p[1] - mean).abs() < 1e-12, "{} vs {mean}", log_p[1]);
+        assert!(log_p[1] < chair && log_p[1] > table);
+        // Eq. 7: one value over every view bin, the log of the mean over both models' bins.
+        let Appearance::View { log_p, bins, .. } =
+            appearance_from_tables(&models, &[Some(t.clone())], UpdateModel::Glsor3d)
+        else {
+            unreachable!()
+        };
+        let rack = &log_p[bins..2 * bins];
+        assert!(rack.iter().all(|&v| v == rack[0]));
+        let all: Vec<f64> = (0..2)
+            .flat_map(|k| {
+                let t = &t;
+                (0..bins).map(move |b| {
+                    t.log_likelihood(k, b as f64 * std::f64::consts::TAU / bins as f64)
+                })
+            })
+            .collect();
+        let mean = (all.iter().map(|l| l.exp()).sum::<f64>() / all.len() as f64).ln();
+        assert!((rack[0] - mean).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_library_of_none_of_the_map_classes_is_refused() {
+        let lib = ModelLibrary::new(Vec::new()).unwrap();
+        let e = class_models(&lib, &["chair".into(), "rack".into()]).unwrap_err();
+        assert!(e.to_string().contains("chair, rack"), "{e}");
+    }
 
     #[test]
     fn robustify_bounds_the_likelihood_ratio() {

@@ -34,7 +34,10 @@ use objloc_glsor3d::DepthSimConfig;
 use objloc_glsor3d::frame_observations::write_frames_dataset;
 use objloc_localizer::replay::{FramesOnDisk, replay_dataset};
 use objloc_localizer::{Evidence, Localizer, LocalizerConfig, MapBundle, ObjectUpdate};
-use objloc_recognition::{BandedLibrary, ModelBuildConfig, ObjectSource, build_library};
+use objloc_recognition::{
+    BandedLibrary, ModelBuildConfig, ObjectSource, RecognitionError, assemble_library,
+    build_instances,
+};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 
@@ -179,6 +182,9 @@ pub struct WorldsReport {
     pub runs: Vec<WorldRun>,
     /// What could not be run.
     pub skipped: Vec<SkippedRun>,
+    /// What ran with less than it might have: objects no model could be built of (their
+    /// class's appearance is neutral).
+    pub notes: Vec<String>,
 }
 
 /// Why the experiment stopped.
@@ -229,6 +235,7 @@ pub fn run_worlds(
         rows: Vec::new(),
         runs: Vec::new(),
         skipped: Vec::new(),
+        notes: Vec::new(),
     };
     let total = cfg.house_seeds.len() + cfg.real_worlds.len() * cfg.real_seeds.len();
     progress.start(total * cfg.modes.len(), "worlds");
@@ -242,6 +249,7 @@ pub fn run_worlds(
                     "houses",
                     &cfg.meshes_dir,
                     &furniture_classes(&cfg.meshes_dir),
+                    &mut report.notes,
                 )
             });
             w.models = models.clone();
@@ -249,7 +257,7 @@ pub fn run_worlds(
         run_world(cfg, &w, seed, progress, &mut report)?;
     }
     for dir in &cfg.real_worlds {
-        let w = prepare_real(cfg, dir)?;
+        let w = prepare_real(cfg, dir, &mut report.notes)?;
         for &seed in &cfg.real_seeds {
             run_world(cfg, &w, seed, progress, &mut report)?;
         }
@@ -299,15 +307,37 @@ fn build_models(
     name: &str,
     dir: &Path,
     classes: &[String],
+    notes: &mut Vec<String>,
 ) -> Result<(PathBuf, BandedLibrary), String> {
     let names: Vec<&str> = classes.iter().map(String::as_str).collect();
     let sources = ObjectSource::from_mesh_dir(dir, &names).map_err(|e| e.to_string())?;
-    let built = build_library(
-        &sources,
-        &ModelBuildConfig::default(),
-        &objloc_core::progress::Silent,
-    )
-    .map_err(|e| e.to_string())?;
+    let cfg = ModelBuildConfig::default();
+    // Instance by instance (each is built on its own either way): an object PVHK cannot
+    // describe (an 18 m rack) is left out, and the Localizer gives its class a neutral
+    // appearance, instead of the world's object modes not running at all.
+    let mut builds = Vec::new();
+    let mut refused = Vec::new();
+    for source in &sources {
+        match build_instances(
+            std::slice::from_ref(source),
+            &cfg,
+            &objloc_core::progress::Silent,
+        ) {
+            Ok(b) => builds.extend(b),
+            Err(e @ RecognitionError::NoViewDescribed { .. }) => refused.push(e.to_string()),
+            Err(e) => return Err(e.to_string()),
+        }
+    }
+    if builds.is_empty() {
+        return Err(refused.join("; "));
+    }
+    for r in refused {
+        notes.push(format!(
+            "{name}: no model: {r}; its class's appearance is neutral"
+        ));
+    }
+    let built =
+        assemble_library(&builds.iter().collect::<Vec<_>>(), &cfg).map_err(|e| e.to_string())?;
     let rel = PathBuf::from("models").join(name);
     objloc_recognition::save_library(&built.library, &out.join(&rel)).map_err(|e| e.to_string())?;
     Ok((rel, built.library))
@@ -344,7 +374,11 @@ fn prepare_house(cfg: &WorldsConfig, seed: u64) -> Result<PreparedWorld, WorldsE
     })
 }
 
-fn prepare_real(cfg: &WorldsConfig, dir: &Path) -> Result<PreparedWorld, WorldsExperimentError> {
+fn prepare_real(
+    cfg: &WorldsConfig,
+    dir: &Path,
+    notes: &mut Vec<String>,
+) -> Result<PreparedWorld, WorldsExperimentError> {
     let name = dir
         .file_name()
         .and_then(|n| n.to_str())
@@ -367,7 +401,7 @@ fn prepare_real(cfg: &WorldsConfig, dir: &Path) -> Result<PreparedWorld, WorldsE
     classes.dedup();
     let meshes = cfg.out.join("worlds").join(format!("{name}-meshes"));
     let models = if needs_models(cfg) {
-        build_models(&cfg.out, &name, &meshes, &classes)
+        build_models(&cfg.out, &name, &meshes, &classes, notes)
     } else {
         Err("not built: no mode needs them".into())
     };

@@ -138,4 +138,7 @@ fn print_table(r: &WorldsReport) {
             s.reason
         );
     }
+    for n in &r.notes {
+        outln!("note: {n}");
+    }
 }

@@ -273,7 +273,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         bundle.models = Some(load_models(m)?);
     }
     let mut localizer = Localizer::new(bundle, cfg, a.seed)?;
-    warn_unused_footprints(&localizer);
+    warn_model_gaps(&localizer);
     let steps = match a.snapshot_every {
         Some(n) => {
             let mut s: Vec<usize> = (0..ds.len()).step_by(usize::try_from(n)?).collect();
@@ -340,13 +340,25 @@ pub fn load_models(path: &Path) -> anyhow::Result<BandedLibrary> {
     }
 }
 
-/// One line on standard error when `objects.footprints` is set but cannot be applied: the
-/// model library measured no footprint (a plain band library, or models from depth folders).
-pub(crate) fn warn_unused_footprints(localizer: &Localizer) {
+/// One line on standard error for each thing the models cannot do that was asked of them:
+/// `objects.footprints` set when the library measured no footprint (a plain band library, or
+/// models from depth folders), and map classes the library has no model of.
+pub(crate) fn warn_model_gaps(localizer: &Localizer) {
     if localizer.config().objects.footprints && !localizer.uses_footprints() {
         eprintln!(
             "warning: objects.footprints is set, but no model library with footprints was given \
              (--models from `objloc model build` on meshes); views are weighed by Eq. 4"
+        );
+    }
+    let missing = localizer.unmodelled_classes();
+    if !missing.is_empty() {
+        eprintln!(
+            "warning: the model library has no model of map class{} {}: {} appearance is \
+             neutral (as likely as the modelled classes on average), {} position still counts",
+            if missing.len() > 1 { "es" } else { "" },
+            missing.join(", "),
+            if missing.len() > 1 { "their" } else { "its" },
+            if missing.len() > 1 { "their" } else { "its" },
         );
     }
 }

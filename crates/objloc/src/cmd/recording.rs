@@ -130,7 +130,7 @@ pub fn localize(a: &Args) -> anyhow::Result<()> {
         bundle.models = Some(load_models(m)?);
     }
     let mut localizer = Localizer::new(bundle, cfg, a.seed)?;
-    super::localize::warn_unused_footprints(&localizer);
+    super::localize::warn_model_gaps(&localizer);
     let mut writer = match &r.out_bag {
         Some(p) => Some(EstimateWriter::new(
             p,
