@@ -2,7 +2,7 @@
 //!
 //! - the simulated stereo camera: [`stereo_depth_map`] (the horizontal depth map, Eq. 1 and
 //!   Eq. 20, with σ_z ∝ z²), [`features`] (feature points and view-dependent descriptors on
-//!   object meshes), [`observe`] (what the robot perceives from one place, with visibility
+//!   object meshes), [`observe`](mod@observe) (what the robot perceives from one place, with visibility
 //!   against rendered depth);
 //! - map building in a simulated scene: [`map_builder`] ([`build_hybrid_map`]: a node's depth
 //!   map and object location map observed at each node pose, arcs by node alignment);

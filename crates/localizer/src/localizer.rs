@@ -575,7 +575,7 @@ impl Localizer {
     /// the features the robot perceived with their 3D points in the robot frame, and the
     /// 360-bin horizontal depth map (`objloc_hybrid::Observation`; a robot's own is read by
     /// `Observation::load`). Recognition, candidate nodes, the RANSAC SVD coarse pose and the
-    /// SSM fine pose over all candidates ([`objloc_hybrid::localize`], `[place]` settings) give
+    /// SSM fine pose over all candidates ([`objloc_hybrid::localize()`], `[place]` settings) give
     /// a global fix; the filter's belief is then replaced by particles around it
     /// ([`objloc_pf::ParticleFilter::reset_around`]), so that odometry, scans and objects track
     /// from there. When the map gives no fix (nothing recognized), the filter predicts and

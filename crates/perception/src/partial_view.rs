@@ -147,10 +147,10 @@ pub fn robot_points(depth: &DepthImage, camera: &FrameCamera) -> Vec<Option<[f64
 pub const GROUND_POINTS: usize = 12;
 
 /// Side of the floor cells a view's points are pooled in (metres).
-const GROUND_CELL: f64 = 0.1;
+pub const GROUND_CELL: f64 = 0.1;
 
 /// A cell holds at least this share of a view's points to count (stray pixels do not).
-const GROUND_CELL_SHARE: f64 = 0.005;
+pub const GROUND_CELL_SHARE: f64 = 0.005;
 
 /// Up to [`GROUND_POINTS`] floor points that cover a view: its points pooled in
 /// [`GROUND_CELL`] cells (each cell's mean), cells with fewer than 2 points or

@@ -1,4 +1,4 @@
-//! SVD point-cloud fitting, Eq. 6–16 of the hybrid-map paper (Challis 1995, ref. [3]), with
+//! SVD point-cloud fitting, Eq. 6–16 of the hybrid-map paper (Challis 1995, ref. \[3\]), with
 //! DESIGN.md's corrections: the mean of Eq. 8 takes v_z in the z slot, and Eq. 14 reads
 //! q = v̄ − R·p̄.
 //!

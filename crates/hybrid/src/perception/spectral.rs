@@ -1,5 +1,5 @@
 //! Spectral matching (Leordeanu & Hebert, ICCV 2005), the geometric check of the hybrid-map
-//! paper's object recognition (Sec. 4.1, ref. [23]).
+//! paper's object recognition (Sec. 4.1, ref. \[23\]).
 //!
 //! Candidate matches a = (observed feature i, model feature j) form the nodes of an assignment
 //! graph. Two matches a, b are consistent when they preserve the distance between their
