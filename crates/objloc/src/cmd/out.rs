@@ -3,7 +3,7 @@
 //! `objloc demo | head -3` closes the pipe after three lines. `println!` then panics with
 //! "failed printing to stdout: Broken pipe" (Rust ignores SIGPIPE, and `unsafe_code` is
 //! forbidden, so it cannot be reset). Every result line goes through [`write_fmt`] instead,
-//! by [`outln!`] and [`out!`]: a closed pipe exits with status 0 and says nothing — the reader
+//! by `outln!` and `out!`: a closed pipe exits with status 0 and says nothing — the reader
 //! had what it wanted — and any other write error (a full disk under `> file`) is one line on
 //! standard error and exit status 1.
 //!
