@@ -8,7 +8,7 @@
 //! file order. `/tf_static` is taken whole before the first input (it is static).
 //!
 //! A message whose stamp goes backwards on its own topic (in file order) is skipped and
-//! counted; a gap longer than [`DriveOptions::max_gap_s`] between two messages of one topic
+//! counted; a gap longer than `max_gap_s` (of [`bag_events`] and [`order`]) between two messages of one topic
 //! is counted (the estimate carries on from odometry). Both appear in the [`Summary`].
 
 use crate::error::BagError;

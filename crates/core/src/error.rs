@@ -135,7 +135,7 @@ impl FormatError {
 
 /// Parses the JSON text of the file `path` as `T`, like `serde_json::from_str`, but a value of
 /// the wrong type or range is named by its field path:
-/// `map.json: field \`objects[2].theta\`: invalid type: string "x", expected f64`.
+/// ``map.json: field `objects[2].theta`: invalid type: string "x", expected f64``.
 pub fn from_json_str<T: serde::de::DeserializeOwned>(
     text: &str,
     path: &Path,

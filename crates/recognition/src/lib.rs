@@ -18,7 +18,7 @@
 //!   angle refined between stored views, and angular errors.
 //! - [`recognition_eval`], [`recognition_stats`]: accuracy, view errors (full circle, modulo
 //!   symmetry, modulo 180°), mirror flips, confusion matrix, expected calibration error;
-//!   [`lambda_readings`]: the readings of λ compared; [`leave_one_out`]: category-level
+//!   [`lambda_readings`]: the readings of λ compared; [`leave_one_out`](mod@leave_one_out): category-level
 //!   models judged on instances they were not built from.
 //! - [`calibration`]: the temperature of the class posterior (Guo et al. 2017), fitted on
 //!   calibration views at build time and stored in the library.

@@ -55,7 +55,7 @@ pub struct CalibrationView {
 
 /// Everything built of one instance: its model in every band and its calibration views.
 /// [`assemble_library`] makes libraries of any subset of instances from these without
-/// rendering again (the leave-one-out evaluation, [`crate::leave_one_out`]).
+/// rendering again (the leave-one-out evaluation, [`crate::leave_one_out()`]).
 #[derive(Debug, Clone)]
 pub struct InstanceBuild {
     /// The instance.

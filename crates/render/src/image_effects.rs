@@ -3,7 +3,7 @@
 //! (axial noise, grazing cut, dropout, quantization), which then measures each pixel's
 //! *source*: the surface this pass says the pixel reports.
 //!
-//! - **Shadows** ([`crate::shadow`]): no data where the projector (structured light) or the
+//! - **Shadows** (`shadow`): no data where the projector (structured light) or the
 //!   second imager (stereo), `baseline_m` to the camera's right, does not see the surface.
 //! - **Lateral noise**: a pixel reports the surface of a neighbour offset by a Gaussian of
 //!   σ_L(θ) = `lateral_sigma_px` + `lateral_sigma_angle`·θ/(π/2 − θ) pixels per axis, rounded

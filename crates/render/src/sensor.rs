@@ -22,7 +22,7 @@
 //!   sensor's f = 580 px.
 //! - Shadows: the IR projector sits 7.5 cm from the IR camera (the baseline above), on the
 //!   camera's +x side: no data in a band f·b·(1/z_front − 1/z_back) px wide on the occluder's
-//!   left ([`crate::shadow`]).
+//!   left (`shadow`).
 //! - No return beyond 78° of incidence (as the default [`NoiseModel`]; Nguyen et al. fit their
 //!   model up to 60–70° and report sparse, very noisy data beyond).
 //! - Chosen, not taken from a measurement: flying pixels at half the pixels beside a disparity

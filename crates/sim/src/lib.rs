@@ -7,7 +7,7 @@
 //! - [`scene3d`]: the 3D scene: meshes, walls, floor plans, people.
 //! - [`occupancy_export`]: the world as a ROS map_server occupancy grid.
 //! - [`path_check`]: is a path drivable: collisions with walls and footprints, circling.
-//! - [`simulate`]: the whole run, with noisy odometry from the odometry motion model.
+//! - [`simulate`](mod@simulate): the whole run, with noisy odometry from the odometry motion model.
 //!
 //! # Example
 //!

@@ -11,7 +11,7 @@ use std::path::Path;
 const ARROWS_ALONG: usize = 8;
 
 /// Draws the world of `view`, the ground truth (green) and the estimate (red) as polylines,
-/// with heading arrows at the start, the end and [`ARROWS_ALONG`] poses between, so where
+/// with heading arrows at the start, the end and `ARROWS_ALONG` poses between, so where
 /// the filter started, where it went and where it ended can be read.
 pub fn trajectory_map(
     path: &Path,

@@ -5,7 +5,7 @@
 use crate::distance::DistanceConfig;
 use crate::{ObjectModel, OrganizedCloud, PvhkConfig, PvhkError, compute_descriptor};
 
-/// Computes the descriptor of every view and builds a model with λ by [`LambdaRule::NeighbourViews`].
+/// Computes the descriptor of every view and builds a model with λ by [`LambdaRule::NeighbourViews`](crate::object_model::LambdaRule::NeighbourViews).
 /// Strict: the first view whose descriptor fails is returned as [`PvhkError::View`].
 pub fn build_model(
     class: &str,
@@ -30,7 +30,7 @@ pub fn build_model(
     ObjectModel::from_descriptors(class, symmetry_order, described, pvhk.clone(), *distance)
 }
 
-/// [`build_model`], then λ by [`LambdaRule::HeldOut`] on `held_out` views (other angles,
+/// [`build_model`], then λ by [`LambdaRule::HeldOut`](crate::object_model::LambdaRule::HeldOut) on `held_out` views (other angles,
 /// ranges or heights than the stored ones) — the reading that also works for symmetric objects,
 /// whose neighbouring views are identical and give λ ≈ 0.
 pub fn build_model_calibrated(

@@ -1,4 +1,4 @@
-//! Point-to-point ICP (Besl & McKay; Zhang 1994, the paper's ICP baseline [45]): match each
+//! Point-to-point ICP (Besl & McKay; Zhang 1994, the paper's ICP baseline \[45\]): match each
 //! current point to its nearest reference point, drop pairs farther than a gate, solve the
 //! closed-form rigid motion ([`crate::kabsch`]), repeat.
 //!
