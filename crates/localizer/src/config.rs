@@ -526,6 +526,9 @@ impl LocalizerConfig {
                 "must be a non-negative density (per m²)",
             );
         }
+        if !(0.0..=1.0).contains(&f.outside_free_space) {
+            return bad("filter.outside_free_space", "must lie in [0, 1]");
+        }
         if !(0.0..=1.0).contains(&f.resample_threshold) {
             return bad("filter.resample_threshold", "must lie in [0, 1]");
         }
@@ -695,6 +698,19 @@ mod tests {
                 "version = 1\n[filter.update]\nstructure_density = -1.0\n",
                 "filter.update.structure_density",
             ),
+            (
+                "version = 1\n[filter]\noutside_free_space = 1.5\n",
+                "filter.outside_free_space",
+            ),
+            (
+                "version = 1\n[place]\nreset_std_m = -0.1\n",
+                "place.reset_std_m",
+            ),
+            (
+                "version = 1\n[place]\nmin_inlier_share = 2.0\n",
+                "place.min_inlier_share",
+            ),
+            ("version = 1\n[place]\nssm = \"slow\"\n", "slow"),
         ] {
             let e = LocalizerConfig::from_toml(text).unwrap_err().to_string();
             assert!(e.contains(key), "{text:?}: {e}");

@@ -22,6 +22,7 @@ use objloc_core::odometry::OdometryNoise;
 use objloc_core::rng::{label, stream};
 use rand::RngExt;
 use rand_distr::StandardNormal;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// A step with no object observations (another sensor's).
@@ -61,6 +62,13 @@ pub struct FilterConfig {
     /// KLD-adaptive particle count (Fox 2003): resample every step to the KLD sample size,
     /// starting from `particles`; `None` keeps `J` fixed.
     pub kld: Option<KldConfig>,
+    /// The map prior `p(x | m)` (Probabilistic Robotics Sec. 8.3.5): after each update, a
+    /// particle where the robot cannot stand — outside the free space `S` (a wall or unknown
+    /// cell of the grid, an object's footprint, outside the bounds) — has its weight multiplied
+    /// by this factor. 1 turns it off (GLSOR-3D); 0 rules such poses out (unless every particle
+    /// is outside, when the weights are left as they are). Odometry carries particles through
+    /// walls and furniture where the objects alone cannot tell.
+    pub outside_free_space: f64,
 }
 
 impl Default for FilterConfig {
@@ -75,6 +83,7 @@ impl Default for FilterConfig {
             recovery: Some(RecoveryConfig::default()),
             health: HealthConfig::default(),
             kld: None,
+            outside_free_space: 1.0,
         }
     }
 }
@@ -444,6 +453,7 @@ impl ParticleFilter {
         let update =
             update_weights_observed(&mut self.particles, &self.index, observed, &self.cfg.update);
         extra(&mut self.particles);
+        apply_map_prior(&mut self.particles, &self.free, self.cfg.outside_free_space);
         let effective_sample_size = self.particles.effective_sample_size();
         let estimate = estimate_pose(&self.particles, &self.cfg.estimate, self.seed, t)
             .expect("the filter always has particles");
@@ -498,6 +508,33 @@ impl ParticleFilter {
         };
         self.step += 1;
         report
+    }
+}
+
+/// The map prior: weights of particles outside `free` multiplied by `factor` (1: nothing to
+/// do), then normalized; left as they were when that would leave no weight.
+fn apply_map_prior(particles: &mut Particles, free: &FreeSpace, factor: f64) {
+    if factor >= 1.0 {
+        return;
+    }
+    let outside: Vec<bool> = (0..particles.len())
+        .into_par_iter()
+        .map(|j| !free.contains(particles.x[j], particles.y[j]))
+        .collect();
+    let kept: f64 = particles
+        .weight
+        .iter()
+        .zip(&outside)
+        .map(|(w, &out)| if out { w * factor } else { *w })
+        .sum();
+    if !(kept > 0.0 && kept.is_finite()) {
+        return;
+    }
+    for (w, &out) in particles.weight.iter_mut().zip(&outside) {
+        if out {
+            *w *= factor;
+        }
+        *w /= kept;
     }
 }
 
