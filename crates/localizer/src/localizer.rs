@@ -620,9 +620,6 @@ impl Localizer {
             &self.cfg.place.localize_config(),
             self.seed.wrapping_add(self.places),
         );
-        self.places += 1;
-        self.last_of_kind[PLACE] = Some(stamp);
-        self.last_input = Some((KIND_NAMES[PLACE], stamp));
         let odometry = self.odometry.map(|(_, p)| p).expect("admit checked it");
         let estimate = match &fix {
             Ok(r) => {
@@ -643,6 +640,10 @@ impl Localizer {
                 self.answer(stamp, report.estimate.pose, report, 0, false)
             }
         };
+        // Taken: the next place observation has the next seed.
+        self.places += 1;
+        self.last_of_kind[PLACE] = Some(stamp);
+        self.last_input = Some((KIND_NAMES[PLACE], stamp));
         Ok(PlaceEstimate { estimate, fix })
     }
 
