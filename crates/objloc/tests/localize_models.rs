@@ -11,10 +11,11 @@ mod small_world;
 
 use std::path::Path;
 
-/// Final position (m) and heading (°) error of `localize --models models` on `dir/ds`.
-fn final_error(dir: &Path, models: &str) -> (f64, f64) {
+/// `objloc localize` of `dir/ds` with the glsor3d update and `models`, seed 1, into
+/// `dir/est.tum`.
+fn localize_args(dir: &Path, models: &str, particles: &str) -> Vec<String> {
     let p = |s: &str| dir.join(s).display().to_string();
-    common::objloc_ok(&[
+    [
         "localize",
         "--dataset",
         &p("ds"),
@@ -23,13 +24,22 @@ fn final_error(dir: &Path, models: &str) -> (f64, f64) {
         "--models",
         models,
         "--particles",
-        "1500",
+        particles,
         "--seed",
         "1",
         "--out",
         &p("est.tum"),
         "--quiet",
-    ]);
+    ]
+    .map(String::from)
+    .to_vec()
+}
+
+/// Final position (m) and heading (°) error of `localize --models models` on `dir/ds`.
+fn final_error(dir: &Path, models: &str) -> (f64, f64) {
+    let p = |s: &str| dir.join(s).display().to_string();
+    let args = localize_args(dir, models, "1500");
+    common::objloc_ok(&args.iter().map(String::as_str).collect::<Vec<_>>());
     let eval = common::objloc_ok(&[
         "eval",
         "--gt",
@@ -81,22 +91,8 @@ fn localize_with_models_from_model_build_converges() {
 
 /// `objloc localize` on `dir/ds` with `models`: exit status and standard error.
 fn localize_stderr(dir: &Path, models: &str) -> (bool, String) {
-    let p = |s: &str| dir.join(s).display().to_string();
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_objloc"))
-        .args([
-            "localize",
-            "--dataset",
-            &p("ds"),
-            "--update",
-            "glsor3d",
-            "--models",
-            models,
-            "--particles",
-            "500",
-            "--out",
-            &p("est.tum"),
-            "--quiet",
-        ])
+        .args(localize_args(dir, models, "500"))
         .output()
         .expect("the objloc binary runs");
     (
