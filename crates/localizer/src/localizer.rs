@@ -633,11 +633,11 @@ impl Localizer {
                     .filter
                     .reset_around(odometry, r.pose_in_world, std)
                     .map_err(|e| bad(KIND_NAMES[PLACE], stamp, "fix", &e.to_string()))?;
-                self.answer(stamp, r.pose_in_world, report, 0, false)
+                self.place_answer(stamp, r.pose_in_world, report)
             }
             Err(_) => {
                 let report = self.filter.step_other_sensor(odometry, |_| {});
-                self.answer(stamp, report.estimate.pose, report, 0, false)
+                self.place_answer(stamp, report.estimate.pose, report)
             }
         };
         // Taken: the next place observation has the next seed.
@@ -647,15 +647,9 @@ impl Localizer {
         Ok(PlaceEstimate { estimate, fix })
     }
 
-    /// The answer after a step that did not refine its hypotheses.
-    fn answer(
-        &self,
-        stamp: f64,
-        pose: Se2,
-        report: StepReport,
-        objects_used: usize,
-        scan_used: bool,
-    ) -> LocalizerEstimate {
+    /// The answer to a place observation: `pose`, and the particles as `report` left them
+    /// (no object or scan weighed).
+    fn place_answer(&self, stamp: f64, pose: Se2, report: StepReport) -> LocalizerEstimate {
         LocalizerEstimate {
             stamp,
             pose,
@@ -663,8 +657,8 @@ impl Localizer {
             hypotheses: cluster_particles(self.filter.particles(), &self.cfg.hypotheses),
             health: report.health,
             step: report,
-            objects_used,
-            scan_used,
+            objects_used: 0,
+            scan_used: false,
         }
     }
 

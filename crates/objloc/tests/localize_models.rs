@@ -55,11 +55,11 @@ fn final_error(dir: &Path, models: &str) -> (f64, f64) {
     )
 }
 
-#[test]
-fn localize_with_models_from_model_build_converges() {
-    let dir = tempfile::tempdir().unwrap();
-    let p = |s: &str| dir.path().join(s).display().to_string();
-    let world = small_world::write_world(dir.path()).display().to_string();
+/// The small world, written into `dir` and simulated with a depth camera (seed 3) into
+/// `dir/ds`.
+fn simulate_small_world(dir: &Path) {
+    let p = |s: &str| dir.join(s).display().to_string();
+    let world = small_world::write_world(dir).display().to_string();
     common::objloc_ok(&[
         "simulate",
         "--world",
@@ -71,6 +71,13 @@ fn localize_with_models_from_model_build_converges() {
         &p("ds"),
         "--quiet",
     ]);
+}
+
+#[test]
+fn localize_with_models_from_model_build_converges() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = |s: &str| dir.path().join(s).display().to_string();
+    simulate_small_world(dir.path());
     common::objloc_ok(&[
         "model",
         "build",
@@ -105,18 +112,7 @@ fn localize_stderr(dir: &Path, models: &str) -> (bool, String) {
 fn a_map_class_without_a_model_is_neutral_and_said_and_no_modelled_class_is_refused() {
     let dir = tempfile::tempdir().unwrap();
     let p = |s: &str| dir.path().join(s).display().to_string();
-    let world = small_world::write_world(dir.path()).display().to_string();
-    common::objloc_ok(&[
-        "simulate",
-        "--world",
-        &world,
-        "--depth-camera",
-        "--seed",
-        "3",
-        "--out",
-        &p("ds"),
-        "--quiet",
-    ]);
+    simulate_small_world(dir.path());
     for (out, classes) in [("two", "sofa,chair_a"), ("other", "table")] {
         common::objloc_ok(&[
             "model",
