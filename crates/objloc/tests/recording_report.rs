@@ -54,6 +54,10 @@ fn carmen_and_bag_runs_write_steps_and_are_reported() {
         &p("carmen.tum"),
         "--gt-out",
         &p("gt.tum"),
+        "--particles-ply",
+        &p("carmen-particles"),
+        "--snapshot-every",
+        "4",
     ]);
     objloc(&[
         "localize",
@@ -63,7 +67,34 @@ fn carmen_and_bag_runs_write_steps_and_are_reported() {
         &p("map.yaml"),
         "--out",
         &p("bag.tum"),
+        "--particles-ply",
+        &p("bag-particles"),
     ]);
+    // Snapshots of a recording's particles: every 4th step and the last; by default five
+    // spread over the run, the first and the last among them.
+    let snapshots = |d: &str| -> Vec<usize> {
+        let mut s: Vec<usize> = std::fs::read_dir(dir.path().join(d))
+            .unwrap()
+            .map(|e| {
+                let name = e.unwrap().file_name().into_string().unwrap();
+                name["particles_step".len()..name.len() - 4]
+                    .parse()
+                    .unwrap()
+            })
+            .collect();
+        s.sort_unstable();
+        s
+    };
+    let carmen_steps = tum_stamps(&dir.path().join("carmen.tum")).len();
+    let mut every: Vec<usize> = (0..carmen_steps).step_by(4).collect();
+    if !(carmen_steps - 1).is_multiple_of(4) {
+        every.push(carmen_steps - 1);
+    }
+    assert_eq!(snapshots("carmen-particles"), every);
+    let bag_steps = tum_stamps(&dir.path().join("bag.tum")).len();
+    let spread = snapshots("bag-particles");
+    assert!(spread.len() >= 2 && spread.len() <= 5, "{spread:?}");
+    assert_eq!((spread[0], *spread.last().unwrap()), (0, bag_steps - 1));
     for run in ["carmen.tum", "bag.tum"] {
         let tum = dir.path().join(run);
         let steps = read_steps(&steps_path(&tum)).unwrap();

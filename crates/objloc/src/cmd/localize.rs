@@ -306,7 +306,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
 }
 
 /// The steps to snapshot: those asked for, or five spread over the run.
-fn snapshot_steps(asked: Option<&[usize]>, len: usize) -> Vec<usize> {
+pub(super) fn snapshot_steps(asked: Option<&[usize]>, len: usize) -> Vec<usize> {
     match asked {
         Some(s) => s.to_vec(),
         None if len == 0 => Vec::new(),
@@ -316,7 +316,7 @@ fn snapshot_steps(asked: Option<&[usize]>, len: usize) -> Vec<usize> {
 
 /// Writes `dir/particles_stepNNNN.ply`: one vertex per particle at z = 0, with its heading and
 /// normalized weight as scalar channels.
-fn write_particles(dir: &Path, step: usize, p: &Particles) -> anyhow::Result<()> {
+pub(super) fn write_particles(dir: &Path, step: usize, p: &Particles) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir)?;
     let points: Vec<[f64; 3]> = p.x.iter().zip(&p.y).map(|(&x, &y)| [x, y, 0.0]).collect();
     objloc_mesh::ply::write_point_cloud_ply(

@@ -6,6 +6,7 @@ use super::localize::{Args, configuration, load_models};
 use objloc_bag::carmen::carmen_events;
 use objloc_bag::driver::{self, DriveOptions, Event, Topics};
 use objloc_bag::estimates::{EstimateOptions, EstimateWriter};
+use objloc_bag::msg::Message;
 use objloc_bag::recording::{self, ReadOptions};
 use objloc_core::object_map::ObjectMap;
 use objloc_core::occupancy_grid::OccupancyGrid;
@@ -154,14 +155,44 @@ pub fn localize(a: &Args) -> anyhow::Result<()> {
         laser_at_base: r.laser_at_base,
     };
     let run_start = Instant::now();
+    // Particle snapshots: the steps asked for, every N-th, or five spread over the sensor
+    // messages (each scan, detection array or depth frame is at most one step); the last
+    // step is written after the run in the last two cases.
+    let sensor_messages = events
+        .iter()
+        .filter(|e| {
+            matches!(
+                e.message,
+                Message::LaserScan(_) | Message::Detections(_) | Message::Image(_)
+            )
+        })
+        .count();
+    let snapshot_at = |t: usize| match (a.snapshot_every, &a.snapshot_steps) {
+        (Some(n), _) => (t as u64).is_multiple_of(n),
+        (None, asked) => {
+            super::localize::snapshot_steps(asked.as_deref(), sensor_messages).contains(&t)
+        }
+    };
     let mut summary = driver::drive(&events, &mut localizer, &options, &topics, |loc, step| {
         bar.set_position(((step.stamp.as_secs_f64() - first) * 10.0).max(0.0) as u64);
         if let Some(w) = writer.as_mut() {
             w.step(step, loc.particles()).map_err(|e| e.to_string())?;
         }
+        if let Some(dir) = &a.particles_ply
+            && snapshot_at(estimates.len())
+        {
+            super::localize::write_particles(dir, estimates.len(), loc.particles())
+                .map_err(|e| super::one_line(&e))?;
+        }
         estimates.push(step.estimate.clone());
         Ok(())
     })?;
+    if let (Some(dir), Some(last)) = (&a.particles_ply, estimates.len().checked_sub(1))
+        && a.snapshot_steps.is_none()
+        && !snapshot_at(last)
+    {
+        super::localize::write_particles(dir, last, localizer.particles())?;
+    }
     bar.finish_and_clear();
     let run_s = run_start.elapsed().as_secs_f64();
     summary.stamps_adjusted = adjusted;
