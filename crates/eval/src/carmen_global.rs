@@ -68,8 +68,9 @@ pub enum Source {
 }
 
 /// The `scan` preset as this experiment runs it: `particles` (after the preset's dense
-/// start), `model` and 60 beams; the preset's own settings (its start density) were chosen on
-/// the tuning windows (the even-numbered ones) of both logs.
+/// start), `model` and 60 beams; the preset's own settings (its start density, the exponent
+/// of the scan likelihood and the start's climbs) were chosen on the tuning windows (the
+/// even-numbered ones) of both logs.
 #[must_use]
 pub fn experiment_localizer_config(particles: usize, model: ScanModel) -> LocalizerConfig {
     let mut cfg = LocalizerConfig::preset(Preset::Scan);

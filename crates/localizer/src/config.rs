@@ -217,6 +217,16 @@ pub struct ScanEvidenceConfig {
     pub likelihood_field: LikelihoodFieldConfig,
     /// The beam model.
     pub beam: BeamModelConfig,
+    /// The exponent β of the scan's likelihood, `w ← w · p(z | s, m)^β`
+    /// ([`objloc_pf::scan_likelihood_field::reweight_in_chunks`]; MRPT's `powFactor`): 1 is
+    /// the product over independent beams of Probabilistic Robotics; below 1 flattens an
+    /// over-confident product, so that one scan cannot rule out the true pose before the
+    /// next scans can tell it from a look-alike. In (0, 1].
+    pub exponent: f64,
+    /// Scans alone: at a dense start's first scan (more particles than `filter.particles`),
+    /// this many of the heaviest candidates are climbed to their local maximum of the scan's
+    /// likelihood before the set shrinks ([`objloc_pf::scan_hill_climb`]); 0 turns it off.
+    pub start_climb: usize,
     /// Fused evidence: when the scan starts to weigh.
     pub gate: ScanGate,
     /// Fused evidence: each hypothesis refined by ICP against the walls
@@ -235,6 +245,8 @@ impl Default for ScanEvidenceConfig {
             model: ScanModel::default(),
             likelihood_field: LikelihoodFieldConfig::default(),
             beam: BeamModelConfig::default(),
+            exponent: 1.0,
+            start_climb: 0,
             gate: ScanGate::default(),
             refine: RefineConfig::default(),
             // About one clutter observation per field of view (57°, 4.5 m: ~10 m²).
@@ -402,6 +414,18 @@ const OBJLOC_PRECISE: PrecisePosition = PrecisePosition {
 /// localization on real laser logs").
 pub const SCAN_START_DENSITY: f64 = 500.0;
 
+/// The `scan` preset's exponent of the scan likelihood ([`ScanEvidenceConfig::exponent`]):
+/// with 1, one scan of a real log often scores a look-alike place above the truth and the
+/// first resampling keeps only the look-alike. Chosen with [`SCAN_START_CLIMB`] on the tuning
+/// windows of `experiment carmen-global` at seeds 1 and 101 (beam model: 13 of 20 tuning runs
+/// with 1 and no climb, 20 of 20 with 0.3 and 20 000 climbs; README, "Global localization on
+/// real laser logs").
+pub const SCAN_EXPONENT: f64 = 0.3;
+
+/// The heaviest candidates of the `scan` preset's dense start climbed to their scan
+/// likelihood's peak ([`ScanEvidenceConfig::start_climb`]; chosen with [`SCAN_EXPONENT`]).
+pub const SCAN_START_CLIMB: usize = 20_000;
+
 impl Default for LocalizerConfig {
     /// The `objloc` preset.
     fn default() -> Self {
@@ -445,6 +469,11 @@ impl LocalizerConfig {
                 filter: FilterConfig {
                     start_density: Some(SCAN_START_DENSITY),
                     ..base.filter
+                },
+                scan: ScanEvidenceConfig {
+                    exponent: SCAN_EXPONENT,
+                    start_climb: SCAN_START_CLIMB,
+                    ..base.scan
                 },
                 ..base
             },
@@ -553,6 +582,9 @@ impl LocalizerConfig {
         }
         if !(0.0..=1.0).contains(&p.weight) {
             return bad("objects.precise.weight", "must lie in [0, 1]");
+        }
+        if !(self.scan.exponent > 0.0 && self.scan.exponent <= 1.0) {
+            return bad("scan.exponent", "must lie in (0, 1]");
         }
         let c = &self.scan.fused_clutter;
         if !(c.density.is_finite() && c.density >= 0.0) {
@@ -711,6 +743,9 @@ mod tests {
                 "place.min_inlier_share",
             ),
             ("version = 1\n[place]\nssm = \"slow\"\n", "slow"),
+            ("version = 1\n[scan]\nexponent = 0.0\n", "scan.exponent"),
+            ("version = 1\n[scan]\nexponent = 1.5\n", "scan.exponent"),
+            ("version = 1\n[scan]\nstart_climb = -1\n", "start_climb"),
         ] {
             let e = LocalizerConfig::from_toml(text).unwrap_err().to_string();
             assert!(e.contains(key), "{text:?}: {e}");

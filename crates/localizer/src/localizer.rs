@@ -36,6 +36,7 @@ use objloc_pf::hypotheses::{Hypotheses, cluster_particles};
 use objloc_pf::object_update::Observed;
 use objloc_pf::scan_beams::BeamScan;
 use objloc_pf::scan_distance_field::DistanceField;
+use objloc_pf::scan_hill_climb::climb_heaviest;
 use objloc_pf::{
     Appearance, FilterConfig, Health, ParticleFilter, Particles, StepReport, UpdateModel,
 };
@@ -806,7 +807,7 @@ impl Localizer {
         let mut scan_used = false;
         let (evidence, gate, hypotheses_cfg) =
             (self.evidence, self.cfg.scan.gate, self.cfg.hypotheses);
-        let model = self.cfg.scan.model;
+        let (model, exponent) = (self.cfg.scan.model, self.cfg.scan.exponent);
         let gate_open = &mut self.gate_open;
         let scan_map = self.scan_map.as_ref();
         let mut weigh_scan = |p: &mut Particles, used: &mut bool| {
@@ -828,8 +829,8 @@ impl Localizer {
             if *gate_open {
                 *used = true;
                 match model {
-                    ScanModel::LikelihoodField => map.field.update(p, beams),
-                    ScanModel::Beam => map.beam.update(p, beams),
+                    ScanModel::LikelihoodField => map.field.update_tempered(p, beams, exponent),
+                    ScanModel::Beam => map.beam.update_tempered(p, beams, exponent),
                 };
             }
         };
@@ -838,15 +839,31 @@ impl Localizer {
         {
             // Scans alone: the scan's own evidence drives recovery.
             scan_used = true;
-            self.filter.step_scan(odometry, |p| match model {
-                ScanModel::LikelihoodField => (
-                    map.field.update(p, beams),
-                    map.field.end_points(beams).len(),
-                ),
-                ScanModel::Beam => (
-                    map.beam.update(p, beams),
-                    beams.spread(map.beam.config().beams, true).len(),
-                ),
+            let (j, climb) = (self.cfg.filter.particles, self.cfg.scan.start_climb);
+            self.filter.step_scan(odometry, |p| {
+                let dense = p.len() > j && climb > 0;
+                match model {
+                    ScanModel::LikelihoodField => {
+                        let out = map.field.update_tempered(p, beams, exponent);
+                        let ends = map.field.end_points(beams);
+                        if dense {
+                            climb_heaviest(p, climb, exponent, |x, y, t| {
+                                map.field.log_likelihood(x, y, t, &ends)
+                            });
+                        }
+                        (out, ends.len())
+                    }
+                    ScanModel::Beam => {
+                        let out = map.beam.update_tempered(p, beams, exponent);
+                        let used = beams.spread(map.beam.config().beams, true);
+                        if dense {
+                            climb_heaviest(p, climb, exponent, |x, y, t| {
+                                map.beam.log_likelihood(x, y, t, beams, &used)
+                            });
+                        }
+                        (out, used.len())
+                    }
+                }
             })
         } else if let Some(obs) = objects {
             // Each view's floor points, where any has them, for the footprint term (the

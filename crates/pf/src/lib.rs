@@ -14,7 +14,8 @@
 //! | estimate | [`anchor_estimate`] | Sec. V-A: 1 % anchors, τ = 0.30 m |
 //! | recovery | [`augmented_mcl`], [`observation_seeding`] | augmented MCL, sensor resetting |
 //! | failure flag | [`health`] | can the estimate be trusted? |
-//! | horizontal scan | [`scan_likelihood_field`], [`scan_beam_model`] on a [`scan_distance_field`] | Probabilistic Robotics Tables 6.1, 6.3 |
+//! | horizontal scan | [`scan_likelihood_field`], [`scan_beam_model`] on a [`scan_distance_field`] | Probabilistic Robotics Tables 6.1, 6.3; `p(z \| s, m)^β` |
+//! | a dense start's candidates to their peaks | [`scan_hill_climb`] | coordinate ascent on `ln p(z \| s, m)` |
 //! | multi-hypothesis output | [`hypotheses`] | clusters in (x, y, θ) |
 //! | the loop | [`filter`] | Sec. II-B |
 //! | benchmark scene | [`synthetic_scene`] | |
@@ -90,6 +91,7 @@ pub mod scan {
     pub mod scan_beam_model;
     pub mod scan_beams;
     pub mod scan_distance_field;
+    pub mod scan_hill_climb;
     pub mod scan_likelihood_field;
 }
 /// Resampling and the adaptive particle count.
@@ -122,7 +124,9 @@ pub use objects::{
 use objects::{block_gating, block_lanes, block_plan};
 pub use recovery::{augmented_mcl, observation_seeding};
 pub use sampling::{kld_sampling, resampling};
-pub use scan::{scan_beam_model, scan_beams, scan_distance_field, scan_likelihood_field};
+pub use scan::{
+    scan_beam_model, scan_beams, scan_distance_field, scan_hill_climb, scan_likelihood_field,
+};
 
 pub use anchor_estimate::{Estimate, EstimateConfig};
 pub use assignment_permanent::Association;

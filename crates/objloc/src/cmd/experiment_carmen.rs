@@ -32,6 +32,11 @@ pub struct Args {
     /// Seed of window w is seed + w.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
+    /// The localizer configuration to run instead of the `scan` preset (a TOML file, `objloc
+    /// config show --preset scan`); `--particles`, `--model` and the overrides below still
+    /// apply on top of it.
+    #[arg(long)]
+    pub config: Option<PathBuf>,
     /// Override the scan model's σ_hit (metres).
     #[arg(long)]
     pub sigma_hit: Option<f64>,
@@ -85,6 +90,12 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
         let (log, grid) = super::map::carmen_map(&path, 0.05, 30.0)?;
         for &model in &a.model {
             let mut cfg = CarmenGlobalConfig::new(a.particles, model, a.seed);
+            if let Some(p) = &a.config {
+                let mut lc = objloc_localizer::LocalizerConfig::load(p)?;
+                lc.filter.particles = a.particles;
+                lc.scan.model = model;
+                cfg.localizer = lc;
+            }
             cfg.windows = if a.quick { 4 } else { a.windows };
             cfg.window_scans = a.window_scans;
             if a.through_bag {

@@ -142,6 +142,17 @@ impl BeamModel {
 
     /// Reweights `particles` by the scan (Table 6.1), in parallel over particle chunks.
     pub fn update(&self, particles: &mut Particles, scan: &BeamScan) -> UpdateOutcome {
+        self.update_tempered(particles, scan, 1.0)
+    }
+
+    /// Reweights `particles` by the scan's likelihood raised to `exponent`
+    /// ([`reweight_in_chunks`]).
+    pub fn update_tempered(
+        &self,
+        particles: &mut Particles,
+        scan: &BeamScan,
+        exponent: f64,
+    ) -> UpdateOutcome {
         let beams = scan.spread(self.cfg.beams, true);
         if beams.is_empty() || particles.is_empty() {
             return UpdateOutcome {
@@ -157,7 +168,7 @@ impl BeamModel {
                 ([c, s], scan.ranges[b])
             })
             .collect();
-        reweight_in_chunks(particles, |x, y, theta| {
+        reweight_in_chunks(particles, exponent, |x, y, theta| {
             let pose = self.field.pose_in_cells(x, y, theta);
             dirs.iter()
                 .map(|&(u, range)| self.log_beam_from(&pose, u, range))

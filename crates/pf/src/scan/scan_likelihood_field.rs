@@ -141,6 +141,17 @@ impl LikelihoodField {
 
     /// Reweights `particles` by the scan (Table 6.3), in parallel over particle chunks.
     pub fn update(&self, particles: &mut Particles, scan: &BeamScan) -> UpdateOutcome {
+        self.update_tempered(particles, scan, 1.0)
+    }
+
+    /// Reweights `particles` by the scan's likelihood raised to `exponent`
+    /// ([`reweight_in_chunks`]).
+    pub fn update_tempered(
+        &self,
+        particles: &mut Particles,
+        scan: &BeamScan,
+        exponent: f64,
+    ) -> UpdateOutcome {
         let ends = self.end_points(scan);
         if ends.is_empty() || particles.is_empty() {
             return UpdateOutcome {
@@ -148,17 +159,25 @@ impl LikelihoodField {
                 degenerate: false,
             };
         }
-        reweight_in_chunks(particles, |x, y, theta| {
+        reweight_in_chunks(particles, exponent, |x, y, theta| {
             self.log_likelihood(x, y, theta, &ends)
         })
     }
 }
 
-/// Multiplies every particle's weight by `exp(log_likelihood(x, y, θ))`, evaluated in parallel
-/// over fixed chunks of [`SCAN_CHUNK`] particles (no random draws, so the result does not
-/// depend on the thread count); both scan models' updates end here.
+/// Multiplies every particle's weight by the scan's likelihood raised to `β = exponent`,
+///
+/// `w_j ← w_j · p(z | s_j, m)^β = w_j · exp(β Σ_k ln p(z_k | s_j, m))`,
+///
+/// evaluated in parallel over fixed chunks of [`SCAN_CHUNK`] particles (no random draws, so the
+/// result does not depend on the thread count); both scan models' updates end here. `β = 1` is
+/// the product over beams of Table 6.3 / 6.1, which treats the beams as independent; they are
+/// not (neighbouring beams see the same wall, and the map's errors are shared), so the product
+/// is over-confident. `β < 1` flattens it, as MRPT's particle filter does with its `powFactor`
+/// (`weight *= likelihood^powFactor`).
 pub fn reweight_in_chunks(
     particles: &mut Particles,
+    exponent: f64,
     log_likelihood: impl Fn(f64, f64, f64) -> f64 + Sync,
 ) -> UpdateOutcome {
     let mut log_l = vec![0.0; particles.len()];
@@ -168,7 +187,7 @@ pub fn reweight_in_chunks(
         .for_each(|(c, out)| {
             for (i, l) in out.iter_mut().enumerate() {
                 let j = c * SCAN_CHUNK + i;
-                *l = log_likelihood(particles.x[j], particles.y[j], particles.theta[j]);
+                *l = exponent * log_likelihood(particles.x[j], particles.y[j], particles.theta[j]);
             }
         });
     apply_log_likelihoods(particles, &log_l)
@@ -266,5 +285,34 @@ pub(crate) mod tests {
             ..LikelihoodFieldConfig::default()
         };
         assert!(LikelihoodField::new(f, bad).is_err());
+    }
+
+    #[test]
+    fn a_tempered_update_weighs_by_the_likelihood_to_the_exponent() {
+        let (f, _) = room();
+        let scan = scan_from(&f, Se2::new(4.0, 2.5, 0.7));
+        let lf = LikelihoodField::new(f, LikelihoodFieldConfig::default()).unwrap();
+        let mut p = Particles::with_len(50);
+        for j in 0..p.len() {
+            let k = j as f64;
+            p.set_pose(j, Se2::new(3.5 + 0.02 * k, 2.0 + 0.01 * k, 0.5 + 0.01 * k));
+        }
+        let (mut full, mut half) = (p.clone(), p.clone());
+        lf.update(&mut full, &scan);
+        lf.update_tempered(&mut half, &scan, 0.5);
+        // w_half ∝ sqrt(w_full): the same order, and the ratios' logarithms halved.
+        let (a, b) = (3, 40);
+        let full_ratio = (full.weight[a] / full.weight[b]).ln();
+        let half_ratio = (half.weight[a] / half.weight[b]).ln();
+        assert!(full_ratio.abs() > 1.0, "{full_ratio}");
+        assert!(
+            (half_ratio - full_ratio / 2.0).abs() < 1e-9,
+            "{half_ratio} vs {full_ratio}"
+        );
+        assert!(half.effective_sample_size() > full.effective_sample_size());
+        // β = 1 is the plain update, bit for bit.
+        let mut one = p.clone();
+        lf.update_tempered(&mut one, &scan, 1.0);
+        assert_eq!(one, full);
     }
 }
