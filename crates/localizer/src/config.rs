@@ -223,9 +223,10 @@ pub struct ScanEvidenceConfig {
     /// over-confident product, so that one scan cannot rule out the true pose before the
     /// next scans can tell it from a look-alike. In (0, 1].
     pub exponent: f64,
-    /// Scans alone: at a dense start's first scan (more particles than `filter.particles`),
-    /// this many of the heaviest candidates are climbed to their local maximum of the scan's
-    /// likelihood before the set shrinks ([`objloc_pf::scan_hill_climb`]); 0 turns it off.
+    /// Scans alone: at the first scan of a dense start (`filter.start_density`: more particles
+    /// than `filter.particles`), this many of the heaviest candidates are climbed to their
+    /// local maximum of the scan's likelihood before the set shrinks
+    /// ([`objloc_pf::scan_hill_climb`]); 0 turns it off.
     pub start_climb: usize,
     /// Fused evidence: when the scan starts to weigh.
     pub gate: ScanGate,

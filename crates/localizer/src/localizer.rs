@@ -840,8 +840,11 @@ impl Localizer {
             // Scans alone: the scan's own evidence drives recovery.
             scan_used = true;
             let (j, climb) = (self.cfg.filter.particles, self.cfg.scan.start_climb);
+            // The dense start's first scan only (not KLD's larger sets, nor recovery's
+            // candidates).
+            let first = self.filter.steps() == 0;
             self.filter.step_scan(odometry, |p| {
-                let dense = p.len() > j && climb > 0;
+                let dense = first && p.len() > j && climb > 0;
                 match model {
                     ScanModel::LikelihoodField => {
                         let out = map.field.update_tempered(p, beams, exponent);

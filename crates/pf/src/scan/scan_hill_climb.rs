@@ -1,9 +1,9 @@
 //! The dense start's candidates moved to the peaks of the scan's likelihood.
 //!
 //! A uniform start of hundreds of thousands of particles over a building still leaves the
-//! true pose between them: at 500 per m² and 2π of heading, the nearest particle to it is
-//! typically 5–10 cm and 20–40° away, where 60 beams at 5 m score it far below its peak,
-//! while some particle happens to sit on the peak of a look-alike place. The first resampling
+//! true pose between them: at 500 per m² over 2π of heading, on average 0.2 particles lie
+//! within 0.1 m and 2° of it (500 · 0.2² · 4/360), so 60 beams score its nearest particles
+//! far below its peak, while some particle happens to sit on the peak of a look-alike place. The first resampling
 //! then keeps the look-alike and drops the truth, which later scans would have told apart.
 //! Climbing the heaviest candidates to their local maxima first lets every place compete at
 //! its peak — the scan-matched proposal of Grisetti et al. (2007) applied to the start.
