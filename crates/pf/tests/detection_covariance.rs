@@ -4,7 +4,7 @@
 //! wider than the index's radius still finds its object; zeros are Eq. 4 as printed, bit for bit.
 
 use objloc_core::Se2;
-use objloc_core::object_map::{Bounds, MapObject, ObjectMap};
+use objloc_core::object_map::ObjectMap;
 use objloc_pf::detection_covariance::NO_COVARIANCE;
 use objloc_pf::landmark_index::LandmarkIndex;
 use objloc_pf::landmark_likelihood::Appearance;
@@ -13,23 +13,12 @@ use objloc_pf::object_update::{
 };
 use objloc_pf::particles::Particles;
 
+#[allow(dead_code)] // each test uses some of the shared scenes
+mod common;
+
+/// A 10 × 10 m map with one chair in the middle.
 fn map() -> ObjectMap {
-    ObjectMap {
-        version: 1,
-        bounds: Bounds {
-            min: [0.0, 0.0],
-            max: [10.0, 10.0],
-        },
-        free_space: None,
-        objects: vec![MapObject {
-            id: 1,
-            class: "chair".into(),
-            x: 5.0,
-            y: 5.0,
-            theta: 0.0,
-            radius: None,
-        }],
-    }
+    common::map(&[(5.0, 5.0)], 10.0, 10.0)
 }
 
 /// The weights of `poses` after one observation `t` (robot frame) with covariance `c`.

@@ -2,27 +2,17 @@
 //! the robot cannot stand lose their weight.
 
 use objloc_core::Se2;
-use objloc_core::object_map::{Bounds, MapObject, ObjectMap};
+use objloc_core::object_map::ObjectMap;
 use objloc_pf::{Appearance, FilterConfig, ParticleFilter};
+
+#[allow(dead_code)] // each test uses some of the shared scenes
+mod common;
 
 /// A 10 × 10 m room with a 2 m-radius object in the middle.
 fn room() -> ObjectMap {
-    ObjectMap {
-        version: 1,
-        bounds: Bounds {
-            min: [0.0, 0.0],
-            max: [10.0, 10.0],
-        },
-        free_space: None,
-        objects: vec![MapObject {
-            id: 1,
-            class: "bed".into(),
-            x: 5.0,
-            y: 5.0,
-            theta: 0.0,
-            radius: Some(2.0),
-        }],
-    }
+    let mut m = common::map(&[(5.0, 5.0)], 10.0, 10.0);
+    m.objects[0].radius = Some(2.0);
+    m
 }
 
 /// The weights after one step 1 m forward that sees nothing, and which particles stand inside

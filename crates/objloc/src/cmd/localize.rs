@@ -274,14 +274,7 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     }
     let mut localizer = Localizer::new(bundle, cfg, a.seed)?;
     warn_model_gaps(&localizer);
-    let steps = match a.snapshot_every {
-        Some(n) => {
-            let mut s: Vec<usize> = (0..ds.len()).step_by(usize::try_from(n)?).collect();
-            s.extend(ds.len().checked_sub(1).filter(|l| !s.contains(l)));
-            s
-        }
-        None => snapshot_steps(a.snapshot_steps.as_deref(), ds.len()),
-    };
+    let steps = snapshot_plan(a, ds.len())?;
     let on_disk = frames.as_ref().map(|frames| FramesOnDisk {
         frames,
         dir: dataset,
@@ -305,13 +298,19 @@ pub fn run(a: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// The steps to snapshot: those asked for, or five spread over the run.
-pub(super) fn snapshot_steps(asked: Option<&[usize]>, len: usize) -> Vec<usize> {
-    match asked {
-        Some(s) => s.to_vec(),
-        None if len == 0 => Vec::new(),
-        None => (0..5).map(|k| k * (len - 1) / 4).collect(),
-    }
+/// The steps of a `len`-step run to snapshot: every `--snapshot-every`-th and the last, those
+/// `--snapshot-steps` lists, or five spread over the run.
+pub(super) fn snapshot_plan(a: &Args, len: usize) -> anyhow::Result<Vec<usize>> {
+    Ok(match (a.snapshot_every, &a.snapshot_steps) {
+        (Some(n), _) => {
+            let mut s: Vec<usize> = (0..len).step_by(usize::try_from(n)?).collect();
+            s.extend(len.checked_sub(1).filter(|l| !s.contains(l)));
+            s
+        }
+        (None, Some(asked)) => asked.clone(),
+        (None, None) if len == 0 => Vec::new(),
+        (None, None) => (0..5).map(|k| k * (len - 1) / 4).collect(),
+    })
 }
 
 /// Writes `dir/particles_stepNNNN.ply`: one vertex per particle at z = 0, with its heading and

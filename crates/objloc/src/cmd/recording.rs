@@ -155,9 +155,9 @@ pub fn localize(a: &Args) -> anyhow::Result<()> {
         laser_at_base: r.laser_at_base,
     };
     let run_start = Instant::now();
-    // Particle snapshots: the steps asked for, every N-th, or five spread over the sensor
-    // messages (each scan, detection array or depth frame is at most one step); the last
-    // step is written after the run in the last two cases.
+    // Particle snapshots, planned over the sensor messages (each scan, detection array or depth
+    // frame is at most one step); unless the steps were listed, the last step is written after
+    // the run when the plan's last is not reached.
     let sensor_messages = events
         .iter()
         .filter(|e| {
@@ -167,19 +167,14 @@ pub fn localize(a: &Args) -> anyhow::Result<()> {
             )
         })
         .count();
-    let snapshot_at = |t: usize| match (a.snapshot_every, &a.snapshot_steps) {
-        (Some(n), _) => (t as u64).is_multiple_of(n),
-        (None, asked) => {
-            super::localize::snapshot_steps(asked.as_deref(), sensor_messages).contains(&t)
-        }
-    };
+    let snapshots = super::localize::snapshot_plan(a, sensor_messages)?;
     let mut summary = driver::drive(&events, &mut localizer, &options, &topics, |loc, step| {
         bar.set_position(((step.stamp.as_secs_f64() - first) * 10.0).max(0.0) as u64);
         if let Some(w) = writer.as_mut() {
             w.step(step, loc.particles()).map_err(|e| e.to_string())?;
         }
         if let Some(dir) = &a.particles_ply
-            && snapshot_at(estimates.len())
+            && snapshots.contains(&estimates.len())
         {
             super::localize::write_particles(dir, estimates.len(), loc.particles())
                 .map_err(|e| super::one_line(&e))?;
@@ -189,7 +184,7 @@ pub fn localize(a: &Args) -> anyhow::Result<()> {
     })?;
     if let (Some(dir), Some(last)) = (&a.particles_ply, estimates.len().checked_sub(1))
         && a.snapshot_steps.is_none()
-        && !snapshot_at(last)
+        && !snapshots.contains(&last)
     {
         super::localize::write_particles(dir, last, localizer.particles())?;
     }
